@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(fourpop VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Options are for tests, OpenMP and sanitizers only: physics is chosen per job by spec fields.
+option(FOURPOP_BUILD_TESTS "Build the test suite" ON)
+option(FOURPOP_BUILD_BENCHMARKS "Build the Google Benchmark suite (fourpop-bench)" ON)
+option(FOURPOP_WITH_OPENMP "Run the SPH loops with OpenMP threads" ON)
+option(FOURPOP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)            # module mode: Debian ships no protobuf config
+find_package(gRPC CONFIG REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(FOURPOP_WITH_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+
+# The code version goes into every outcome's provenance, so a catalogue row names the code that made it.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE FOURPOP_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT FOURPOP_GIT_DESCRIBE)
+  set(FOURPOP_GIT_DESCRIBE "unknown")
+endif()
+set(FOURPOP_CODE_VERSION "${PROJECT_VERSION}+${FOURPOP_GIT_DESCRIBE}")
+
+# Warnings for project code only (generated protobuf code gets none of these).
+add_library(fourpop_warnings INTERFACE)
+target_compile_options(fourpop_warnings INTERFACE -Wall -Wextra -Werror)
+if(FOURPOP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(proto)
+add_subdirectory(core)
+add_subdirectory(server)
+add_subdirectory(client)
+
+if(FOURPOP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,15 @@
+# fourpop::core: physics and analysis. No gRPC, protobuf or SQLite dependency (DESIGN.md §1).
+file(GLOB_RECURSE FOURPOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES})
+add_library(fourpop::core ALIAS fourpop_core)
+target_include_directories(fourpop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(fourpop_core PUBLIC FOURPOP_CODE_VERSION="${FOURPOP_CODE_VERSION}")
+target_link_libraries(fourpop_core
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE fourpop_warnings PNG::PNG ${HDF5_C_LIBRARIES})
+target_include_directories(fourpop_core PRIVATE ${HDF5_C_INCLUDE_DIRS})
+if(FOURPOP_WITH_OPENMP)
+  target_link_libraries(fourpop_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# The hot loops are written to vectorise; let the compiler use the build machine's vector units
+# only when asked (a catalogue built on one machine must run on another).

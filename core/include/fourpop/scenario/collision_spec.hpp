@@ -1,0 +1,83 @@
+#pragma once
+// The plain C++ form of fourpop.v1.CollisionSpec (proto/fourpop/v1/collision.proto). The daemon
+// and the CLI map the protobuf message onto this; the core never sees protobuf.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+
+#include "fourpop/parameter.hpp"
+
+namespace fourpop {
+
+using Vec3 = std::array<double, 3>;
+
+struct BodySpec {
+  double radius_m = 0.0;                 // m
+  double filling_factor = 0.0;           // φ, 1
+  Vec3 angular_velocity_radps{0, 0, 0};  // rigid spin about the body's centre, rad/s
+};
+
+struct MaterialSpec {
+  std::string preset = "sio2-geretshauser2010";
+  std::map<std::string, double> overrides;  // parameter name -> SI value
+};
+
+enum class KernelType { cubic_spline, wendland_c2 };
+
+// Numerical choices (MODEL.md §4), with their defaults. `smoothing_length_factor` is h/Δx where
+// h is the smoothing length, HALF the kernel support (support radius = 2h).
+struct Numerics {
+  KernelType kernel = KernelType::cubic_spline;
+  double smoothing_length_factor = 1.2;  // h/Δx, 1
+  double viscosity_alpha = 1.0;          // 1
+  double viscosity_beta = 2.0;           // 1
+  bool tensile_correction = true;        // Monaghan (2000) artificial stress
+  double tensile_epsilon = 0.25;         // 1
+  double tensile_exponent = 4.0;         // 1
+  double courant_factor = 0.3;           // 1
+  double removal_radius_m = 20.0;        // m
+  double linking_length_factor = 2.0;    // friends-of-friends linking length / h, 1
+  std::uint32_t threads = 0;             // 0 = all cores
+  double min_time_step_s = 1e-10;        // s
+  double max_relative_change = 0.02;     // per-step limit on |Δρ|/ρ and |ΔS|/strength, 1
+};
+
+struct SnapshotOptions {
+  std::string directory;     // empty = no snapshots
+  std::uint32_t count = 0;   // evenly spaced in simulated time
+};
+
+struct CollisionSpec {
+  BodySpec target;
+  BodySpec projectile;
+  double velocity_mps = 0.0;        // m/s
+  double impact_parameter_m = 0.0;  // m
+  double lattice_spacing_m = 0.0026;
+  double end_time_s = 0.0;          // s
+  MaterialSpec material;
+  Numerics numerics;
+  SnapshotOptions snapshots;
+};
+
+// Upper bound on the particles of one run, set by the daemon or CLI (the core's own bound is
+// kMaxParticlesPerRun).
+inline constexpr std::uint64_t kMaxParticlesPerRun = 20'000'000;
+
+// The declared ranges of every numeric spec field, by spec path ("target.radius_m").
+std::span<const ParameterDeclaration> spec_parameter_declarations();
+
+// Particles the two lattice spheres will hold, estimated from volumes (exact counting is done by
+// the scenario set-up); used to refuse a spec before anything is allocated.
+std::uint64_t estimated_particle_count(const CollisionSpec& spec);
+
+// Checks every field against its declaration, the derived limits (b < r_t + r_p, at least a
+// few particles across each body, the particle count against max_particles), and the material
+// (preset, overrides). Throws SpecError naming the field and the allowed range.
+void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles = kMaxParticlesPerRun);
+
+const char* kernel_name(KernelType kernel);
+KernelType kernel_from_name(const std::string& name);  // throws SpecError("numerics.kernel")
+
+}  // namespace fourpop

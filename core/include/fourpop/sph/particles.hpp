@@ -1,0 +1,55 @@
+#pragma once
+// Particle state as structure-of-arrays (DESIGN.md §4): one contiguous array per quantity so the
+// hot loops stream and vectorise. The set is kept in spatial (Morton) order; `id` remembers each
+// particle's index at creation.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace fourpop {
+
+enum class BodyId : std::uint8_t { target = 0, projectile = 1 };
+
+struct ParticleSet {
+  // Position (m) and velocity (m/s).
+  std::vector<double> x, y, z;
+  std::vector<double> vx, vy, vz;
+  std::vector<double> mass;              // kg
+  std::vector<double> density;           // ρ, kg/m³; filling factor φ = ρ/ρ_s
+  std::vector<double> smoothing_length;  // h (half the kernel support), m
+  std::vector<double> pressure;          // p, Pa
+  // Deviatoric stress S (symmetric, traceless: S_zz = −S_xx − S_yy), Pa.
+  std::vector<double> sxx, syy, sxy, sxz, syz;
+  // Plastic history of the porosity model (MODEL.md §3): φ0′, φc+, φc−.
+  std::vector<double> reference_filling_factor, critical_compression, critical_tension;
+  std::vector<std::uint8_t> body;  // BodyId of the body the particle came from
+  std::vector<std::uint32_t> id;   // index at creation
+
+  std::size_t size() const noexcept { return x.size(); }
+  void resize(std::size_t n);
+  // Appends particle i of `other`.
+  void push_back_from(const ParticleSet& other, std::size_t i);
+  // Reorders every array by `order` (new position k holds old particle order[k]).
+  void permute(const std::vector<std::uint32_t>& order);
+
+};
+
+// Every per-particle array of real numbers, so whole-state operations are written once and
+// cannot forget a field.
+inline constexpr std::array<std::vector<double> ParticleSet::*, 18> kParticleRealArrays{
+    &ParticleSet::x, &ParticleSet::y, &ParticleSet::z, &ParticleSet::vx, &ParticleSet::vy,
+    &ParticleSet::vz, &ParticleSet::mass, &ParticleSet::density, &ParticleSet::smoothing_length,
+    &ParticleSet::pressure, &ParticleSet::sxx, &ParticleSet::syy, &ParticleSet::sxy,
+    &ParticleSet::sxz, &ParticleSet::syz, &ParticleSet::reference_filling_factor,
+    &ParticleSet::critical_compression, &ParticleSet::critical_tension};
+
+// Calls f(a_array, b_array) for each per-particle array of a and the same array of b.
+template <class F>
+void for_each_array_pair(ParticleSet& a, const ParticleSet& b, F&& f) {
+  for (auto member : kParticleRealArrays) f(a.*member, b.*member);
+  f(a.body, b.body);
+  f(a.id, b.id);
+}
+
+}  // namespace fourpop

@@ -1,0 +1,60 @@
+#pragma once
+// The simulation API (issue 3): run one collision from its spec to its end time.
+#include <cstdint>
+#include <functional>
+#include <stop_token>
+
+#include "fourpop/material/material_parameters.hpp"
+#include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/sph/particles.hpp"
+
+namespace fourpop {
+
+struct SimulationProgress {
+  double simulated_time_s = 0;
+  double end_time_s = 0;
+  std::uint64_t step = 0;
+  std::uint64_t particles = 0;
+  double eta_s = 0;  // wall time left, estimated from the recent rate
+};
+
+// Called at least once a second of wall time, from the simulating thread.
+using ProgressCallback = std::function<void(const SimulationProgress&)>;
+
+struct SimulationDiagnostics {
+  std::uint64_t steps = 0;
+  std::uint64_t rejected_steps = 0;
+  double simulated_time_s = 0;
+  double wall_time_s = 0;
+  std::uint64_t removed_particles = 0;
+  double linear_momentum_error = 0;   // |P_end − P_0| / (M v0)
+  double angular_momentum_error = 0;  // |L_end − L_0| / max(|L_0|, M v0 R)
+  double min_time_step_s = 0;
+  double particle_steps_per_s = 0;
+  std::uint32_t threads = 1;
+};
+
+// What the analysis needs to know of the bodies before the collision.
+struct InitialBodies {
+  double target_mass_kg = 0;
+  double projectile_mass_kg = 0;
+  std::uint64_t target_particles = 0;
+  std::uint64_t projectile_particles = 0;
+};
+
+struct SimulationResult {
+  ParticleSet initial;    // the state at t = 0 (for the initial energy and momentum)
+  ParticleSet particles;  // the state at the end time, removed particles excluded
+  ParticleSet removed;    // removed particles, as they were when removed
+  InitialBodies bodies;
+  MaterialParameters material;  // resolved preset + overrides
+  SimulationDiagnostics diagnostics;
+};
+
+// Validates the spec (throws SpecError before allocating), sets up the bodies (MODEL.md §5) and
+// integrates to spec.end_time_s. Throws Cancelled when `stop` is requested (within a second) and
+// SimulationError when the step collapses or the state turns non-finite.
+SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
+                          std::stop_token stop);
+
+}  // namespace fourpop

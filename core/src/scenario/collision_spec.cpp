@@ -1,0 +1,151 @@
+#include "fourpop/scenario/collision_spec.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "fourpop/material/material_parameters.hpp"
+
+namespace fourpop {
+namespace {
+
+// Spec fields in spec-path form. Ranges are what the model and the code can honour, not what
+// is cheap: the particle-count limit below bounds the cost.
+constexpr std::array<ParameterDeclaration, 22> kSpecParameters{{
+    {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
+    {"target.filling_factor", "1", 0.0, 0.58, false, false, "target filling factor (< φ_max)"},
+    {"target.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "target spin, per component"},
+    {"projectile.radius_m", "m", 0.0, 100.0, false, true, "projectile radius"},
+    {"projectile.filling_factor", "1", 0.0, 0.58, false, false, "projectile filling factor"},
+    {"projectile.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "projectile spin"},
+    {"velocity_mps", "m/s", 0.0, 1000.0, false, true, "relative speed"},
+    {"impact_parameter_m", "m", 0.0, kInfinity, true, false, "impact parameter (< r_t + r_p)"},
+    {"lattice_spacing_m", "m", 1e-6, 10.0, true, true, "lattice spacing Δx"},
+    {"end_time_s", "s", 0.0, 100.0, false, true, "simulated end time"},
+    {"numerics.smoothing_length_factor", "1", 0.8, 3.0, true, true, "h/Δx (h = half-support)"},
+    {"numerics.viscosity_alpha", "1", 0.0, 10.0, true, true, "artificial viscosity α"},
+    {"numerics.viscosity_beta", "1", 0.0, 20.0, true, true, "artificial viscosity β"},
+    {"numerics.tensile_epsilon", "1", 0.0, 1.0, true, true, "artificial stress ε"},
+    {"numerics.tensile_exponent", "1", 1.0, 10.0, true, true, "artificial stress exponent n"},
+    {"numerics.courant_factor", "1", 0.0, 1.0, false, true, "Courant factor C"},
+    {"numerics.removal_radius_m", "m", 0.0, 1e4, false, true, "removal radius"},
+    {"numerics.linking_length_factor", "1", 0.0, 10.0, false, true, "linking length / h"},
+    {"numerics.threads", "1", 0.0, 1024.0, true, true, "threads (0 = all cores)"},
+    {"numerics.min_time_step_s", "s", 0.0, 1.0, false, true, "time-step floor"},
+    {"numerics.max_relative_change", "1", 0.0, 1.0, false, true, "per-step change limit"},
+    {"snapshots.count", "1", 0.0, 10000.0, true, true, "snapshots"},
+}};
+
+const ParameterDeclaration& declaration(std::string_view name) {
+  for (const auto& d : kSpecParameters)
+    if (d.name == name) return d;
+  throw std::logic_error("undeclared spec parameter " + std::string(name));
+}
+
+void check(std::string_view name, double value) { check_parameter(declaration(name), value); }
+
+void check_body(const std::string& which, const BodySpec& body) {
+  check(which + ".radius_m", body.radius_m);
+  check(which + ".filling_factor", body.filling_factor);
+  for (double w : body.angular_velocity_radps) check(which + ".angular_velocity_radps", w);
+}
+
+}  // namespace
+
+std::span<const ParameterDeclaration> spec_parameter_declarations() { return kSpecParameters; }
+
+std::uint64_t estimated_particle_count(const CollisionSpec& spec) {
+  const double cell = std::pow(spec.lattice_spacing_m, 3);
+  const double volume = 4.0 / 3.0 * std::numbers::pi *
+                        (std::pow(spec.target.radius_m, 3) + std::pow(spec.projectile.radius_m, 3));
+  const double estimate = volume / cell;
+  return estimate > 1e18 ? std::uint64_t{1'000'000'000'000'000'000} : std::uint64_t(estimate);
+}
+
+void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
+  check_body("target", spec.target);
+  check_body("projectile", spec.projectile);
+  check("velocity_mps", spec.velocity_mps);
+  check("impact_parameter_m", spec.impact_parameter_m);
+  const double contact = spec.target.radius_m + spec.projectile.radius_m;
+  if (!(spec.impact_parameter_m < contact)) {
+    std::ostringstream m;
+    m << "value " << spec.impact_parameter_m << " must be below r_t + r_p = " << contact
+      << " m (allowed range [0, " << contact << ") m)";
+    throw SpecError("impact_parameter_m", m.str());
+  }
+  check("lattice_spacing_m", spec.lattice_spacing_m);
+  check("end_time_s", spec.end_time_s);
+
+  // A body needs a few particles across its radius to be a body at all.
+  const double smallest_radius = std::min(spec.target.radius_m, spec.projectile.radius_m);
+  if (spec.lattice_spacing_m > smallest_radius / 2.0) {
+    std::ostringstream m;
+    m << "value " << spec.lattice_spacing_m << " leaves fewer than 2 particles across the smaller"
+      << " body's radius (allowed range [1e-06, " << smallest_radius / 2.0 << "] m)";
+    throw SpecError("lattice_spacing_m", m.str());
+  }
+  const std::uint64_t particles = estimated_particle_count(spec);
+  if (particles > max_particles) {
+    std::ostringstream m;
+    m << "gives about " << particles << " particles, above the limit of " << max_particles
+      << "; choose a larger spacing (at least "
+      << spec.lattice_spacing_m * std::cbrt(double(particles) / double(max_particles)) << " m)";
+    throw SpecError("lattice_spacing_m", m.str());
+  }
+
+  const Numerics& n = spec.numerics;
+  check("numerics.smoothing_length_factor", n.smoothing_length_factor);
+  check("numerics.viscosity_alpha", n.viscosity_alpha);
+  check("numerics.viscosity_beta", n.viscosity_beta);
+  check("numerics.tensile_epsilon", n.tensile_epsilon);
+  check("numerics.tensile_exponent", n.tensile_exponent);
+  check("numerics.courant_factor", n.courant_factor);
+  check("numerics.removal_radius_m", n.removal_radius_m);
+  if (n.removal_radius_m <= contact) {
+    std::ostringstream m;
+    m << "value " << n.removal_radius_m << " must exceed r_t + r_p = " << contact
+      << " m so that no particle starts outside it";
+    throw SpecError("numerics.removal_radius_m", m.str());
+  }
+  check("numerics.linking_length_factor", n.linking_length_factor);
+  check("numerics.threads", n.threads);
+  check("numerics.min_time_step_s", n.min_time_step_s);
+  check("numerics.max_relative_change", n.max_relative_change);
+  check("snapshots.count", spec.snapshots.count);
+  if (spec.snapshots.count > 0 && spec.snapshots.directory.empty())
+    throw SpecError("snapshots.directory", "must be set when snapshots.count > 0");
+
+  MaterialParameters material = material_preset(spec.material.preset);
+  apply_material_overrides(material, spec.material.overrides);
+  validate_material(material);
+  for (const BodySpec* body : {&spec.target, &spec.projectile}) {
+    if (body->filling_factor >= material.filling_factor_max) {
+      std::ostringstream m;
+      m << "value " << body->filling_factor << " must be below the material's φ_max = "
+        << material.filling_factor_max << " (allowed range (0, " << material.filling_factor_max
+        << "))";
+      throw SpecError(body == &spec.target ? "target.filling_factor" : "projectile.filling_factor",
+                      m.str());
+    }
+  }
+}
+
+const char* kernel_name(KernelType kernel) {
+  switch (kernel) {
+    case KernelType::cubic_spline: return "cubic_spline";
+    case KernelType::wendland_c2: return "wendland_c2";
+  }
+  return "unknown";
+}
+
+KernelType kernel_from_name(const std::string& name) {
+  if (name == "cubic_spline") return KernelType::cubic_spline;
+  if (name == "wendland_c2") return KernelType::wendland_c2;
+  throw SpecError("numerics.kernel",
+                  "unknown kernel '" + name + "' (allowed: cubic_spline, wendland_c2)");
+}
+
+}  // namespace fourpop
