@@ -45,6 +45,11 @@ set(FOURPOP_CODE_VERSION "${PROJECT_VERSION}+${FOURPOP_GIT_DESCRIBE}")
 # Warnings for project code only (generated protobuf code gets none of these).
 add_library(fourpop_warnings INTERFACE)
 target_compile_options(fourpop_warnings INTERFACE -Wall -Wextra -Werror)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string operator+ at -O2
+# (GCC bug 105329); they are not in project code, so they must not fail the build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(fourpop_warnings INTERFACE -Wno-restrict)
+endif()
 if(FOURPOP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
