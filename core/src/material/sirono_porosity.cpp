@@ -1,0 +1,194 @@
+#include "fourpop/material/sirono_porosity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+
+namespace fourpop {
+namespace {
+
+constexpr double kLn10 = std::numbers::ln10;
+
+// Σ formula of MODEL.md §3 without the extensions, for φ_min < φ < φ_max.
+double compressive_formula(double phi, const MaterialParameters& m) {
+  const double u = (m.filling_factor_max - m.filling_factor_min) / (m.filling_factor_max - phi) - 1;
+  return m.compressive_mean_pressure_pa * std::pow(u, m.compressive_power * kLn10);
+}
+
+// A root of f on [lo, hi] with f(lo), f(hi) of opposite signs: Newton steps from `guess`, falling
+// back to bisection whenever a step leaves the bracket or fails to halve it (Numerical-Recipes
+// style "rtsafe"). f returns {value, derivative}. Converges in a handful of steps for the smooth
+// branches of this model, which matters: it runs for every plastic particle on every step.
+template <class F>
+double safeguarded_newton(F f, double lo, double hi, double guess) {
+  auto [f_lo, d_lo] = f(lo);
+  (void)d_lo;
+  if (f_lo > 0) std::swap(lo, hi);  // keep f(lo) < 0 < f(hi)
+  double x = std::clamp(guess, std::min(lo, hi), std::max(lo, hi));
+  double step_before = std::abs(hi - lo);
+  double step = step_before;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    auto [value, slope] = f(x);
+    if (value == 0) return x;
+    if (value < 0) lo = x; else hi = x;
+    const double newton = slope != 0 ? x - value / slope : std::nan("");
+    const bool inside = std::isfinite(newton) && (newton - lo) * (newton - hi) < 0;
+    if (!inside || std::abs(2 * value) > std::abs(step_before * slope)) {
+      step_before = step;
+      step = 0.5 * (hi - lo);
+      x = lo + step;
+    } else {
+      step_before = step;
+      step = newton - x;
+      x = newton;
+    }
+    if (std::abs(step) <= 1e-15 * std::abs(x)) return x;
+  }
+  return x;
+}
+
+// Walks from `start` in steps growing by 1.5× from `first_step` (signed) until f changes sign or
+// `limit` is passed; returns the bracket or {nan, nan}. The walk, rather than one big jump, keeps
+// the FIRST crossing of the branch with the strength curve (Σ can be met twice below φ_max).
+template <class F>
+std::pair<double, double> bracket_first_crossing(F f, double start, double first_step,
+                                                 double limit) {
+  const double sign_at_start = f(start).first > 0 ? 1.0 : -1.0;
+  double previous = start, step = first_step;
+  for (int i = 0; i < 200; ++i) {
+    double next = previous + step;
+    const bool past_limit = first_step > 0 ? next >= limit : next <= limit;
+    if (past_limit) next = limit;
+    if (f(next).first * sign_at_start <= 0) return {previous, next};
+    if (past_limit) break;
+    previous = next;
+    step *= 1.5;
+  }
+  return {std::nan(""), std::nan("")};
+}
+
+}  // namespace
+
+// MODEL.md §3, Σ(φ), with the constant extension below φ_min + ε and Σ = ∞ from φ_max on.
+double compressive_strength(double phi, const MaterialParameters& m) {
+  if (phi >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
+  const double floor_phi = m.filling_factor_min + m.compressive_extension_width;
+  return compressive_formula(std::max(phi, floor_phi), m);
+}
+
+// d/dφ of MODEL.md §3, Σ(φ).
+double compressive_strength_slope(double phi, const MaterialParameters& m) {
+  if (phi >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
+  if (phi <= m.filling_factor_min + m.compressive_extension_width) return 0.0;
+  const double width = m.filling_factor_max - m.filling_factor_min;
+  const double gap = m.filling_factor_max - phi;
+  const double u = width / gap - 1;
+  const double n = m.compressive_power * kLn10;
+  return m.compressive_mean_pressure_pa * n * std::pow(u, n - 1) * width / (gap * gap);
+}
+
+// MODEL.md §3, T(φ) = −10^(a + b φ) Pa.
+double tensile_strength(double phi, const MaterialParameters& m) {
+  return -std::pow(10.0, m.tensile_strength_offset + m.tensile_strength_slope * phi);
+}
+
+// MODEL.md §3, Y(φ) = sqrt(Σ(φ) |T(φ)|).
+double shear_strength(double phi, const MaterialParameters& m) {
+  return std::sqrt(compressive_strength(phi, m) * -tensile_strength(phi, m));
+}
+
+// MODEL.md §3, K(φ) = K0 (φ/φ_RBD)^γ.
+double bulk_modulus(double phi, const MaterialParameters& m) {
+  return m.bulk_modulus_rbd_pa * std::pow(phi / m.filling_factor_rbd, m.bulk_modulus_exponent);
+}
+
+// MODEL.md §3, μ = (μ/K) K(φ).
+double shear_modulus(double phi, const MaterialParameters& m) {
+  return m.shear_to_bulk_ratio * bulk_modulus(phi, m);
+}
+
+// MODEL.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1).
+double elastic_pressure(double phi, double reference, const MaterialParameters& m) {
+  return bulk_modulus(reference, m) * (phi / reference - 1.0);
+}
+
+// MODEL.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′, φc− solves p_el(φ) = T(φ) below it. Both
+// are recomputed together for every branch.
+PorosityHistory branch_history(double reference, const MaterialParameters& m) {
+  PorosityHistory history{reference, std::numeric_limits<double>::infinity(), 0.0};
+  const double k = bulk_modulus(reference, m);
+  const double elastic_slope = k / reference;
+
+  if (reference < m.filling_factor_max) {
+    auto excess = [&](double phi) {
+      return std::pair{elastic_pressure(phi, reference, m) - compressive_strength(phi, m),
+                       elastic_slope - compressive_strength_slope(phi, m)};
+    };
+    const double first_order = reference * compressive_strength(reference, m) / k;
+    // Σ is infinite at φ_max: stop just short of it so the bracket test stays finite.
+    const double limit = std::nextafter(m.filling_factor_max, 0.0);
+    auto [lo, hi] = bracket_first_crossing(excess, reference, 0.5 * first_order, limit);
+    if (std::isfinite(lo))
+      history.critical_compression = safeguarded_newton(excess, lo, hi, reference + first_order);
+  }
+
+  auto shortfall = [&](double phi) {
+    return std::pair{elastic_pressure(phi, reference, m) - tensile_strength(phi, m),
+                     elastic_slope - tensile_strength(phi, m) * m.tensile_strength_slope * kLn10};
+  };
+  const double first_order = reference * -tensile_strength(reference, m) / k;
+  auto [lo, hi] = bracket_first_crossing(shortfall, reference, -0.5 * first_order, 0.0);
+  if (std::isfinite(lo))
+    history.critical_tension = safeguarded_newton(shortfall, lo, hi, reference - first_order);
+  return history;
+}
+
+// MODEL.md §3, the implicit reset: K(φ0′)(φ/φ0′ − 1) = p solved for φ0′.
+double reference_filling_factor_through(double phi, double pressure, const MaterialParameters& m) {
+  if (pressure == 0) return phi;
+  const double gamma = m.bulk_modulus_exponent;
+  const double scale = m.bulk_modulus_rbd_pa / std::pow(m.filling_factor_rbd, gamma);
+  // p_el as a function of x = φ0′: scale (φ x^(γ−1) − x^γ).
+  auto residual = [&](double x) {
+    const double x_gm2 = std::pow(x, gamma - 2);
+    return std::pair{scale * x_gm2 * x * (phi - x) - pressure,
+                     scale * x_gm2 * ((gamma - 1) * phi - gamma * x)};
+  };
+  // Evaluating K at φ (the explicit form) is the first-order guess, accurate to the elastic
+  // window (< 1 %); Newton refines it.
+  const double guess = phi / (1.0 + pressure / bulk_modulus(phi, m));
+  const double first_step = 0.5 * (guess - phi);
+  // Compression: the branch family peaks at x = φ(γ−1)/γ, the stiffest branch through φ.
+  const double limit = pressure > 0 ? (gamma > 1 ? phi * (gamma - 1) / gamma : 0.0) : 1.0;
+  auto [lo, hi] = bracket_first_crossing(residual, phi, first_step, limit);
+  if (!std::isfinite(lo)) return pressure > 0 ? limit : guess;
+  return safeguarded_newton(residual, lo, hi, guess);
+}
+
+// MODEL.md §3, initial state: φ0′ = φ, p = 0.
+PorosityHistory initial_porosity_history(double phi, const MaterialParameters& m) {
+  return branch_history(phi, m);
+}
+
+// MODEL.md §3, p(φ) with plastic history (Geretshauser et al. 2011, Eq. 7).
+PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
+                               const MaterialParameters& m) {
+  if (phi > history.critical_compression && phi < m.filling_factor_max) {
+    const double pressure = compressive_strength(phi, m);
+    const PorosityHistory reset =
+        branch_history(reference_filling_factor_through(phi, pressure, m), m);
+    return {pressure, reset, PorosityRegime::plastic_compaction};
+  }
+  if (phi < history.critical_tension) {
+    const double pressure = tensile_strength(phi, m);
+    const PorosityHistory reset =
+        branch_history(reference_filling_factor_through(phi, pressure, m), m);
+    return {pressure, reset, PorosityRegime::plastic_expansion};
+  }
+  return {elastic_pressure(phi, history.reference_filling_factor, m), history,
+          PorosityRegime::elastic};
+}
+
+}  // namespace fourpop

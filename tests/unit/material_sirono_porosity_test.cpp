@@ -1,0 +1,182 @@
+// MODEL.md §3 and §9 (material): the calibrated SiO2 porosity model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fourpop/error.hpp"
+#include "fourpop/material/sirono_porosity.hpp"
+
+namespace fourpop {
+namespace {
+
+const MaterialParameters kSio2 = material_preset(kDefaultMaterialPreset);
+
+// The table of MODEL.md §3 quotes 4 significant figures (3 where it prints 3), so the relative
+// tolerance is half a unit in the last quoted digit.
+void expect_sig_figs(double actual, double quoted, int figures) {
+  const double tolerance = 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(quoted))) - figures + 1);
+  EXPECT_NEAR(actual, quoted, tolerance) << "quoted " << quoted;
+}
+
+struct ReferenceRow {
+  double phi, k, sigma, t, y, wave_speed;
+  int sigma_figures, y_figures;
+};
+
+TEST(SironoPorosity, ReferenceTable) {
+  const ReferenceRow rows[] = {
+      {0.15, 4500, 7.425, -1052, 88.4, 3.87, 4, 3},  {0.20, 1.422e4, 32.45, -1247, 201, 5.96, 4, 3},
+      {0.30, 7.20e4, 144.1, -1754, 503, 10.95, 4, 3}, {0.35, 1.334e5, 260.0, -2080, 735, 13.80, 4, 3},
+      {0.40, 2.276e5, 469.1, -2466, 1076, 16.87, 4, 4}, {0.50, 5.556e5, 2083, -3467, 2688, 23.57, 4, 4},
+  };
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.phi);
+    const double k = bulk_modulus(row.phi, kSio2);
+    expect_sig_figs(k, row.k, row.k == 7.20e4 ? 3 : 4);
+    expect_sig_figs(compressive_strength(row.phi, kSio2), row.sigma, row.sigma_figures);
+    expect_sig_figs(tensile_strength(row.phi, kSio2), row.t, 4);
+    expect_sig_figs(shear_strength(row.phi, kSio2), row.y, row.y_figures);
+    const double rho = row.phi * kSio2.matrix_density_kgpm3;
+    expect_sig_figs(std::sqrt(k / rho), row.wave_speed, row.wave_speed < 10 ? 3 : 4);
+    EXPECT_DOUBLE_EQ(shear_modulus(row.phi, kSio2), 0.5 * k);
+  }
+  // Σ(0.35) is exactly p_m: (φmax − φmin)/(φmax − φ) − 1 = 1 there.
+  EXPECT_NEAR(compressive_strength(0.35, kSio2), 260.0, 1e-10);
+  expect_sig_figs(compressive_strength(0.125, kSio2), 0.629, 3);
+}
+
+TEST(SironoPorosity, CriticalFillingFactorsOfTheReferenceBranch) {
+  const PorosityHistory h = branch_history(0.35, kSio2);
+  expect_sig_figs(h.critical_compression, 0.3507, 4);
+  expect_sig_figs(h.critical_tension, 0.3446, 4);
+  // The defining equations hold to the solver's precision (relative 1e-12 of the strength).
+  EXPECT_NEAR(elastic_pressure(h.critical_compression, 0.35, kSio2),
+              compressive_strength(h.critical_compression, kSio2), 1e-9 * 260);
+  EXPECT_NEAR(elastic_pressure(h.critical_tension, 0.35, kSio2),
+              tensile_strength(h.critical_tension, kSio2), 1e-9 * 2080);
+}
+
+TEST(SironoPorosity, CompressiveStrengthContinuousAtLowerExtension) {
+  const double edge = kSio2.filling_factor_min + kSio2.compressive_extension_width;
+  const double at_edge = compressive_strength(edge, kSio2);
+  // Continuity: a step of δ changes Σ by at most Σ'(edge⁺)·δ (+ round-off).
+  const double delta = 1e-9;
+  const double slope = compressive_strength_slope(edge + delta, kSio2);
+  EXPECT_NEAR(compressive_strength(edge - delta, kSio2), at_edge, 1e-15 * at_edge);
+  EXPECT_NEAR(compressive_strength(edge + delta, kSio2), at_edge, 2 * slope * delta + 1e-15);
+  EXPECT_DOUBLE_EQ(compressive_strength(0.01, kSio2), at_edge);
+  EXPECT_DOUBLE_EQ(compressive_strength_slope(0.01, kSio2), 0.0);
+}
+
+TEST(SironoPorosity, InfiniteStrengthAtAndAboveMaximumWithoutNaNDownstream) {
+  for (double phi : {0.58, 0.6, 0.9}) {
+    EXPECT_TRUE(std::isinf(compressive_strength(phi, kSio2)));
+    EXPECT_TRUE(std::isinf(shear_strength(phi, kSio2)));
+    // Downstream: the EOS stays finite (elastic on its branch) and the von Mises factor
+    // min(Y²/3J2, 1) is 1, not NaN.
+    const PorosityUpdate u = update_porosity(phi, branch_history(0.55, kSio2), kSio2);
+    EXPECT_TRUE(std::isfinite(u.pressure));
+    EXPECT_EQ(u.regime, PorosityRegime::elastic);
+    const double y = shear_strength(phi, kSio2);
+    EXPECT_EQ(std::min(y * y / (3 * 100.0), 1.0), 1.0);
+  }
+  // Close to φ_max the branch never meets Σ: φc+ is infinite, not NaN.
+  const PorosityHistory h = branch_history(0.5799, kSio2);
+  EXPECT_FALSE(std::isnan(h.critical_compression));
+  EXPECT_GT(h.critical_compression, 0.5799);
+}
+
+// Drives φ along a path through update_porosity, committing the history every step, as the
+// integrator does on accepted steps.
+struct Path {
+  PorosityHistory history = initial_porosity_history(0.35, kSio2);
+  PorosityUpdate go(double phi) {
+    const PorosityUpdate u = update_porosity(phi, history, kSio2);
+    history = u.history;
+    EXPECT_LT(history.critical_tension, history.reference_filling_factor);
+    EXPECT_GT(history.critical_compression, history.reference_filling_factor);
+    return u;
+  }
+};
+
+TEST(SironoPorosity, LoadUnloadReloadInCompression) {
+  Path path;
+  EXPECT_DOUBLE_EQ(path.go(0.35).pressure, 0.0);  // a body at rest has p = 0
+  // Load to 0.40 in small steps: beyond φc+ the pressure follows Σ exactly.
+  for (double phi = 0.35; phi <= 0.40 + 1e-12; phi += 0.001) {
+    const PorosityUpdate u = path.go(phi);
+    if (phi > 0.3508) {
+      EXPECT_EQ(u.regime, PorosityRegime::plastic_compaction) << phi;
+      EXPECT_NEAR(u.pressure, compressive_strength(phi, kSio2), 1e-12 * u.pressure);
+      // The new branch passes through (φ, Σ(φ)) to solver precision.
+      EXPECT_NEAR(elastic_pressure(phi, u.history.reference_filling_factor, kSio2), u.pressure,
+                  1e-9 * u.pressure);
+    }
+  }
+  const double shifted = path.history.reference_filling_factor;
+  EXPECT_GT(shifted, 0.39);  // permanent compaction: the zero-pressure point moved from 0.35 up
+  EXPECT_LT(shifted, 0.40);
+  // Unload: elastic on the new branch, zero pressure at the shifted φ0′, not at 0.35.
+  PorosityUpdate u = path.go(0.399);
+  EXPECT_EQ(u.regime, PorosityRegime::elastic);
+  EXPECT_NEAR(u.pressure, elastic_pressure(0.399, shifted, kSio2), 1e-12);
+  EXPECT_NEAR(path.go(shifted).pressure, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(path.history.reference_filling_factor, shifted);
+  // Reload: elastic up to the old maximum, plastic again just beyond it.
+  EXPECT_EQ(path.go(0.3995).regime, PorosityRegime::elastic);
+  EXPECT_EQ(path.go(0.401).regime, PorosityRegime::plastic_compaction);
+}
+
+TEST(SironoPorosity, LoadUnloadReloadInTension) {
+  Path path;
+  for (double phi = 0.35; phi >= 0.30 - 1e-12; phi -= 0.001) {
+    const PorosityUpdate u = path.go(phi);
+    if (phi < 0.3445) {
+      EXPECT_EQ(u.regime, PorosityRegime::plastic_expansion) << phi;
+      EXPECT_NEAR(u.pressure, tensile_strength(phi, kSio2), 1e-12 * -u.pressure);
+    }
+  }
+  const double shifted = path.history.reference_filling_factor;
+  EXPECT_LT(shifted, 0.31);  // permanent expansion: φ0′ moved down
+  EXPECT_GT(shifted, 0.30);
+  EXPECT_EQ(path.go(0.301).regime, PorosityRegime::elastic);
+  EXPECT_NEAR(path.go(shifted).pressure, 0.0, 1e-9);
+  EXPECT_EQ(path.go(0.3005).regime, PorosityRegime::elastic);
+  EXPECT_EQ(path.go(0.299).regime, PorosityRegime::plastic_expansion);
+}
+
+TEST(SironoPorosity, ImplicitResetDiffersFromExplicitByUnderOnePercent) {
+  // MODEL.md §3: evaluating K at φ instead of φ0′ changes K by under 1 %.
+  const double phi = 0.42, p = compressive_strength(phi, kSio2);
+  const double implicit = reference_filling_factor_through(phi, p, kSio2);
+  EXPECT_LT(std::abs(bulk_modulus(implicit, kSio2) / bulk_modulus(phi, kSio2) - 1), 0.01);
+  EXPECT_NEAR(elastic_pressure(phi, implicit, kSio2), p, 1e-9 * p);
+}
+
+TEST(MaterialParameters, PresetOverridesAndValidation) {
+  EXPECT_THROW(material_preset("basalt"), SpecError);
+  MaterialParameters m = kSio2;
+  apply_material_overrides(m, {{"bulk_modulus_rbd_pa", 5000.0}});
+  EXPECT_EQ(m.bulk_modulus_rbd_pa, 5000.0);
+  try {
+    apply_material_overrides(m, {{"bulk_modulus_rbd_pa", -1.0}});
+    FAIL() << "negative modulus accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.field(), "material.overrides.bulk_modulus_rbd_pa");
+    EXPECT_NE(std::string(e.what()).find("(0, 1e+12] Pa"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(apply_material_overrides(m, {{"youngs_modulus", 1.0}}), SpecError);
+  MaterialParameters crossed = kSio2;
+  crossed.filling_factor_min = 0.579;
+  try {
+    validate_material(crossed);
+    FAIL() << "φ_min + ε ≥ φ_max accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.field(), "material.filling_factor_max");
+  }
+  EXPECT_NO_THROW(validate_material(kSio2));
+  EXPECT_EQ(material_to_map(kSio2).size(), material_parameter_declarations().size());
+}
+
+}  // namespace
+}  // namespace fourpop
