@@ -1,0 +1,98 @@
+// The v1 API contract: spec files round-trip through protobuf JSON with DESIGN.md §3's names,
+// and the proto <-> domain mapping keeps every value.
+#include <gtest/gtest.h>
+
+#include "fourpop/error.hpp"
+#include "grpc/convert.hpp"
+
+namespace fourpop {
+namespace {
+
+constexpr const char* kDesignSpec = R"({"target": {"radius_m": 0.10, "filling_factor": 0.35},
+ "projectile": {"radius_m": 0.06, "filling_factor": 0.35},
+ "velocity_mps": 17.5, "impact_parameter_m": 0.0,
+ "lattice_spacing_m": 0.0026, "end_time_s": 0.8})";
+
+TEST(ApiContract, DesignSpecFileParsesAndRoundTrips) {
+  const v1::CollisionSpec message = api::spec_from_json(kDesignSpec);
+  EXPECT_DOUBLE_EQ(message.target().radius_m(), 0.10);
+  EXPECT_DOUBLE_EQ(message.projectile().filling_factor(), 0.35);
+  EXPECT_DOUBLE_EQ(message.velocity_mps(), 17.5);
+  EXPECT_DOUBLE_EQ(message.end_time_s(), 0.8);
+
+  const std::string json = api::to_json(message);
+  for (const char* name : {"\"target\"", "\"projectile\"", "\"radius_m\"", "\"filling_factor\"",
+                           "\"velocity_mps\"", "\"impact_parameter_m\"", "\"lattice_spacing_m\"",
+                           "\"end_time_s\""})
+    EXPECT_NE(json.find(name), std::string::npos) << name << " missing in " << json;
+  const v1::CollisionSpec again = api::spec_from_json(json);
+  EXPECT_EQ(again.SerializeAsString(), message.SerializeAsString());
+}
+
+TEST(ApiContract, UnknownOrMalformedFieldsAreRefusedNamingTheSpec) {
+  try {
+    api::spec_from_json(R"({"velocity": 3})");
+    FAIL() << "unknown field accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.field(), "spec");
+    EXPECT_NE(std::string(e.what()).find("velocity"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(api::spec_from_json("{"), SpecError);
+  EXPECT_THROW(api::spec_from_json(R"({"numerics": {"kernel": 3}})"), SpecError);
+}
+
+TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
+  v1::CollisionSpec message = api::spec_from_json(
+      R"({"target": {"radius_m": 0.1, "filling_factor": 0.35,
+                     "angular_velocity_radps": {"x": 0, "y": 0, "z": 2.5}},
+          "projectile": {"radius_m": 0.06, "filling_factor": 0.4},
+          "velocity_mps": 5, "impact_parameter_m": 0.02, "end_time_s": 0.1,
+          "material": {"overrides": {"bulk_modulus_rbd_pa": 5000}},
+          "numerics": {"smoothing_length_factor": 1.3, "tensile_correction": false}})");
+  const CollisionSpec spec = api::from_proto(message);
+  EXPECT_DOUBLE_EQ(spec.target.angular_velocity_radps[2], 2.5);
+  EXPECT_DOUBLE_EQ(spec.lattice_spacing_m, 0.0026);  // absent -> MODEL.md §5 default
+  EXPECT_EQ(spec.material.preset, "sio2-geretshauser2010");
+  EXPECT_DOUBLE_EQ(spec.material.overrides.at("bulk_modulus_rbd_pa"), 5000);
+  EXPECT_DOUBLE_EQ(spec.numerics.smoothing_length_factor, 1.3);
+  EXPECT_FALSE(spec.numerics.tensile_correction);
+  EXPECT_DOUBLE_EQ(spec.numerics.courant_factor, Numerics{}.courant_factor);
+
+  const v1::CollisionSpec resolved = api::to_proto(spec);
+  EXPECT_TRUE(resolved.numerics().has_courant_factor());
+  EXPECT_EQ(api::from_proto(resolved).numerics.smoothing_length_factor, 1.3);
+  EXPECT_EQ(api::canonical_spec_json(api::from_proto(resolved)), api::canonical_spec_json(spec));
+}
+
+TEST(ApiContract, CanonicalSpecSeparatesDifferentRunsOnly) {
+  CollisionSpec a = api::from_proto(api::spec_from_json(kDesignSpec));
+  CollisionSpec b = a;
+  b.snapshots = {"/tmp/somewhere", 4};  // output only: same run
+  EXPECT_EQ(api::canonical_spec_json(a), api::canonical_spec_json(b));
+  b.material.overrides["bulk_modulus_rbd_pa"] = 4500;  // equals the preset value: same run
+  EXPECT_EQ(api::canonical_spec_json(a), api::canonical_spec_json(b));
+  b.velocity_mps = 17.6;
+  EXPECT_NE(api::canonical_spec_json(a), api::canonical_spec_json(b));
+}
+
+TEST(ApiContract, OutcomeJsonUsesDesignNames) {
+  Outcome outcome;
+  outcome.spec = api::from_proto(api::spec_from_json(kDesignSpec));
+  outcome.largest.mass_kg = 2.9;
+  outcome.classification.broad = BroadClass::sticking;
+  outcome.classification.guttler = GuttlerType::s4;
+  const std::string json = api::to_json(api::to_proto(outcome));
+  for (const char* name :
+       {"\"largest\"", "\"second\"", "\"power_law\"", "\"sub_resolution\"", "\"mass_kg\"",
+        "\"particles\"", "\"fragments\"", "\"filling_factor_mean\"", "\"filling_factor_min\"",
+        "\"filling_factor_max\"", "\"translational_energy_j\"", "\"rotational_energy_j\"",
+        "\"vibrational_energy_j\"", "\"speed_mps\"", "\"radius_m\"", "\"projectile_fraction\"",
+        "\"power_law_fit\"", "\"kappa\"", "\"mu_pw\"", "\"classification\"", "\"broad\": \"STICKING\"",
+        "\"guttler\": \"S4\"", "\"energy\"", "\"initial_j\"", "\"final_j\"", "\"dissipated_j\"",
+        "\"removed_mass_kg\"", "\"mass_transfer\"", "\"initial\"", "\"diagnostics\"",
+        "\"provenance\"", "\"code_version\""})
+    EXPECT_NE(json.find(name), std::string::npos) << name;
+}
+
+}  // namespace
+}  // namespace fourpop
