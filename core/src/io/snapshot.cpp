@@ -327,9 +327,11 @@ std::string read_string_attribute(hid_t location, const char* name, const std::s
   Hid type(H5Aget_type(attribute.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0) return {};
   const std::size_t size = H5Tget_size(type.get());
+  // One byte more than stored: the null-terminated memory type needs room for the terminator.
   Hid memory_type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(memory_type.get(), size);
-  std::string value(size, '\0');
+  H5Tset_size(memory_type.get(), size + 1);
+  H5Tset_strpad(memory_type.get(), H5T_STR_NULLTERM);
+  std::string value(size + 1, '\0');
   if (H5Aread(attribute.get(), memory_type.get(), value.data()) < 0)
     fail(path, std::string("cannot read attribute ") + name);
   value.erase(std::find(value.begin(), value.end(), '\0'), value.end());
