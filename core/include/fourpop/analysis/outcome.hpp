@@ -57,6 +57,11 @@ struct Classification {
   double mass_tolerance = 0;
   std::uint64_t max_ejected_particles = 0;
   double debris_mass_tolerance = 0;
+  // F2 (erosion, m1 ≲ m_t) rather than F1: the largest fragment kept at least (1 − this) of m_t.
+  double erosion_mass_fraction = 0;
+  // F3 rather than S4: the largest fragment grew by less than this fraction of m_p while a second
+  // fragment and a power-law population exist (the projectile was shattered, not accreted).
+  double accretion_fraction = 0;
   std::string reason;
 };
 

@@ -1,0 +1,47 @@
+#include "fourpop/collision.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <utility>
+
+#include "fourpop/analysis/collision_analysis.hpp"
+#include "fourpop/material/material_parameters.hpp"
+
+namespace fourpop {
+namespace {
+
+// RFC 3339 in UTC, to the second: "2026-12-13T19:40:00Z".
+std::string utc_now_rfc3339() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+}  // namespace
+
+Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progress,
+                      std::stop_token stop) {
+  // simulate() validates the spec before it allocates anything (throws SpecError).
+  const SimulationResult result = simulate(spec, progress, stop);
+
+  AnalysisOptions options;
+  options.linking_length_m = linking_length(result.particles.size() > 0 ? result.particles
+                                                                         : result.initial,
+                                            spec.numerics);
+  Outcome outcome = analyse_collision(result, options);  // checks the invariants
+  outcome.spec = spec;
+
+  Provenance& provenance = outcome.provenance;
+  provenance.code_version = FOURPOP_CODE_VERSION;
+  provenance.material_preset = spec.material.preset;
+  provenance.material = material_to_map(result.material);
+  provenance.numerics = spec.numerics;
+  provenance.choices = analysis_choices(options);
+  provenance.created_at = utc_now_rfc3339();
+  return outcome;
+}
+
+}  // namespace fourpop
