@@ -1,0 +1,7 @@
+---
+apiVersion: v1
+kind: Namespace
+metadata:
+  name: fourpop
+  labels:
+    app.kubernetes.io/part-of: fourpop
