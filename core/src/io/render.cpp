@@ -49,7 +49,7 @@ Layout layout_for(const RenderOptions& options) {
   const int footer_band = (kGlyphHeight + 6) * s + 2 * layout.pad + 6 * s;
   const int bar_width = 12 * s;
   const int tick_length = 3 * s;
-  const int tick_label_width = text_length_px("0.00", s);
+  const int tick_label_width = text_length_px("0.00", s) + 2 * s;
   const int right_band =
       layout.pad + bar_width + tick_length + s + tick_label_width + 2 * layout.pad +
       kGlyphHeight * s + layout.pad;
@@ -234,45 +234,64 @@ void save_png(const Canvas& canvas, const std::string& png_path) {
 
 // --- the figure ---
 
+// Sub-pixels per pixel along each axis: disc edges are averaged over 2×2 samples, so outlines
+// are smooth while a pixel inside one particle's disc keeps that particle's exact colour.
+constexpr int kSupersampling = 2;
+
 void draw_particles(Canvas& canvas, const ParticleSet& particles, double matrix_density_kgpm3,
                     const CutProjection& projection, const RenderOptions& options) {
-  const int left = projection.plot_left_px, top = projection.plot_top_px;
-  const int width = projection.plot_width_px, height = projection.plot_height_px;
-  // Per plot pixel, the squared distance from the cut-plane point to the particle drawn there:
-  // the nearest particle in 3D wins, so the picture is a nearest-neighbour map of the cut plane.
+  constexpr int k = kSupersampling;
+  const int width = projection.plot_width_px * k, height = projection.plot_height_px * k;
+  Canvas samples(width, height, options.background);
+  // Per sample, the squared distance from the cut-plane point to the particle drawn there: the
+  // nearest particle in 3D wins, so the picture is a nearest-neighbour map of the cut plane.
   std::vector<double> nearest(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
                               std::numeric_limits<double>::infinity());
-  const double mpp = projection.metres_per_pixel;
+  const double metres_per_sample = projection.metres_per_pixel / k;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const double dz = particles.z[i] - projection.z_centre_m;
     if (!(std::abs(dz) < projection.slab_half_thickness_m)) continue;
     const double h = particles.smoothing_length[i];
     if (!(h > 0)) continue;
-    const double column_centre = projection.column_of(particles.x[i]);
-    const double row_centre = projection.row_of(particles.y[i]);
-    const double radius_px = h / mpp;
-    const int c0 = std::max(left, static_cast<int>(std::floor(column_centre - radius_px)));
-    const int c1 = std::min(left + width - 1, static_cast<int>(std::ceil(column_centre + radius_px)));
-    const int r0 = std::max(top, static_cast<int>(std::floor(row_centre - radius_px)));
-    const int r1 = std::min(top + height - 1, static_cast<int>(std::ceil(row_centre + radius_px)));
+    // Sample coordinates of the particle centre within the plot.
+    const double column_centre = (projection.column_of(particles.x[i]) - projection.plot_left_px) * k;
+    const double row_centre = (projection.row_of(particles.y[i]) - projection.plot_top_px) * k;
+    const double radius = h / metres_per_sample;
+    const int c0 = std::max(0, static_cast<int>(std::floor(column_centre - radius)));
+    const int c1 = std::min(width - 1, static_cast<int>(std::ceil(column_centre + radius)));
+    const int r0 = std::max(0, static_cast<int>(std::floor(row_centre - radius)));
+    const int r1 = std::min(height - 1, static_cast<int>(std::ceil(row_centre + radius)));
     if (c0 > c1 || r0 > r1) continue;
     // φ = ρ/ρ_s (MODEL.md §5).
     const Rgb colour = filling_factor_colour(particles.density[i] / matrix_density_kgpm3, options);
     for (int row = r0; row <= r1; ++row) {
-      const double dy = (row + 0.5 - row_centre) * mpp;
+      const double dy = (row + 0.5 - row_centre) * metres_per_sample;
       for (int column = c0; column <= c1; ++column) {
-        const double dx = (column + 0.5 - column_centre) * mpp;
+        const double dx = (column + 0.5 - column_centre) * metres_per_sample;
         const double in_plane = dx * dx + dy * dy;
         if (in_plane >= h * h) continue;
-        double& best = nearest[static_cast<std::size_t>(row - top) * width + (column - left)];
+        double& best = nearest[static_cast<std::size_t>(row) * width + column];
         const double distance = in_plane + dz * dz;
         if (distance < best) {
           best = distance;
-          canvas.set(column, row, colour);
+          samples.set(column, row, colour);
         }
       }
     }
   }
+  for (int row = 0; row < projection.plot_height_px; ++row)
+    for (int column = 0; column < projection.plot_width_px; ++column) {
+      int sum[3] = {0, 0, 0};
+      for (int sy = 0; sy < k; ++sy)
+        for (int sx = 0; sx < k; ++sx) {
+          const Rgb sample = samples.get(column * k + sx, row * k + sy);
+          for (int c = 0; c < 3; ++c) sum[c] += sample[c];
+        }
+      Rgb mean{};
+      for (int c = 0; c < 3; ++c)
+        mean[c] = static_cast<std::uint8_t>((sum[c] + k * k / 2) / (k * k));
+      canvas.set(projection.plot_left_px + column, projection.plot_top_px + row, mean);
+    }
 }
 
 void draw_colour_bar(Canvas& canvas, const Layout& layout, const RenderOptions& options) {
@@ -293,7 +312,7 @@ void draw_colour_bar(Canvas& canvas, const Layout& layout, const RenderOptions& 
     const int row = static_cast<int>(std::lround(bottom - u * (bottom - top)));
     canvas.fill_rect(layout.bar_right, row - s / 2, layout.bar_right + 3 * s, row - s / 2 + s, kInk);
     const std::string label = format_fixed(tick, decimals);
-    const int label_left = layout.bar_right + 4 * s;
+    const int label_left = layout.bar_right + 6 * s;
     draw_text(canvas, label, label_left, row - (kGlyphCapHeight * s) / 2, s, kInk);
     label_right = std::max(label_right, label_left + text_length_px(label, s));
   }
