@@ -187,6 +187,8 @@ v1::Outcome to_proto(const Outcome& o) {
   c->set_max_ejected_particles(o.classification.max_ejected_particles);
   c->set_debris_mass_tolerance(o.classification.debris_mass_tolerance);
   c->set_reason(o.classification.reason);
+  c->set_erosion_mass_fraction(o.classification.erosion_mass_fraction);
+  c->set_accretion_fraction(o.classification.accretion_fraction);
 
   auto* e = out.mutable_energy();
   e->set_initial_j(o.energy.initial_j);
