@@ -2,6 +2,8 @@
 // The simulation API (issue 3): run one collision from its spec to its end time.
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <string>
 #include <stop_token>
 
 #include "fourpop/material/material_parameters.hpp"
@@ -32,6 +34,12 @@ struct SimulationDiagnostics {
   double min_time_step_s = 0;
   double particle_steps_per_s = 0;
   std::uint32_t threads = 1;
+  // Added by the SPH core: wall time per phase of the stepper (s) and the mean neighbour count.
+  double neighbour_time_s = 0;    // cell list, neighbour list, spatial re-sort
+  double force_time_s = 0;        // the two SPH pair loops
+  double material_time_s = 0;     // EOS with history, von Mises, stress rates
+  double integration_time_s = 0;  // kicks, drifts, time-step limits, state checks
+  double mean_neighbours = 0;     // neighbour-list entries per particle, averaged over steps
 };
 
 // What the analysis needs to know of the bodies before the collision.
@@ -56,5 +64,9 @@ struct SimulationResult {
 // SimulationError when the step collapses or the state turns non-finite.
 SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
                           std::stop_token stop);
+
+// Every numerical choice of a run that the paper leaves open (docs/numerics.md), by name, for
+// the outcome's provenance: the spec's numerics resolved plus the fixed choices of the code.
+std::map<std::string, std::string> numerics_choices(const Numerics& numerics);
 
 }  // namespace fourpop

@@ -1,0 +1,112 @@
+#pragma once
+// Second-order kick–drift–kick (velocity Verlet) integrator with one rate evaluation per step and
+// an adaptive, rejectable step (MODEL.md §4; docs/numerics.md). ρ and S are integrated like v:
+//   predicted state  x₁ = x₀ + dt v₀ + dt²/2 a₀,  (v, ρ, S)* = (v, ρ, S)₀ + dt · rate₀
+//   rates at the predicted state  → rate*
+//   corrected state  (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*)
+// The step is rejected (state restored, history untouched) when the limits evaluated with rate*
+// allow less than dt / kRejectionRatio; accepted steps commit the porosity history.
+//
+// Tests drive it directly: particles flagged `prescribed` are not integrated (they drift with
+// their own velocity and keep ρ, S, p) and `boundary_update` may overwrite their state before
+// each rate evaluation (pistons, periodic images).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "fourpop/integrate/time_step_limits.hpp"
+#include "fourpop/material/material_parameters.hpp"
+#include "fourpop/neighbour/cell_list.hpp"
+#include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/sph/particles.hpp"
+#include "fourpop/sph/solid_body_rates.hpp"
+
+namespace fourpop {
+
+// Wall time per phase, summed over the steps (s).
+struct PhaseTimes {
+  double neighbours_s = 0;   // cell list, neighbour list, spatial re-sort
+  double forces_s = 0;       // the two SPH loops (continuity/velocity gradient, momentum)
+  double material_s = 0;     // EOS with history, von Mises, stress rates, artificial stress
+  double integration_s = 0;  // kicks, drifts, time-step limits, state checks
+  std::uint64_t evaluations = 0;        // rate evaluations (accepted + rejected trials)
+  std::uint64_t particle_evaluations = 0;
+  std::uint64_t interactions = 0;       // neighbour-list entries summed over evaluations
+  double total_s() const { return neighbours_s + forces_s + material_s + integration_s; }
+};
+
+struct StepperOptions {
+  // Accepted steps between spatial (Morton) re-sorts of the particle set; 0 = never (tests that
+  // address particles by index).
+  std::uint32_t resort_interval = 25;
+  std::vector<std::uint8_t> prescribed;  // per particle, empty = none
+  std::function<void(ParticleSet&)> boundary_update;
+};
+
+class KickDriftKick {
+ public:
+  // A step is rejected when the limits at the predicted state allow less than dt / this.
+  static constexpr double kRejectionRatio = 1.5;
+  // The proposed step grows by at most this factor per step.
+  static constexpr double kGrowthFactor = 1.25;
+
+  KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
+                const Numerics& numerics, StepperOptions options = {});
+
+  // One accepted step of at most max_dt (s); returns the step taken. Throws SimulationError
+  // naming the particle, the quantity and the time when the state turns non-finite or the step
+  // falls below numerics.min_time_step_s.
+  double step(double max_dt);
+
+  double time() const noexcept { return time_; }
+  std::uint64_t steps() const noexcept { return steps_; }
+  std::uint64_t rejected_steps() const noexcept { return rejected_; }
+  double min_step_taken() const noexcept { return min_dt_; }
+  double proposed_time_step() const noexcept { return proposed_dt_; }
+  const TimeStepLimit& last_limit() const noexcept { return limit_; }
+  const PhaseTimes& phase_times() const noexcept { return times_; }
+  int threads() const noexcept { return threads_; }
+  const NeighbourList& neighbour_list() const noexcept { return list_; }
+  const SphRates& rates() const noexcept { return rates_; }
+  const std::vector<std::uint8_t>& prescribed() const noexcept { return options_.prescribed; }
+
+  // Moves the particles farther than `radius` from `centre` out of the set and returns them.
+  ParticleSet remove_beyond(const Vec3& centre, double radius);
+
+ private:
+  void evaluate_rates(SphRates& out);
+  void resort();
+  void save_start();
+  void restore_start();
+  void check_finite(const char* stage) const;
+  [[noreturn]] void collapse(const TimeStepLimit& limit, double dt) const;
+
+  ParticleSet& p_;
+  MaterialParameters material_;
+  Numerics numerics_;
+  SphOptions sph_;
+  StepperOptions options_;
+  int threads_ = 1;
+  double support_factor_ = 2.0;
+
+  CellList cells_;
+  NeighbourList list_;
+  SphWorkspace work_;
+  SphRates rates_;  // at the start of the step
+  SphRates trial_;  // at the predicted state
+  std::vector<double> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_, p0_, sxx0_, syy0_, sxy0_, sxz0_,
+      syz0_;
+
+  double time_ = 0;
+  double proposed_dt_ = 0;
+  double min_dt_ = 0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t rejected_ = 0;
+  TimeStepLimit limit_;
+  PhaseTimes times_;
+};
+
+// numerics.threads resolved: 0 = every core of the machine.
+int resolve_threads(std::uint32_t requested);
+
+}  // namespace fourpop

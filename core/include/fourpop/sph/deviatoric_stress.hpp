@@ -1,0 +1,54 @@
+#pragma once
+// Hooke's law with the Jaumann rate and the von Mises limit (MODEL.md §2 and §3; Benz & Asphaug
+// 1994). The deviator is stored by its five independent components; S_zz = −S_xx − S_yy.
+#include <algorithm>
+#include <cmath>
+
+namespace fourpop {
+
+struct Deviator {
+  double xx = 0, yy = 0, xy = 0, xz = 0, yz = 0;
+  constexpr double zz() const noexcept { return -xx - yy; }
+};
+
+// ∂v_a/∂x_b as g[a][b].
+struct VelocityGradient {
+  double g[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+};
+
+// MODEL.md §2, dS/dt = 2μ(ε̇ − tr ε̇/3 I) + ΩS − SΩ with ε̇ = ½(∇v + ∇vᵀ), Ω = ½(∇v − ∇vᵀ).
+// (Equal to the index form S_αγ R_βγ + S_βγ R_αγ with R = Ω.) The rotation term makes a stress
+// carried by a rigid rotation v = ω × r co-rotate: S(t) = Q S0 Qᵀ with dQ/dt = Ω Q.
+constexpr Deviator jaumann_stress_rate(const VelocityGradient& v, const Deviator& s,
+                                       double shear_modulus) noexcept {
+  const double S[3][3] = {{s.xx, s.xy, s.xz}, {s.xy, s.yy, s.yz}, {s.xz, s.yz, s.zz()}};
+  double W[3][3] = {};
+  double E[3][3] = {};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      E[a][b] = 0.5 * (v.g[a][b] + v.g[b][a]);
+      W[a][b] = 0.5 * (v.g[a][b] - v.g[b][a]);
+    }
+  const double third_trace = (E[0][0] + E[1][1] + E[2][2]) / 3.0;
+  auto rate = [&](int a, int b) {
+    double rotation = 0;
+    for (int c = 0; c < 3; ++c) rotation += W[a][c] * S[c][b] - S[a][c] * W[c][b];
+    return 2.0 * shear_modulus * (E[a][b] - (a == b ? third_trace : 0.0)) + rotation;
+  };
+  return {rate(0, 0), rate(1, 1), rate(0, 1), rate(0, 2), rate(1, 2)};
+}
+
+// J2 = ½ S_αβ S_αβ (Benz & Asphaug 1994; the paper writes S_αβ S_αβ, MODEL.md §3 fixes ½).
+constexpr double second_invariant(const Deviator& s) noexcept {
+  const double zz = s.zz();
+  return 0.5 * (s.xx * s.xx + s.yy * s.yy + zz * zz) + s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
+}
+
+// MODEL.md §3, von Mises: f = min(Y² / (3 J2), 1); S → f S. An infinite Y (φ >= φ_max) or a
+// zero deviator gives f = 1.
+inline double von_mises_factor(double j2, double shear_strength) noexcept {
+  if (!(j2 > 0) || std::isinf(shear_strength)) return 1.0;
+  return std::min(shear_strength * shear_strength / (3.0 * j2), 1.0);
+}
+
+}  // namespace fourpop

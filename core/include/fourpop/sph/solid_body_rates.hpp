@@ -1,0 +1,70 @@
+#pragma once
+// The right-hand sides of solid-body SPH (MODEL.md §4): continuity, velocity gradient, Hooke +
+// Jaumann stress rate, momentum with artificial viscosity and optional artificial stress.
+// Physics modules read const state and write derivatives (DESIGN.md §4).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "fourpop/material/material_parameters.hpp"
+#include "fourpop/neighbour/neighbour_list.hpp"
+#include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/sph/particles.hpp"
+
+namespace fourpop {
+
+struct SphOptions {
+  KernelType kernel = KernelType::cubic_spline;
+  double viscosity_alpha = 1.0;
+  double viscosity_beta = 2.0;
+  bool tensile_correction = true;
+  double tensile_epsilon = 0.25;
+  double tensile_exponent = 4.0;
+  // h/Δx: the artificial stress compares W(r) with W(Δp), Δp = h / smoothing_length_factor.
+  double smoothing_length_factor = 1.2;
+  static SphOptions from(const Numerics& numerics);
+};
+
+// Time derivatives, one array per quantity.
+struct SphRates {
+  std::vector<double> ax, ay, az;                                  // dv/dt, m/s²
+  std::vector<double> density_rate;                                // dρ/dt, kg/m³/s
+  std::vector<double> sxx_rate, syy_rate, sxy_rate, sxz_rate, syz_rate;  // dS/dt, Pa/s
+  std::vector<double> max_viscous_mu;  // max over approaching neighbours of |μ_ij|, m/s
+  std::vector<double> sound_speed;     // c_l = sqrt((K + 4μ/3)/ρ), m/s
+  void resize(std::size_t n);
+  // Same meaning as ParticleSet::permute.
+  void permute(const std::vector<std::uint32_t>& order);
+};
+
+// Intermediates of one evaluation, kept between calls to avoid reallocation.
+struct SphWorkspace {
+  // Per neighbour-list entry: (dW/dr)/r at r_ij, h̄_ij, and the artificial-stress weight f_ij^n.
+  std::vector<double> gradient_factor, tensile_weight;
+  // Per particle: ∂v_a/∂x_b.
+  std::vector<double> gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz;
+  // Per particle: σ/ρ² and the artificial stress R (symmetric, 6 components each).
+  std::vector<double> axx, ayy, azz, axy, axz, ayz;
+  std::vector<double> rxx, ryy, rzz, rxy, rxz, ryz;
+};
+
+// Loop 1 (MODEL.md §4, continuity and velocity gradient): dρ_i/dt and (∂v/∂x)_i, plus the pair
+// kernel cache reused by loop 2. Rows of `prescribed` particles are skipped.
+void continuity_and_velocity_gradient(const ParticleSet& particles, const NeighbourList& list,
+                                      const SphOptions& options,
+                                      std::span<const std::uint8_t> prescribed, int threads,
+                                      SphWorkspace& work, SphRates& rates);
+
+// Per particle: sound speed, dS/dt (Hooke + Jaumann), σ/ρ² and artificial stress.
+void stress_rates_and_stress_terms(const ParticleSet& particles, const MaterialParameters& material,
+                                   const SphOptions& options,
+                                   std::span<const std::uint8_t> prescribed, int threads,
+                                   SphWorkspace& work, SphRates& rates);
+
+// Loop 2 (MODEL.md §4, momentum): dv_i/dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j)
+// − Π_ij I)·∇_i W_ij. Antisymmetric pair by pair, so linear momentum is conserved to round-off.
+void momentum_equation(const ParticleSet& particles, const NeighbourList& list,
+                       const SphOptions& options, std::span<const std::uint8_t> prescribed,
+                       int threads, const SphWorkspace& work, SphRates& rates);
+
+}  // namespace fourpop

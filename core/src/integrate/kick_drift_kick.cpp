@@ -1,0 +1,284 @@
+#include "fourpop/integrate/kick_drift_kick.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "fourpop/error.hpp"
+#include "fourpop/kernel/smoothing_kernel.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace fourpop {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+int resolve_threads(std::uint32_t requested) {
+  if (requested > 0) return int(requested);
+#ifdef _OPENMP
+  return std::max(1, omp_get_num_procs());
+#else
+  return std::max(1, int(std::thread::hardware_concurrency()));
+#endif
+}
+
+KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
+                             const Numerics& numerics, StepperOptions options)
+    : p_(particles),
+      material_(material),
+      numerics_(numerics),
+      sph_(SphOptions::from(numerics)),
+      options_(std::move(options)),
+      threads_(resolve_threads(numerics.threads)),
+      support_factor_(SmoothingKernel(numerics.kernel).support_factor()) {
+  if (!options_.prescribed.empty() && options_.prescribed.size() != p_.size())
+    throw std::invalid_argument("KickDriftKick: prescribed flags must match the particle count");
+  if (options_.resort_interval > 0) resort();
+  update_pressure_and_yield(p_, material_, options_.prescribed, true, threads_);
+  if (options_.boundary_update) options_.boundary_update(p_);
+  evaluate_rates(rates_);
+  check_finite("initial state");
+  limit_ = time_step_limit(p_, rates_, material_, numerics_, options_.prescribed, threads_);
+  proposed_dt_ = limit_.dt_s;
+}
+
+void KickDriftKick::evaluate_rates(SphRates& out) {
+  auto start = Clock::now();
+  const std::size_t n = p_.size();
+  double max_h = 0;
+  for (double h : p_.smoothing_length) max_h = std::max(max_h, h);
+  if (n > 0) {
+    cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
+    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, threads_, list_);
+  } else {
+    list_.offsets.assign(1, 0);
+    list_.neighbours.clear();
+  }
+  times_.neighbours_s += seconds_since(start);
+
+  start = Clock::now();
+  continuity_and_velocity_gradient(p_, list_, sph_, options_.prescribed, threads_, work_, out);
+  times_.forces_s += seconds_since(start);
+  start = Clock::now();
+  stress_rates_and_stress_terms(p_, material_, sph_, options_.prescribed, threads_, work_, out);
+  times_.material_s += seconds_since(start);
+  start = Clock::now();
+  momentum_equation(p_, list_, sph_, options_.prescribed, threads_, work_, out);
+  times_.forces_s += seconds_since(start);
+  times_.evaluations += 1;
+  times_.particle_evaluations += n;
+  times_.interactions += list_.interactions();
+}
+
+void KickDriftKick::resort() {
+  const auto start = Clock::now();
+  double max_h = 0;
+  for (double h : p_.smoothing_length) max_h = std::max(max_h, h);
+  if (p_.size() == 0 || !(max_h > 0)) return;
+  cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
+  const auto order_span = cells_.spatial_order();
+  std::vector<std::uint32_t> order(order_span.begin(), order_span.end());
+  p_.permute(order);
+  if (rates_.ax.size() == order.size()) rates_.permute(order);
+  if (!options_.prescribed.empty()) {
+    std::vector<std::uint8_t> sorted(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = options_.prescribed[order[k]];
+    options_.prescribed.swap(sorted);
+  }
+  times_.neighbours_s += seconds_since(start);
+}
+
+void KickDriftKick::save_start() {
+  x0_ = p_.x, y0_ = p_.y, z0_ = p_.z;
+  vx0_ = p_.vx, vy0_ = p_.vy, vz0_ = p_.vz;
+  rho0_ = p_.density, p0_ = p_.pressure;
+  sxx0_ = p_.sxx, syy0_ = p_.syy, sxy0_ = p_.sxy, sxz0_ = p_.sxz, syz0_ = p_.syz;
+}
+
+void KickDriftKick::restore_start() {
+  p_.x = x0_, p_.y = y0_, p_.z = z0_;
+  p_.vx = vx0_, p_.vy = vy0_, p_.vz = vz0_;
+  p_.density = rho0_, p_.pressure = p0_;
+  p_.sxx = sxx0_, p_.syy = syy0_, p_.sxy = sxy0_, p_.sxz = sxz0_, p_.syz = syz0_;
+}
+
+double KickDriftKick::step(double max_dt) {
+  if (options_.resort_interval > 0 && steps_ > 0 && steps_ % options_.resort_interval == 0)
+    resort();
+  const std::size_t n = p_.size();
+  const std::span<const std::uint8_t> fixed = options_.prescribed;
+  auto start = Clock::now();
+  save_start();
+  times_.integration_s += seconds_since(start);
+  double dt = std::min(proposed_dt_, max_dt);
+  for (;;) {
+    if (dt < numerics_.min_time_step_s && dt < max_dt) collapse(limit_, dt);
+    start = Clock::now();
+    const double half_dt2 = 0.5 * dt * dt;
+    const SphRates& r = rates_;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!fixed.empty() && fixed[i]) {
+        p_.x[i] = x0_[i] + dt * vx0_[i];
+        p_.y[i] = y0_[i] + dt * vy0_[i];
+        p_.z[i] = z0_[i] + dt * vz0_[i];
+        continue;
+      }
+      // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀).
+      p_.x[i] = x0_[i] + dt * vx0_[i] + half_dt2 * r.ax[i];
+      p_.y[i] = y0_[i] + dt * vy0_[i] + half_dt2 * r.ay[i];
+      p_.z[i] = z0_[i] + dt * vz0_[i] + half_dt2 * r.az[i];
+      // Predicted v, ρ, S at the end of the step (first order), for the rate evaluation.
+      p_.vx[i] = vx0_[i] + dt * r.ax[i];
+      p_.vy[i] = vy0_[i] + dt * r.ay[i];
+      p_.vz[i] = vz0_[i] + dt * r.az[i];
+      p_.density[i] = rho0_[i] + dt * r.density_rate[i];
+      p_.sxx[i] = sxx0_[i] + dt * r.sxx_rate[i];
+      p_.syy[i] = syy0_[i] + dt * r.syy_rate[i];
+      p_.sxy[i] = sxy0_[i] + dt * r.sxy_rate[i];
+      p_.sxz[i] = sxz0_[i] + dt * r.sxz_rate[i];
+      p_.syz[i] = syz0_[i] + dt * r.syz_rate[i];
+    }
+    times_.integration_s += seconds_since(start);
+    start = Clock::now();
+    update_pressure_and_yield(p_, material_, fixed, false, threads_);
+    times_.material_s += seconds_since(start);
+    if (options_.boundary_update) options_.boundary_update(p_);
+    evaluate_rates(trial_);
+    start = Clock::now();
+    const TimeStepLimit trial_limit =
+        time_step_limit(p_, trial_, material_, numerics_, fixed, threads_);
+    times_.integration_s += seconds_since(start);
+    if (!(trial_limit.dt_s > 0)) {
+      check_finite("predicted state");
+      collapse(trial_limit, trial_limit.dt_s);
+    }
+    if (dt > kRejectionRatio * trial_limit.dt_s) {
+      // The rates at the end of the step demand a smaller step: retry from the saved start.
+      start = Clock::now();
+      restore_start();
+      ++rejected_;
+      limit_ = trial_limit;
+      dt = trial_limit.dt_s;
+      times_.integration_s += seconds_since(start);
+      continue;
+    }
+    start = Clock::now();
+    const double half_dt = 0.5 * dt;
+    const SphRates& t = trial_;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!fixed.empty() && fixed[i]) continue;
+      // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
+      p_.vx[i] = vx0_[i] + half_dt * (r.ax[i] + t.ax[i]);
+      p_.vy[i] = vy0_[i] + half_dt * (r.ay[i] + t.ay[i]);
+      p_.vz[i] = vz0_[i] + half_dt * (r.az[i] + t.az[i]);
+      p_.density[i] = rho0_[i] + half_dt * (r.density_rate[i] + t.density_rate[i]);
+      p_.sxx[i] = sxx0_[i] + half_dt * (r.sxx_rate[i] + t.sxx_rate[i]);
+      p_.syy[i] = syy0_[i] + half_dt * (r.syy_rate[i] + t.syy_rate[i]);
+      p_.sxy[i] = sxy0_[i] + half_dt * (r.sxy_rate[i] + t.sxy_rate[i]);
+      p_.sxz[i] = sxz0_[i] + half_dt * (r.sxz_rate[i] + t.sxz_rate[i]);
+      p_.syz[i] = syz0_[i] + half_dt * (r.syz_rate[i] + t.syz_rate[i]);
+    }
+    times_.integration_s += seconds_since(start);
+    start = Clock::now();
+    // The accepted state: pressure at the final ρ from the step's starting history, and only
+    // now is the history committed.
+    update_pressure_and_yield(p_, material_, fixed, true, threads_);
+    times_.material_s += seconds_since(start);
+    start = Clock::now();
+    check_finite("accepted step");
+    std::swap(rates_, trial_);
+    limit_ = trial_limit;
+    time_ += dt;
+    ++steps_;
+    min_dt_ = steps_ == 1 ? dt : std::min(min_dt_, dt);
+    proposed_dt_ = std::min(trial_limit.dt_s, kGrowthFactor * dt);
+    times_.integration_s += seconds_since(start);
+    return dt;
+  }
+}
+
+void KickDriftKick::check_finite(const char* stage) const {
+  const std::size_t n = p_.size();
+  struct Field {
+    const char* name;
+    const std::vector<double>* values;
+  };
+  const Field fields[] = {{"x", &p_.x},           {"y", &p_.y},        {"z", &p_.z},
+                          {"vx", &p_.vx},         {"vy", &p_.vy},      {"vz", &p_.vz},
+                          {"density", &p_.density}, {"pressure", &p_.pressure},
+                          {"sxx", &p_.sxx},       {"syy", &p_.syy},    {"sxy", &p_.sxy},
+                          {"sxz", &p_.sxz},       {"syz", &p_.syz}};
+  for (const Field& f : fields) {
+    const std::vector<double>& v = *f.values;
+    bool bad = false;
+#pragma omp parallel for reduction(|| : bad) schedule(static) num_threads(threads_)
+    for (std::size_t i = 0; i < n; ++i) bad = bad || !std::isfinite(v[i]);
+    if (!bad) continue;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(v[i]) || (f.values == &p_.density && !(v[i] > 0))) {
+        std::ostringstream m;
+        m << "non-finite " << f.name << " (" << v[i] << ") of particle index " << i << " (id "
+          << p_.id[i] << ") at t = " << time_ << " s, " << stage << ", step " << steps_;
+        throw SimulationError(m.str());
+      }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p_.density[i] > 0)) {
+      std::ostringstream m;
+      m << "non-positive density (" << p_.density[i] << ") of particle index " << i << " (id "
+        << p_.id[i] << ") at t = " << time_ << " s, " << stage << ", step " << steps_;
+      throw SimulationError(m.str());
+    }
+}
+
+void KickDriftKick::collapse(const TimeStepLimit& limit, double dt) const {
+  std::ostringstream m;
+  m << "time step collapsed to " << dt << " s (below numerics.min_time_step_s = "
+    << numerics_.min_time_step_s << " s) at t = " << time_ << " s, step " << steps_
+    << ": limited by " << limiter_name(limit.limiter) << " of particle index " << limit.particle;
+  if (limit.particle < p_.size()) {
+    const std::size_t i = limit.particle;
+    m << " (id " << p_.id[i] << ", density " << p_.density[i] << " kg/m³, pressure "
+      << p_.pressure[i] << " Pa, speed "
+      << std::sqrt(p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) << " m/s)";
+  }
+  throw SimulationError(m.str());
+}
+
+ParticleSet KickDriftKick::remove_beyond(const Vec3& centre, double radius) {
+  const std::size_t n = p_.size();
+  const double r2 = radius * radius;
+  std::vector<std::uint32_t> keep;
+  std::vector<std::uint32_t> gone;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - centre[0], dy = p_.y[i] - centre[1], dz = p_.z[i] - centre[2];
+    (dx * dx + dy * dy + dz * dz > r2 ? gone : keep).push_back(std::uint32_t(i));
+  }
+  ParticleSet removed;
+  if (gone.empty()) return removed;
+  for (std::uint32_t i : gone) removed.push_back_from(p_, i);
+  p_.permute(keep);
+  rates_.permute(keep);
+  if (!options_.prescribed.empty()) {
+    std::vector<std::uint8_t> kept(keep.size());
+    for (std::size_t k = 0; k < keep.size(); ++k) kept[k] = options_.prescribed[keep[k]];
+    options_.prescribed.swap(kept);
+  }
+  return removed;
+}
+
+}  // namespace fourpop

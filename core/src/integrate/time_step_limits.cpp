@@ -1,0 +1,72 @@
+#include "fourpop/integrate/time_step_limits.hpp"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/sph/deviatoric_stress.hpp"
+
+namespace fourpop {
+
+const char* limiter_name(TimeStepLimiter limiter) {
+  switch (limiter) {
+    case TimeStepLimiter::courant: return "courant";
+    case TimeStepLimiter::force: return "force";
+    case TimeStepLimiter::density_change: return "density_change";
+    case TimeStepLimiter::stress_change: return "stress_change";
+  }
+  return "unknown";
+}
+
+TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
+                              const MaterialParameters& material, const Numerics& numerics,
+                              std::span<const std::uint8_t> prescribed, int threads) {
+  const std::size_t n = p.size();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> dt(n, kInf);
+  std::vector<std::uint8_t> which(n, 0);
+  const double courant = numerics.courant_factor;
+  const double delta = numerics.max_relative_change;
+  const double alpha = numerics.viscosity_alpha, beta = numerics.viscosity_beta;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!prescribed.empty() && prescribed[i]) continue;
+    const double h = p.smoothing_length[i];
+    const double c = rates.sound_speed[i];
+    double best = courant * h / (c + 0.6 * (alpha * c + beta * rates.max_viscous_mu[i]));
+    std::uint8_t limiter = 0;
+    const double a = std::sqrt(rates.ax[i] * rates.ax[i] + rates.ay[i] * rates.ay[i] +
+                               rates.az[i] * rates.az[i]);
+    if (a > 0) {
+      const double t = courant * std::sqrt(h / a);
+      if (t < best) best = t, limiter = 1;
+    }
+    const double drho = std::abs(rates.density_rate[i]);
+    if (drho > 0) {
+      const double t = delta * p.density[i] / drho;
+      if (t < best) best = t, limiter = 2;
+    }
+    const Deviator ds{rates.sxx_rate[i], rates.syy_rate[i], rates.sxy_rate[i], rates.sxz_rate[i],
+                      rates.syz_rate[i]};
+    const double rate = std::sqrt(3.0 * second_invariant(ds));
+    if (rate > 0) {
+      const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
+      const double strength =
+          shear_strength(p.density[i] / material.matrix_density_kgpm3, material);
+      if (std::isfinite(strength)) {
+        const double t = delta * (std::sqrt(3.0 * second_invariant(s)) + strength) / rate;
+        if (t < best) best = t, limiter = 3;
+      }
+    }
+    // A NaN anywhere must not hide behind min(): it becomes the limit.
+    dt[i] = std::isnan(best) ? 0.0 : best;
+    which[i] = limiter;
+  }
+  TimeStepLimit limit{kInf, 0, TimeStepLimiter::courant};
+  for (std::size_t i = 0; i < n; ++i)
+    if (dt[i] < limit.dt_s) limit = {dt[i], i, TimeStepLimiter(which[i])};
+  return limit;
+}
+
+}  // namespace fourpop

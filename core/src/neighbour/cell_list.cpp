@@ -1,0 +1,183 @@
+#include "fourpop/neighbour/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace fourpop {
+namespace {
+
+constexpr std::uint32_t kMaxCellCoordinate = (1u << 21) - 1;
+
+std::uint64_t spread_bits(std::uint64_t v) noexcept {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+std::uint64_t compact_bits(std::uint64_t v) noexcept {
+  v &= 0x1249249249249249ULL;
+  v = (v ^ (v >> 2)) & 0x10c30c30c30c30c3ULL;
+  v = (v ^ (v >> 4)) & 0x100f00f00f00f00fULL;
+  v = (v ^ (v >> 8)) & 0x1f0000ff0000ffULL;
+  v = (v ^ (v >> 16)) & 0x1f00000000ffffULL;
+  v = (v ^ (v >> 32)) & 0x1fffff;
+  return v;
+}
+
+// Coordinates beyond 2²¹ cells from the origin are clamped to the last cell: still correct
+// (clamped particles only share cells with each other and their true neighbours, which are
+// clamped too or in the adjacent cell), merely slower, and only for runs spread over more than
+// two million cells per axis.
+std::uint32_t cell_coordinate(double x, double origin, double inv_cell) noexcept {
+  const double c = std::floor((x - origin) * inv_cell);
+  if (!(c > 0)) return 0;
+  if (c >= double(kMaxCellCoordinate)) return kMaxCellCoordinate;
+  return std::uint32_t(c);
+}
+
+}  // namespace
+
+std::uint64_t morton_key(std::uint32_t cx, std::uint32_t cy, std::uint32_t cz) noexcept {
+  return spread_bits(cx) | spread_bits(cy) << 1 | spread_bits(cz) << 2;
+}
+
+void CellList::build(std::span<const double> x, std::span<const double> y,
+                     std::span<const double> z, double cell_size) {
+  if (!(cell_size > 0)) throw std::invalid_argument("CellList: cell size must be positive");
+  const std::size_t n = x.size();
+  cell_size_ = cell_size;
+  const double inv_cell = 1.0 / cell_size;
+  origin_[0] = origin_[1] = origin_[2] = 0;
+  if (n > 0) {
+    // One cell of margin below the minimum so that neighbour coordinates never go negative.
+    origin_[0] = *std::min_element(x.begin(), x.end()) - cell_size;
+    origin_[1] = *std::min_element(y.begin(), y.end()) - cell_size;
+    origin_[2] = *std::min_element(z.begin(), z.end()) - cell_size;
+  }
+  particle_keys_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    particle_keys_[i] = morton_key(cell_coordinate(x[i], origin_[0], inv_cell),
+                                   cell_coordinate(y[i], origin_[1], inv_cell),
+                                   cell_coordinate(z[i], origin_[2], inv_cell));
+  sorted_.resize(n);
+  std::iota(sorted_.begin(), sorted_.end(), 0u);
+  // Stable on (key, index): between re-sorts the particle set is nearly in key order already.
+  std::sort(sorted_.begin(), sorted_.end(), [this](std::uint32_t a, std::uint32_t b) {
+    return particle_keys_[a] < particle_keys_[b] ||
+           (particle_keys_[a] == particle_keys_[b] && a < b);
+  });
+  cell_keys_.clear();
+  cell_begin_.clear();
+  particle_cell_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint64_t key = particle_keys_[sorted_[k]];
+    if (cell_keys_.empty() || cell_keys_.back() != key) {
+      cell_keys_.push_back(key);
+      cell_begin_.push_back(std::uint32_t(k));
+    }
+    particle_cell_[sorted_[k]] = std::uint32_t(cell_keys_.size() - 1);
+  }
+  cell_begin_.push_back(std::uint32_t(n));
+}
+
+void CellList::neighbours(std::span<const double> x, std::span<const double> y,
+                          std::span<const double> z, std::span<const double> h,
+                          double support_factor, int threads, NeighbourList& out) const {
+  const std::size_t n = x.size();
+  if (particle_keys_.size() != n)
+    throw std::logic_error("CellList::neighbours: cell list built for another particle count");
+  const double max_h = n ? *std::max_element(h.begin(), h.end()) : 0.0;
+  if (support_factor * max_h > cell_size_ * (1 + 1e-12))
+    throw std::logic_error("CellList::neighbours: cells smaller than the kernel support");
+
+  // The 27 neighbour cell ranges of each occupied cell, found once per cell.
+  const std::size_t cells = cell_keys_.size();
+  std::vector<std::uint32_t> ranges(cells * 27 * 2);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::uint64_t key = cell_keys_[c];
+    const std::int64_t cx = std::int64_t(compact_bits(key));
+    const std::int64_t cy = std::int64_t(compact_bits(key >> 1));
+    const std::int64_t cz = std::int64_t(compact_bits(key >> 2));
+    int slot = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          std::uint32_t begin = 0, end = 0;
+          const std::int64_t nx = cx + dx, ny = cy + dy, nz = cz + dz;
+          if (nx >= 0 && ny >= 0 && nz >= 0 && nx <= kMaxCellCoordinate &&
+              ny <= kMaxCellCoordinate && nz <= kMaxCellCoordinate) {
+            const std::uint64_t nkey =
+                morton_key(std::uint32_t(nx), std::uint32_t(ny), std::uint32_t(nz));
+            const auto it = std::lower_bound(cell_keys_.begin(), cell_keys_.end(), nkey);
+            if (it != cell_keys_.end() && *it == nkey) {
+              const std::size_t nc = std::size_t(it - cell_keys_.begin());
+              begin = cell_begin_[nc];
+              end = cell_begin_[nc + 1];
+            }
+          }
+          ranges[(c * 27 + slot) * 2] = begin;
+          ranges[(c * 27 + slot) * 2 + 1] = end;
+          ++slot;
+        }
+  }
+
+  out.offsets.assign(n + 1, 0);
+  const int team = std::max(threads, 1);
+  std::vector<std::vector<std::uint32_t>> chunks(static_cast<std::size_t>(team));
+  std::vector<std::size_t> chunk_begin(static_cast<std::size_t>(team) + 1, n);
+  const double half_support = 0.5 * support_factor;
+#pragma omp parallel num_threads(team)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+    const int used = omp_get_num_threads();
+#else
+    const int t = 0;
+    const int used = 1;
+#endif
+    // Static contiguous blocks of particles: thread t's rows are consecutive in the output.
+    const std::size_t begin = n * std::size_t(t) / std::size_t(used);
+    const std::size_t end = n * std::size_t(t + 1) / std::size_t(used);
+    chunk_begin[std::size_t(t)] = begin;
+    auto& local = chunks[std::size_t(t)];
+    local.clear();
+    local.reserve((end - begin) * 64);
+    for (std::size_t i = begin; i < end; ++i) {
+      const double xi = x[i], yi = y[i], zi = z[i], hi = h[i];
+      const std::uint32_t* cell_ranges = &ranges[std::size_t(particle_cell_[i]) * 54];
+      const std::size_t row_start = local.size();
+      for (int slot = 0; slot < 27; ++slot) {
+        const std::uint32_t b = cell_ranges[2 * slot], e = cell_ranges[2 * slot + 1];
+        for (std::uint32_t k = b; k < e; ++k) {
+          const std::uint32_t j = sorted_[k];
+          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+          const double support = half_support * (hi + h[j]);
+          if (dx * dx + dy * dy + dz * dz < support * support && j != i) local.push_back(j);
+        }
+      }
+      out.offsets[i + 1] = local.size() - row_start;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  out.neighbours.resize(out.offsets[n]);
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+  for (int t = 0; t < team; ++t) {
+    const auto& local = chunks[std::size_t(t)];
+    if (!local.empty())
+      std::copy(local.begin(), local.end(),
+                out.neighbours.begin() + std::ptrdiff_t(out.offsets[chunk_begin[std::size_t(t)]]));
+  }
+}
+
+}  // namespace fourpop

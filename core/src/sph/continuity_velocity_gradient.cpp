@@ -1,0 +1,98 @@
+#include <cmath>
+
+#include "fourpop/kernel/smoothing_kernel.hpp"
+#include "fourpop/sph/solid_body_rates.hpp"
+
+namespace fourpop {
+namespace {
+
+template <class K>
+void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& options,
+          std::span<const std::uint8_t> prescribed, int threads, SphWorkspace& w,
+          SphRates& rates) {
+  const std::size_t n = p.size();
+  const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
+  // f_ij = W(r)/W(Δp) = w(q)/w(q_Δp) at the pair's h̄: independent of h̄ itself.
+  const double inv_shape_dp = 1.0 / K::shape(1.0 / options.smoothing_length_factor);
+  const double exponent = options.tensile_exponent;
+  const bool exponent_four = exponent == 4.0;
+  const double* x = p.x.data();
+  const double* y = p.y.data();
+  const double* z = p.z.data();
+  const double* vx = p.vx.data();
+  const double* vy = p.vy.data();
+  const double* vz = p.vz.data();
+  const double* m = p.mass.data();
+  const double* rho = p.density.data();
+  const double* h = p.smoothing_length.data();
+  double* gf = w.gradient_factor.data();
+  double* tw = w.tensile_weight.data();
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!prescribed.empty() && prescribed[i]) continue;
+    const double xi = x[i], yi = y[i], zi = z[i];
+    const double vxi = vx[i], vyi = vy[i], vzi = vz[i], hi = h[i];
+    double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const std::uint64_t begin = list.offsets[i], end = list.offsets[i + 1];
+    for (std::uint64_t k = begin; k < end; ++k) {
+      const std::uint32_t j = list.neighbours[k];
+      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double hij = 0.5 * (hi + h[j]);
+      const double inv_h = 1.0 / hij;
+      const double q = r * inv_h;
+      const double inv_h2 = inv_h * inv_h;
+      const double factor = K::norm * inv_h2 * inv_h2 * inv_h * K::shape_slope_over_q(q);
+      gf[k] = factor;
+      if (tensile) {
+        const double ratio = K::shape(q) * inv_shape_dp;
+        const double r2 = ratio * ratio;
+        tw[k] = exponent_four ? r2 * r2 : std::pow(ratio, exponent);
+      }
+      // MODEL.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij.
+      const double c = -(m[j] / rho[j]) * factor;  // (v_i − v_j) carries the sign
+      const double dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
+      g[0] += c * dvx * dx;
+      g[1] += c * dvx * dy;
+      g[2] += c * dvx * dz;
+      g[3] += c * dvy * dx;
+      g[4] += c * dvy * dy;
+      g[5] += c * dvy * dz;
+      g[6] += c * dvz * dx;
+      g[7] += c * dvz * dy;
+      g[8] += c * dvz * dz;
+    }
+    w.gxx[i] = g[0];
+    w.gxy[i] = g[1];
+    w.gxz[i] = g[2];
+    w.gyx[i] = g[3];
+    w.gyy[i] = g[4];
+    w.gyz[i] = g[5];
+    w.gzx[i] = g[6];
+    w.gzy[i] = g[7];
+    w.gzz[i] = g[8];
+    // MODEL.md §4, continuity: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇_i W_ij = −ρ_i tr(∇v)_i.
+    rates.density_rate[i] = -rho[i] * (g[0] + g[4] + g[8]);
+  }
+}
+
+}  // namespace
+
+void continuity_and_velocity_gradient(const ParticleSet& particles, const NeighbourList& list,
+                                      const SphOptions& options,
+                                      std::span<const std::uint8_t> prescribed, int threads,
+                                      SphWorkspace& work, SphRates& rates) {
+  const std::size_t n = particles.size();
+  const std::size_t pairs = list.interactions();
+  work.gradient_factor.resize(pairs);
+  if (options.tensile_correction) work.tensile_weight.resize(pairs);
+  for (auto* v : {&work.gxx, &work.gxy, &work.gxz, &work.gyx, &work.gyy, &work.gyz, &work.gzx,
+                  &work.gzy, &work.gzz})
+    v->assign(n, 0.0);
+  rates.resize(n);
+  with_kernel(options.kernel, [&](auto kernel) {
+    loop<decltype(kernel)>(particles, list, options, prescribed, threads, work, rates);
+  });
+}
+
+}  // namespace fourpop

@@ -1,0 +1,193 @@
+#include "fourpop/sph/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "fourpop/error.hpp"
+#include "fourpop/integrate/kick_drift_kick.hpp"
+#include "fourpop/io/snapshot.hpp"
+#include "fourpop/scenario/collision_bodies.hpp"
+#include "fourpop/sph/conserved_quantities.hpp"
+
+namespace fourpop {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double norm(const Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 plus(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+
+void append(ParticleSet& to, const ParticleSet& from) {
+  for (std::size_t i = 0; i < from.size(); ++i) to.push_back_from(from, i);
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::map<std::string, std::string> numerics_choices(const Numerics& n) {
+  return {
+      {"kernel", kernel_name(n.kernel)},
+      {"smoothing_length", "h = " + number(n.smoothing_length_factor) +
+                               " dx, fixed per run; h is HALF the kernel support (support 2h)"},
+      {"pair_smoothing_length", "arithmetic mean (h_i + h_j)/2"},
+      {"continuity", "integrated dρ/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇W_ij (no kernel sum)"},
+      {"momentum", "antisymmetric σ_i/ρ_i² + σ_j/ρ_j² form"},
+      {"artificial_viscosity", "Monaghan 1992, approaching pairs, α = " +
+                                   number(n.viscosity_alpha) + ", β = " +
+                                   number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h"},
+      {"tensile_correction",
+       n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
+                                  ", n = " + number(n.tensile_exponent) + ", W(Δp) at Δp = dx"
+                            : "off"},
+      {"stress_rate", "Hooke + Jaumann, dS/dt = 2μ(ε̇ − tr ε̇/3) + ΩS − SΩ, Ω = ½(∇v − ∇vᵀ)"},
+      {"moduli", "K(φ) and μ(φ) at the particle's current φ = ρ/ρ_s for stress rate and c_l"},
+      {"von_mises", "S → f S, f = min(Y²/(3 J2), 1), J2 = ½ S:S, after every stress update"},
+      {"porosity_eos", "update_porosity at φ = ρ/ρ_s; history committed on accepted steps only"},
+      {"phi_above_max", "Σ = ∞ for φ >= φ_max: the branch stays elastic, Y = ∞ (no shear limit)"},
+      {"integrator",
+       "kick-drift-kick, one rate evaluation per step at the predicted state, second order"},
+      {"time_step",
+       "min of C h/(c_l + 0.6(α c_l + β μ_max)), C sqrt(h/|a|), δ ρ/|dρ/dt|, "
+       "δ (sqrt(3 J2(S)) + Y)/sqrt(3 J2(dS/dt)); C = " +
+           number(n.courant_factor) + ", δ = " + number(n.max_relative_change)},
+      {"step_rejection", "reject and retry when the end-of-step limit < dt/" +
+                             number(KickDriftKick::kRejectionRatio) + "; growth <= " +
+                             number(KickDriftKick::kGrowthFactor) + " per step"},
+      {"min_time_step_s", number(n.min_time_step_s)},
+      {"neighbour_search",
+       "sparse Morton-sorted cell list, cell = support; full CSR list rebuilt every evaluation "
+       "and shared by both loops; particle set re-sorted every 25 steps"},
+      {"removal", "particles beyond " + number(n.removal_radius_m) +
+                      " m from the initial centre of mass are removed after each step"},
+      {"setup", "cubic lattices; target lattice offset (dx/2, 0, 0), projectile (dx/2, dx/2, "
+                "dx/2) from the centres; outermost layers dx apart on the line of centres"},
+      {"threads", std::to_string(resolve_threads(n.threads))},
+  };
+}
+
+SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
+                          std::stop_token stop) {
+  validate_spec(spec);
+  const auto wall_start = Clock::now();
+  MaterialParameters material = material_preset(spec.material.preset);
+  apply_material_overrides(material, spec.material.overrides);
+
+  SimulationResult result;
+  result.material = material;
+  {
+    CollisionBodies bodies = make_collision_bodies(spec, material);
+    result.bodies.target_particles = bodies.target_particles;
+    result.bodies.projectile_particles = bodies.projectile_particles;
+    for (std::size_t i = 0; i < bodies.particles.size(); ++i)
+      (bodies.particles.body[i] == std::uint8_t(BodyId::target)
+           ? result.bodies.target_mass_kg
+           : result.bodies.projectile_mass_kg) += bodies.particles.mass[i];
+    result.initial = bodies.particles;
+    result.particles = std::move(bodies.particles);
+  }
+  const Vec3 centre = centre_of_mass(result.initial);
+  const Vec3 momentum0 = linear_momentum(result.initial);
+  const Vec3 angular0 = angular_momentum(result.initial, centre);
+  const double mass = total_mass(result.initial);
+  const double end = spec.end_time_s;
+
+  KickDriftKick stepper(result.particles, material, spec.numerics);
+
+  // Snapshots k = 0 .. count−1 at t_k = end·k/(count−1) (one snapshot: at the end).
+  const std::uint32_t snapshots = spec.snapshots.count;
+  std::uint32_t next_snapshot = 0;
+  auto snapshot_time = [&](std::uint32_t k) {
+    return snapshots <= 1 ? end : end * double(k) / double(snapshots - 1);
+  };
+  auto write_due_snapshots = [&](bool final_state) {
+    while (next_snapshot < snapshots &&
+           (final_state || stepper.time() >= snapshot_time(next_snapshot) * (1 - 1e-12))) {
+      write_snapshot(spec.snapshots.directory, next_snapshot, stepper.time(), result.particles,
+                     material);
+      ++next_snapshot;
+    }
+  };
+  write_due_snapshots(false);
+
+  const auto loop_start = Clock::now();
+  auto last_report = loop_start;
+  double last_report_time = 0;
+  double recent_rate = 0;  // simulated s per wall s
+  std::uint64_t particle_steps = 0;
+  double neighbour_sum = 0;
+  auto report = [&](Clock::time_point now) {
+    if (!progress) return;
+    const double wall = std::chrono::duration<double>(now - last_report).count();
+    if (wall > 0 && stepper.time() > last_report_time)
+      recent_rate = (stepper.time() - last_report_time) / wall;
+    SimulationProgress p;
+    p.simulated_time_s = stepper.time();
+    p.end_time_s = end;
+    p.step = stepper.steps();
+    p.particles = result.particles.size();
+    p.eta_s = recent_rate > 0 ? (end - stepper.time()) / recent_rate : 0;
+    progress(p);
+    last_report = now;
+    last_report_time = stepper.time();
+  };
+  report(loop_start);
+
+  while (stepper.time() < end * (1 - 1e-12)) {
+    if (stop.stop_requested()) throw Cancelled();
+    double max_dt = end - stepper.time();
+    if (next_snapshot < snapshots)
+      max_dt = std::min(max_dt, std::max(snapshot_time(next_snapshot) - stepper.time(), 0.0));
+    if (!(max_dt > 0)) max_dt = end - stepper.time();
+    particle_steps += result.particles.size();
+    neighbour_sum += result.particles.size() == 0
+                         ? 0.0
+                         : double(stepper.neighbour_list().interactions()) /
+                               double(result.particles.size());
+    stepper.step(max_dt);
+    ParticleSet gone = stepper.remove_beyond(centre, spec.numerics.removal_radius_m);
+    if (gone.size()) append(result.removed, gone);
+    write_due_snapshots(false);
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_report).count() >= 0.5) report(now);
+  }
+  write_due_snapshots(true);
+  const double loop_wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
+  report(Clock::now());
+
+  SimulationDiagnostics& d = result.diagnostics;
+  d.steps = stepper.steps();
+  d.rejected_steps = stepper.rejected_steps();
+  d.simulated_time_s = stepper.time();
+  d.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  d.removed_particles = result.removed.size();
+  const Vec3 momentum1 = plus(linear_momentum(result.particles), linear_momentum(result.removed));
+  const Vec3 angular1 =
+      plus(angular_momentum(result.particles, centre), angular_momentum(result.removed, centre));
+  const double momentum_scale = mass * spec.velocity_mps;
+  d.linear_momentum_error = norm(minus(momentum1, momentum0)) / momentum_scale;
+  d.angular_momentum_error =
+      norm(minus(angular1, angular0)) /
+      std::max(norm(angular0),
+               momentum_scale * (spec.target.radius_m + spec.projectile.radius_m));
+  d.min_time_step_s = stepper.min_step_taken();
+  d.particle_steps_per_s = loop_wall > 0 ? double(particle_steps) / loop_wall : 0;
+  d.threads = std::uint32_t(stepper.threads());
+  const PhaseTimes& t = stepper.phase_times();
+  d.neighbour_time_s = t.neighbours_s;
+  d.force_time_s = t.forces_s;
+  d.material_time_s = t.material_s;
+  d.integration_time_s = t.integration_s;
+  d.mean_neighbours = d.steps ? neighbour_sum / double(d.steps) : 0;
+  return result;
+}
+
+}  // namespace fourpop

@@ -1,0 +1,107 @@
+#include "fourpop/sph/solid_body_rates.hpp"
+
+#include <cmath>
+
+#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/sph/artificial_stress.hpp"
+#include "fourpop/sph/deviatoric_stress.hpp"
+
+namespace fourpop {
+
+SphOptions SphOptions::from(const Numerics& n) {
+  SphOptions o;
+  o.kernel = n.kernel;
+  o.viscosity_alpha = n.viscosity_alpha;
+  o.viscosity_beta = n.viscosity_beta;
+  o.tensile_correction = n.tensile_correction;
+  o.tensile_epsilon = n.tensile_epsilon;
+  o.tensile_exponent = n.tensile_exponent;
+  o.smoothing_length_factor = n.smoothing_length_factor;
+  return o;
+}
+
+namespace {
+template <class F>
+void for_each_rate_array(SphRates& r, F&& f) {
+  for (auto* v : {&r.ax, &r.ay, &r.az, &r.density_rate, &r.sxx_rate, &r.syy_rate, &r.sxy_rate,
+                  &r.sxz_rate, &r.syz_rate, &r.max_viscous_mu, &r.sound_speed})
+    f(*v);
+}
+}  // namespace
+
+void SphRates::resize(std::size_t n) {
+  for_each_rate_array(*this, [n](std::vector<double>& v) { v.resize(n, 0.0); });
+}
+
+void SphRates::permute(const std::vector<std::uint32_t>& order) {
+  for_each_rate_array(*this, [&order](std::vector<double>& v) {
+    std::vector<double> sorted(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = v[order[k]];
+    v.swap(sorted);
+  });
+}
+
+void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameters& material,
+                                   const SphOptions& options,
+                                   std::span<const std::uint8_t> prescribed, int threads,
+                                   SphWorkspace& w, SphRates& rates) {
+  const std::size_t n = p.size();
+  for (auto* v : {&w.axx, &w.ayy, &w.azz, &w.axy, &w.axz, &w.ayz}) v->resize(n);
+  if (options.tensile_correction)
+    for (auto* v : {&w.rxx, &w.ryy, &w.rzz, &w.rxy, &w.rxz, &w.ryz}) v->assign(n, 0.0);
+  if (w.gxx.size() != n)
+    for (auto* v : {&w.gxx, &w.gxy, &w.gxz, &w.gyx, &w.gyy, &w.gyz, &w.gzx, &w.gzy, &w.gzz})
+      v->assign(n, 0.0);
+  rates.resize(n);
+  const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
+  const double matrix_density = material.matrix_density_kgpm3;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho = p.density[i];
+    const double phi = rho / matrix_density;  // MODEL.md §2, φ = ρ/ρ_s
+    // The moduli at the particle's current φ (MODEL.md §4, "the particle's current modulus").
+    const double bulk = bulk_modulus(phi, material);
+    const double shear = shear_modulus(phi, material);
+    rates.sound_speed[i] = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
+    const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
+    if (prescribed.empty() || !prescribed[i]) {
+      VelocityGradient g;
+      g.g[0][0] = w.gxx[i];
+      g.g[0][1] = w.gxy[i];
+      g.g[0][2] = w.gxz[i];
+      g.g[1][0] = w.gyx[i];
+      g.g[1][1] = w.gyy[i];
+      g.g[1][2] = w.gyz[i];
+      g.g[2][0] = w.gzx[i];
+      g.g[2][1] = w.gzy[i];
+      g.g[2][2] = w.gzz[i];
+      const Deviator ds = jaumann_stress_rate(g, s, shear);
+      rates.sxx_rate[i] = ds.xx;
+      rates.syy_rate[i] = ds.yy;
+      rates.sxy_rate[i] = ds.xy;
+      rates.sxz_rate[i] = ds.xz;
+      rates.syz_rate[i] = ds.yz;
+    }
+    // σ = −p I + S (MODEL.md §2), divided by ρ² for the momentum equation.
+    const SymmetricTensor sigma{-p.pressure[i] + s.xx, -p.pressure[i] + s.yy,
+                                -p.pressure[i] + s.zz(), s.xy, s.xz, s.yz};
+    const double inv_rho2 = 1.0 / (rho * rho);
+    w.axx[i] = sigma.xx * inv_rho2;
+    w.ayy[i] = sigma.yy * inv_rho2;
+    w.azz[i] = sigma.zz * inv_rho2;
+    w.axy[i] = sigma.xy * inv_rho2;
+    w.axz[i] = sigma.xz * inv_rho2;
+    w.ayz[i] = sigma.yz * inv_rho2;
+    if (tensile) {
+      const SymmetricTensor r = artificial_stress(sigma, rho, options.tensile_epsilon);
+      w.rxx[i] = r.xx;
+      w.ryy[i] = r.yy;
+      w.rzz[i] = r.zz;
+      w.rxy[i] = r.xy;
+      w.rxz[i] = r.xz;
+      w.ryz[i] = r.yz;
+    }
+  }
+}
+
+}  // namespace fourpop
