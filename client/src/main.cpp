@@ -1,14 +1,13 @@
-// fourpop: the command-line client (DESIGN.md §3). Commands arrive with issues 4 and 5.
-#include <CLI/CLI.hpp>
+// fourpop: the command-line client (DESIGN.md §3). Everything lives in the client library.
+#include <unistd.h>
+
 #include <iostream>
 
+#include "cli.hpp"
+
 int main(int argc, char** argv) {
-  CLI::App app{"fourpop: run porous-aggregate collisions and query their catalogue"};
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  std::cerr << "fourpop: no commands are implemented in this build\n";
-  return 1;
+  // Before any other thread exists, so every later thread inherits the blocked Ctrl-C.
+  fourpop::client::Interrupts interrupts;
+  return fourpop::client::run_cli(argc, argv, std::cout, std::cerr, isatty(STDOUT_FILENO) == 1,
+                                  isatty(STDERR_FILENO) == 1, &interrupts);
 }

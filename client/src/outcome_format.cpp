@@ -1,0 +1,217 @@
+#include "outcome_format.hpp"
+
+#include <sstream>
+
+#include "grpc/convert.hpp"
+
+namespace fourpop::client {
+namespace {
+
+std::string count(std::uint64_t n) { return std::to_string(n); }
+
+struct NamedPopulation {
+  const char* name;
+  const v1::Population& population;
+};
+
+std::vector<NamedPopulation> populations(const v1::Outcome& o) {
+  return {{"largest", o.largest()},
+          {"second", o.second()},
+          {"power_law", o.power_law()},
+          {"sub_resolution", o.sub_resolution()}};
+}
+
+const char* const kPopulationColumns[] = {
+    "mass_kg", "particles", "fragments", "filling_factor_mean", "filling_factor_min",
+    "filling_factor_max", "translational_energy_j", "rotational_energy_j",
+    "vibrational_energy_j", "speed_mps", "radius_m", "projectile_fraction"};
+
+std::vector<std::string> population_cells(const v1::Population& p,
+                                          std::string (*number)(double)) {
+  return {number(p.mass_kg()),
+          count(p.particles()),
+          count(p.fragments()),
+          number(p.filling_factor_mean()),
+          number(p.filling_factor_min()),
+          number(p.filling_factor_max()),
+          number(p.translational_energy_j()),
+          number(p.rotational_energy_j()),
+          number(p.vibrational_energy_j()),
+          number(p.speed_mps()),
+          number(p.radius_m()),
+          number(p.projectile_fraction())};
+}
+
+}  // namespace
+
+std::string describe_spec(const v1::CollisionSpec& s) {
+  std::ostringstream line;
+  line << "target r = " << readable(s.target().radius_m()) << " m, φ = "
+       << readable(s.target().filling_factor()) << "; projectile r = "
+       << readable(s.projectile().radius_m()) << " m, φ = "
+       << readable(s.projectile().filling_factor()) << "; v0 = " << readable(s.velocity_mps())
+       << " m/s, b = " << readable(s.impact_parameter_m())
+       << " m, Δx = " << readable(s.lattice_spacing_m())
+       << " m, end time " << readable(s.end_time_s()) << " s";
+  return line.str();
+}
+
+void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
+  out << "outcome" << (o.job_id().empty() ? std::string() : " of job " + o.job_id()) << '\n';
+  out << "  " << describe_spec(o.spec()) << "\n\n";
+
+  TextTable table({"population", "mass kg", "particles", "fragments", "φ mean", "φ min", "φ max",
+                   "E_trans J", "E_rot J", "E_vib J", "speed m/s", "radius m", "proj. frac"},
+                  {false, true, true, true, true, true, true, true, true, true, true, true, true});
+  for (const auto& [name, population] : populations(o)) {
+    std::vector<std::string> row{name};
+    for (auto& cell : population_cells(population, readable)) row.push_back(std::move(cell));
+    table.add_row(std::move(row));
+  }
+  table.print(out);
+
+  const auto& c = o.classification();
+  out << "\nclassification\n"
+      << "  broad:   " << v1::BroadClass_Name(c.broad()) << '\n'
+      << "  Güttler: " << v1::GuttlerType_Name(c.guttler())
+      << (c.transition() ? " (within tolerance of a class boundary)" : "") << '\n'
+      << "  tolerances: relative mass " << readable(c.mass_tolerance()) << ", ejected particles < "
+      << c.max_ejected_particles() << ", debris mass fraction " << readable(c.debris_mass_tolerance())
+      << '\n';
+  if (!c.reason().empty()) out << "  reason:  " << c.reason() << '\n';
+
+  const auto& fit = o.power_law_fit();
+  out << "\npower-law fit  m_cum(m_f) = (m_f/μ_pw)^κ\n";
+  if (fit.valid()) {
+    out << "  κ = " << readable(fit.kappa()) << ", μ_pw = " << readable(fit.mu_pw())
+        << ", R² = " << readable(fit.r_squared()) << ", " << fit.fit_points()
+        << " fragments in [" << readable(fit.fit_min_mass_kg()) << ", "
+        << readable(fit.fit_max_mass_kg()) << "] kg\n";
+  } else {
+    out << "  no fit (" << fit.fragment_masses_kg_size()
+        << " power-law fragments, too few to fit)\n";
+  }
+
+  const auto& e = o.energy();
+  out << "\nenergy budget\n";
+  TextTable energy({"frame", "initial J", "final J", "dissipated J"}, {false, true, true, true});
+  energy.add_row({"centre of mass", readable(e.initial_j()), readable(e.final_j()),
+                  readable(e.dissipated_j())});
+  energy.add_row({"lab", readable(e.lab_initial_j()), readable(e.lab_final_j()),
+                  readable(e.lab_dissipated_j())});
+  energy.print(out, "  ");
+  out << "  removed particles: " << readable(o.removed_mass_kg()) << " kg carrying "
+      << readable(e.removed_j()) << " J\n";
+
+  const auto& t = o.mass_transfer();
+  out << "\nmass transfer\n"
+      << "  projectile mass in largest: " << readable(t.projectile_mass_in_largest_kg()) << " kg\n"
+      << "  target mass in second:      " << readable(t.target_mass_in_second_kg()) << " kg\n";
+
+  const auto& i = o.initial();
+  out << "\ninitial bodies\n"
+      << "  target:     " << readable(i.target_mass_kg()) << " kg, " << i.target_particles()
+      << " particles\n"
+      << "  projectile: " << readable(i.projectile_mass_kg()) << " kg, "
+      << i.projectile_particles() << " particles\n";
+
+  const auto& d = o.diagnostics();
+  out << "\ndiagnostics\n"
+      << "  steps " << d.steps() << " (" << d.rejected_steps() << " rejected), simulated "
+      << readable(d.simulated_time_s()) << " s in " << readable(d.wall_time_s()) << " s wall, "
+      << d.threads() << " threads\n"
+      << "  particles " << d.particles() << " (" << d.removed_particles() << " removed), "
+      << readable(d.particle_steps_per_s()) << " particle-steps/s, smallest step "
+      << readable(d.min_time_step_s()) << " s\n"
+      << "  conservation: linear momentum " << readable(d.linear_momentum_error())
+      << ", angular momentum " << readable(d.angular_momentum_error()) << " (relative)\n";
+
+  const auto& p = o.provenance();
+  if (!p.code_version().empty() || !p.created_at().empty()) {
+    out << "\nprovenance\n  code " << p.code_version() << ", material "
+        << p.material().preset() << ", created " << p.created_at() << '\n';
+  }
+}
+
+std::vector<std::string> outcome_csv_header() {
+  std::vector<std::string> header{"job_id",
+                                  "target_radius_m",
+                                  "target_filling_factor",
+                                  "projectile_radius_m",
+                                  "projectile_filling_factor",
+                                  "velocity_mps",
+                                  "impact_parameter_m",
+                                  "lattice_spacing_m",
+                                  "end_time_s",
+                                  "material_preset"};
+  for (const char* population : {"largest", "second", "power_law", "sub_resolution"})
+    for (const char* column : kPopulationColumns)
+      header.push_back(std::string(population) + "_" + column);
+  for (const char* column :
+       {"kappa", "mu_pw", "fit_r_squared", "fit_points", "fit_valid", "broad", "guttler",
+        "transition", "initial_energy_j", "final_energy_j", "dissipated_energy_j",
+        "lab_initial_energy_j", "lab_final_energy_j", "lab_dissipated_energy_j",
+        "removed_mass_kg", "projectile_mass_in_largest_kg", "target_mass_in_second_kg",
+        "target_mass_kg", "projectile_mass_kg", "target_particles", "projectile_particles",
+        "steps", "simulated_time_s", "wall_time_s", "final_particles",
+        "linear_momentum_error", "angular_momentum_error", "code_version", "created_at"})
+    header.push_back(column);
+  return header;
+}
+
+std::vector<std::string> outcome_csv_row(const v1::Outcome& o) {
+  const auto& s = o.spec();
+  std::vector<std::string> row{o.job_id(),
+                               exact(s.target().radius_m()),
+                               exact(s.target().filling_factor()),
+                               exact(s.projectile().radius_m()),
+                               exact(s.projectile().filling_factor()),
+                               exact(s.velocity_mps()),
+                               exact(s.impact_parameter_m()),
+                               exact(s.lattice_spacing_m()),
+                               exact(s.end_time_s()),
+                               s.material().preset()};
+  for (const auto& [name, population] : populations(o))
+    for (auto& cell : population_cells(population, exact)) row.push_back(std::move(cell));
+  const auto& fit = o.power_law_fit();
+  const auto& c = o.classification();
+  const auto& e = o.energy();
+  const auto& t = o.mass_transfer();
+  const auto& i = o.initial();
+  const auto& d = o.diagnostics();
+  for (auto& cell : std::vector<std::string>{
+           exact(fit.kappa()), exact(fit.mu_pw()), exact(fit.r_squared()),
+           count(fit.fit_points()), fit.valid() ? "true" : "false",
+           v1::BroadClass_Name(c.broad()), v1::GuttlerType_Name(c.guttler()),
+           c.transition() ? "true" : "false", exact(e.initial_j()), exact(e.final_j()),
+           exact(e.dissipated_j()), exact(e.lab_initial_j()), exact(e.lab_final_j()),
+           exact(e.lab_dissipated_j()), exact(o.removed_mass_kg()),
+           exact(t.projectile_mass_in_largest_kg()), exact(t.target_mass_in_second_kg()),
+           exact(i.target_mass_kg()), exact(i.projectile_mass_kg()), count(i.target_particles()),
+           count(i.projectile_particles()), count(d.steps()), exact(d.simulated_time_s()),
+           exact(d.wall_time_s()), count(d.particles()), exact(d.linear_momentum_error()),
+           exact(d.angular_momentum_error()), o.provenance().code_version(),
+           o.provenance().created_at()})
+    row.push_back(std::move(cell));
+  return row;
+}
+
+std::string json_text(const google::protobuf::Message& message, bool pretty) {
+  std::string text = api::to_json(message, pretty);
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+void print_outcome(std::ostream& out, const v1::Outcome& outcome, Format format) {
+  switch (format) {
+    case Format::table: print_outcome_table(out, outcome); break;
+    case Format::json: out << json_text(outcome, true) << '\n'; break;
+    case Format::jsonl: out << json_text(outcome, false) << '\n'; break;
+    case Format::csv:
+      write_csv_row(out, outcome_csv_header());
+      write_csv_row(out, outcome_csv_row(outcome));
+      break;
+  }
+}
+
+}  // namespace fourpop::client

@@ -1,0 +1,31 @@
+#pragma once
+// How an outcome record (fourpop.v1.Outcome) is shown: a readable four-population table, one
+// flat CSV row, or protobuf JSON.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "fourpop/v1/collision.pb.h"
+#include "output.hpp"
+
+namespace fourpop::client {
+
+// One line: bodies, v0, b, Δx, end time.
+std::string describe_spec(const v1::CollisionSpec& spec);
+
+// The four-population table, then classification, power-law fit, energy budget (centre-of-mass
+// and lab frames), mass transfer, initial bodies, diagnostics and provenance.
+void print_outcome_table(std::ostream& out, const v1::Outcome& outcome);
+
+// Flat columns: spec parameters, then the main outcome quantities. Column names are the
+// catalogue's (e.g. velocity_mps, largest_mass_kg, kappa) so a query --filter reads the same.
+std::vector<std::string> outcome_csv_header();
+std::vector<std::string> outcome_csv_row(const v1::Outcome& outcome);
+
+// Protobuf JSON (snake_case names) without a trailing newline; pretty = indented.
+std::string json_text(const google::protobuf::Message& message, bool pretty);
+
+// Prints one outcome in `format` (table, json pretty, jsonl one line, csv header + row).
+void print_outcome(std::ostream& out, const v1::Outcome& outcome, Format format);
+
+}  // namespace fourpop::client
