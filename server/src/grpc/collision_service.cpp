@@ -1,0 +1,345 @@
+#include "grpc/collision_service.hpp"
+
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "catalogue/sqlite.hpp"
+#include "fourpop/error.hpp"
+#include "grpc/convert.hpp"
+
+namespace fourpop::server {
+namespace {
+
+constexpr const char* kServiceName = "fourpop.v1.CollisionService";
+// Responses stay below the clients' default 4 MiB receive limit with room for framing.
+constexpr std::size_t kMaxResponseBytes = 3 * 1024 * 1024 + 512 * 1024;
+
+// Runs a handler body and maps the domain's exceptions onto status codes (DESIGN.md §4).
+template <typename Body>
+grpc::Status guarded(const char* method, Body&& body) {
+  try {
+    return body();
+  } catch (const SpecError& error) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, error.what()};
+  } catch (const InvalidArgument& error) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, error.what()};
+  } catch (const NotFound& error) {
+    return {grpc::StatusCode::NOT_FOUND, error.what()};
+  } catch (const ResourceExhausted& error) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, error.what()};
+  } catch (const FailedPrecondition& error) {
+    return {grpc::StatusCode::FAILED_PRECONDITION, error.what()};
+  } catch (const catalogue::DatabaseError& error) {
+    spdlog::error("{}: catalogue error: {}", method, error.what());
+    const int primary = error.code() & 0xff;
+    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
+      return {grpc::StatusCode::UNAVAILABLE, "the catalogue is busy, retry"};
+    return {grpc::StatusCode::INTERNAL, std::string("catalogue error: ") + error.what()};
+  } catch (const std::exception& error) {
+    spdlog::error("{}: {}", method, error.what());
+    return {grpc::StatusCode::INTERNAL, error.what()};
+  }
+}
+
+v1::JobState to_proto(JobState state) {
+  switch (state) {
+    case JobState::queued: return v1::QUEUED;
+    case JobState::running: return v1::RUNNING;
+    case JobState::succeeded: return v1::SUCCEEDED;
+    case JobState::failed: return v1::FAILED;
+    case JobState::cancelled: return v1::CANCELLED;
+  }
+  return v1::JOB_STATE_UNSPECIFIED;
+}
+
+std::vector<JobState> states_from_proto(const google::protobuf::RepeatedField<int>& states,
+                                        const char* field) {
+  std::vector<JobState> out;
+  for (int i = 0; i < states.size(); ++i) {
+    const auto state = job_state_from_name(v1::JobState_Name(static_cast<v1::JobState>(states[i])));
+    if (!state)
+      throw InvalidArgument(std::string(field) + "[" + std::to_string(i) + "]",
+                            "must be one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED");
+    out.push_back(*state);
+  }
+  return out;
+}
+
+SubmittedSpec submitted_spec(const v1::CollisionSpec& message) {
+  return {api::from_proto(message), message.has_numerics() && message.numerics().has_threads()};
+}
+
+v1::Outcome outcome_from_json(const std::string& json) {
+  v1::Outcome outcome;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;  // an outcome written by a newer daemon still reads
+  const auto status = google::protobuf::util::JsonStringToMessage(json, &outcome, options);
+  if (!status.ok()) throw std::runtime_error("stored outcome unreadable: " + std::string(status.message()));
+  return outcome;
+}
+
+std::string read_file(const std::string& path, const char* what) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(std::string("cannot read the ") + what + " " + path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+v1::Job to_proto(const Job& job) {
+  v1::Job out;
+  out.set_id(job.id);
+  out.set_state(to_proto(job.state));
+  *out.mutable_spec() = api::to_proto(job.spec);
+  out.set_priority(job.priority);
+  out.set_sweep_id(job.sweep_id);
+  out.set_created_at(job.created_at);
+  out.set_started_at(job.started_at);
+  out.set_finished_at(job.finished_at);
+  out.set_error(job.error);
+  out.set_attempts(job.attempts);
+  auto* progress = out.mutable_progress();
+  progress->set_simulated_time_s(job.progress.simulated_time_s);
+  const double end_time = job.progress.end_time_s > 0 ? job.progress.end_time_s : job.spec.end_time_s;
+  progress->set_end_time_s(end_time);
+  progress->set_step(job.progress.step);
+  progress->set_particles(job.progress.particles);
+  progress->set_eta_s(std::isfinite(job.progress.eta_s) ? job.progress.eta_s : 0.0);
+  double fraction = end_time > 0 ? job.progress.simulated_time_s / end_time : 0.0;
+  if (job.state == JobState::succeeded) fraction = 1.0;
+  progress->set_fraction(std::clamp(fraction, 0.0, 1.0));
+  return out;
+}
+
+grpc::Status CollisionServiceImpl::SubmitCollision(grpc::ServerContext* context,
+                                                   const v1::SubmitCollisionRequest* request,
+                                                   v1::SubmitCollisionResponse* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("SubmitCollision", [&] {
+    if (!request->has_spec()) throw SpecError("spec", "a collision spec is required");
+    const auto submitted = jobs_.submit(submitted_spec(request->spec()), request->priority());
+    *response->mutable_job() = to_proto(submitted.job);
+    response->set_duplicate(submitted.duplicate);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::SubmitSweep(grpc::ServerContext* context,
+                                               const v1::SubmitSweepRequest* request,
+                                               v1::SubmitSweepResponse* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("SubmitSweep", [&] {
+    if (!request->has_base()) throw SpecError("base", "a base collision spec is required");
+    const auto& grid = request->grid();
+    SweepAxes axes;
+    axes.velocity_mps.assign(grid.velocity_mps().begin(), grid.velocity_mps().end());
+    axes.target_radius_m.assign(grid.target_radius_m().begin(), grid.target_radius_m().end());
+    axes.projectile_radius_m.assign(grid.projectile_radius_m().begin(), grid.projectile_radius_m().end());
+    axes.target_filling_factor.assign(grid.target_filling_factor().begin(), grid.target_filling_factor().end());
+    axes.projectile_filling_factor.assign(grid.projectile_filling_factor().begin(),
+                                          grid.projectile_filling_factor().end());
+    axes.impact_parameter_m.assign(grid.impact_parameter_m().begin(), grid.impact_parameter_m().end());
+    const auto result = jobs_.submit_sweep(submitted_spec(request->base()), axes, request->priority(),
+                                           api::to_json(grid, false));
+    response->set_sweep_id(result.sweep_id);
+    for (const auto& submitted : result.jobs) *response->add_jobs() = to_proto(submitted.job);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
+                                          v1::Job* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("GetJob", [&] {
+    *response = to_proto(jobs_.get(request->job_id()));
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
+                                            const v1::WatchJobRequest* request,
+                                            grpc::ServerWriter<v1::Job>* writer) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("WatchJob", [&]() -> grpc::Status {
+    std::string last_sent;
+    std::uint64_t seen = jobs_.change_count();
+    auto last_write = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    for (;;) {
+      const Job job = jobs_.get(request->job_id());
+      const v1::Job message = to_proto(job);
+      std::string serialized = message.SerializeAsString();
+      if (serialized != last_sent) {
+        // At most a few updates a second; a transition into a final state always goes out.
+        const auto now = std::chrono::steady_clock::now();
+        if (is_finished(job.state) || now - last_write >= std::chrono::milliseconds(250)) {
+          if (!writer->Write(message)) return grpc::Status::CANCELLED;
+          last_sent = std::move(serialized);
+          last_write = now;
+        }
+      }
+      if (is_finished(job.state)) return grpc::Status::OK;
+      if (context->IsCancelled()) return grpc::Status::CANCELLED;
+      if (jobs_.stopping()) return {grpc::StatusCode::UNAVAILABLE, "the daemon is stopping"};
+      seen = jobs_.wait_for_change(seen, std::chrono::milliseconds(250));
+    }
+  });
+}
+
+grpc::Status CollisionServiceImpl::CancelJob(grpc::ServerContext* context,
+                                             const v1::CancelJobRequest* request, v1::Job* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("CancelJob", [&] {
+    *response = to_proto(jobs_.cancel(request->job_id()));
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::ListJobs(grpc::ServerContext* context,
+                                            const v1::ListJobsRequest* request,
+                                            v1::ListJobsResponse* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("ListJobs", [&] {
+    catalogue::ListJobsQuery query;
+    query.states = states_from_proto(request->states(), "states");
+    query.sweep_id = request->sweep_id();
+    query.page_size = request->page_size();
+    query.page_token = request->page_token();
+    const auto result = jobs_.catalogue().list_jobs(query);
+    for (const auto& job : result.jobs) *response->add_jobs() = to_proto(job);
+    response->set_next_page_token(result.next_page_token);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::QueryCatalogue(grpc::ServerContext* context,
+                                                  const v1::QueryCatalogueRequest* request,
+                                                  v1::QueryCatalogueResponse* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("QueryCatalogue", [&] {
+    catalogue::CatalogueQuery query;
+    for (int i = 0; i < request->filters_size(); ++i) {
+      const auto& filter = request->filters(i);
+      catalogue::RangeCondition range{filter.field(), std::nullopt, std::nullopt};
+      if (filter.has_min()) range.min = filter.min();
+      if (filter.has_max()) range.max = filter.max();
+      query.ranges.push_back(std::move(range));
+    }
+    for (int i = 0; i < request->broad_size(); ++i) {
+      const auto value = static_cast<v1::BroadClass>(request->broad(i));
+      if (value == v1::BROAD_CLASS_UNSPECIFIED || !v1::BroadClass_IsValid(value))
+        throw InvalidArgument("broad[" + std::to_string(i) + "]", "must be STICKING, BOUNCING or FRAGMENTATION");
+      query.broad.push_back(v1::BroadClass_Name(value));
+    }
+    for (int i = 0; i < request->guttler_size(); ++i) {
+      const auto value = static_cast<v1::GuttlerType>(request->guttler(i));
+      if (value == v1::GUTTLER_TYPE_UNSPECIFIED || !v1::GuttlerType_IsValid(value))
+        throw InvalidArgument("guttler[" + std::to_string(i) + "]", "must be a Güttler type S1_S3 ... F3 or a transition");
+      query.guttler.push_back(v1::GuttlerType_Name(value));
+    }
+    query.states = states_from_proto(request->states(), "states");
+    query.order_by = request->order_by();
+    query.descending = request->descending();
+    query.page_size = request->page_size();
+    query.page_token = request->page_token();
+    // A page of large outcomes (fragments included) may not fit one response: shrink the page
+    // until it does; the next-page token carries the offset, so paging stays exact.
+    for (;;) {
+      response->Clear();
+      const auto result = jobs_.catalogue().query(query);
+      for (const auto& entry : result.entries) {
+        auto* out = response->add_entries();
+        *out->mutable_job() = to_proto(entry.job);
+        if (!entry.outcome_json.empty()) {
+          *out->mutable_outcome() = outcome_from_json(entry.outcome_json);
+          if (!request->include_fragments()) out->mutable_outcome()->clear_fragments();
+        }
+      }
+      response->set_next_page_token(result.next_page_token);
+      response->set_total(result.total);
+      if (response->ByteSizeLong() <= kMaxResponseBytes || result.entries.size() <= 1) break;
+      query.page_size = static_cast<std::uint32_t>(result.entries.size() / 2);
+    }
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::GetOutcome(grpc::ServerContext* context,
+                                              const v1::GetOutcomeRequest* request,
+                                              v1::Outcome* response) {
+  if (auto status = auth_.check(*context); !status.ok()) return status;
+  return guarded("GetOutcome", [&] {
+    const Job job = jobs_.get(request->job_id());
+    if (job.state != JobState::succeeded)
+      throw FailedPrecondition("job " + job.id + " is " + job_state_name(job.state) +
+                               (job.state == JobState::failed ? ": " + job.error : std::string()) +
+                               "; only a SUCCEEDED job has an outcome");
+    *response = outcome_from_json(jobs_.catalogue().outcome_json(job.id));
+    return grpc::Status::OK;
+  });
+}
+
+ApiServer::ApiServer(JobService& jobs, ApiServerOptions options)
+    : jobs_(jobs), options_(std::move(options)), auth_(options_.token) {}
+
+ApiServer::~ApiServer() { shutdown(std::chrono::milliseconds(0)); }
+
+void ApiServer::start() {
+  const bool tls = !options_.tls_cert_file.empty() || !options_.tls_key_file.empty();
+  if (tls && (options_.tls_cert_file.empty() || options_.tls_key_file.empty()))
+    throw std::runtime_error("TLS needs both --tls-cert and --tls-key");
+  if (!is_loopback_address(options_.listen) && !options_.token)
+    throw std::runtime_error("refusing to listen on " + options_.listen +
+                             " (not loopback) without --auth-token-file");
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (tls) {
+    grpc::SslServerCredentialsOptions ssl;
+    ssl.pem_key_cert_pairs.push_back({read_file(options_.tls_key_file, "TLS key"),
+                                      read_file(options_.tls_cert_file, "TLS certificate")});
+    credentials = grpc::SslServerCredentials(ssl);
+    if (auth_.enabled()) {
+      processor_ = std::make_shared<BearerTokenProcessor>(auth_);
+      credentials->SetAuthMetadataProcessor(processor_);
+    }
+  } else {
+    // Never a metadata processor here: on insecure credentials it aborts the process. The
+    // handlers check the token themselves.
+    credentials = grpc::InsecureServerCredentials();
+  }
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  service_ = std::make_unique<CollisionServiceImpl>(jobs_, auth_);
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options_.listen, credentials, &port_);
+  builder.RegisterService(service_.get());
+  builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_receive_bytes));
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) {
+    server_.reset();
+    throw std::runtime_error("cannot listen on " + options_.listen);
+  }
+  auto* health = server_->GetHealthCheckService();
+  health->SetServingStatus(true);
+  health->SetServingStatus(kServiceName, true);
+  spdlog::info("listening on {} (port {}, {}{})", options_.listen, port_, tls ? "TLS" : "plaintext",
+               auth_.enabled() ? ", bearer token required" : "");
+}
+
+void ApiServer::shutdown(std::chrono::milliseconds deadline) {
+  if (!server_) return;
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  // With a deadline: open Watch streams would otherwise hold Shutdown forever.
+  server_->Shutdown(std::chrono::system_clock::now() + deadline);
+  server_->Wait();
+  server_.reset();
+}
+
+}  // namespace fourpop::server

@@ -1,0 +1,13 @@
+#include "job/core_runner.hpp"
+
+#include "fourpop/collision.hpp"
+
+namespace fourpop::server {
+
+CollisionRunner core_collision_runner() {
+  return [](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop) {
+    return run_collision(spec, progress, stop);
+  };
+}
+
+}  // namespace fourpop::server

@@ -1,0 +1,354 @@
+#include "job/job_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cinttypes>
+#include <filesystem>
+#include <cstdio>
+#include <sstream>
+
+#include "fourpop/error.hpp"
+#include "grpc/convert.hpp"
+
+namespace fourpop::server {
+namespace {
+
+// SpecError::what() is "field: message"; a sweep re-raises it with the grid point in front.
+std::string spec_error_message(const SpecError& error) {
+  const std::string what = error.what();
+  const std::string prefix = error.field() + ": ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
+
+template <typename Values>
+std::vector<double> or_base(const Values& values, double base) {
+  if (values.empty()) return {base};
+  return {values.begin(), values.end()};
+}
+
+}  // namespace
+
+std::uint64_t sweep_size(const SweepAxes& axes) {
+  std::uint64_t size = 1;
+  for (const auto* axis : {&axes.velocity_mps, &axes.target_radius_m, &axes.projectile_radius_m,
+                           &axes.target_filling_factor, &axes.projectile_filling_factor,
+                           &axes.impact_parameter_m}) {
+    const std::uint64_t n = axis->empty() ? 1 : axis->size();
+    if (size > UINT64_MAX / n) return UINT64_MAX;
+    size *= n;
+  }
+  return size;
+}
+
+std::vector<CollisionSpec> expand_sweep(const CollisionSpec& base, const SweepAxes& axes) {
+  std::vector<CollisionSpec> points;
+  for (double v : or_base(axes.velocity_mps, base.velocity_mps))
+    for (double rt : or_base(axes.target_radius_m, base.target.radius_m))
+      for (double rp : or_base(axes.projectile_radius_m, base.projectile.radius_m))
+        for (double ft : or_base(axes.target_filling_factor, base.target.filling_factor))
+          for (double fp : or_base(axes.projectile_filling_factor, base.projectile.filling_factor))
+            for (double b : or_base(axes.impact_parameter_m, base.impact_parameter_m)) {
+              CollisionSpec point = base;
+              point.velocity_mps = v;
+              point.target.radius_m = rt;
+              point.projectile.radius_m = rp;
+              point.target.filling_factor = ft;
+              point.projectile.filling_factor = fp;
+              point.impact_parameter_m = b;
+              points.push_back(std::move(point));
+            }
+  return points;
+}
+
+JobService::JobService(catalogue::Catalogue& catalogue, CollisionRunner runner,
+                       JobServiceOptions options)
+    : catalogue_(catalogue),
+      runner_(std::move(runner)),
+      options_(std::move(options)),
+      id_generator_(std::random_device{}()) {
+  if (options_.workers == 0) options_.workers = 1;
+}
+
+JobService::~JobService() { stop(); }
+
+void JobService::start() {
+  {
+    std::lock_guard lock(mutex_);
+    if (started_) return;
+    started_ = true;
+    stopping_ = false;
+  }
+  const int requeued = catalogue_.requeue_running("requeued at daemon start: it was RUNNING when the previous daemon stopped");
+  if (requeued > 0) spdlog::warn("requeued {} job(s) left RUNNING by the previous daemon", requeued);
+  for (unsigned i = 0; i < options_.workers; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+  spdlog::info("{} worker(s) started, {} thread(s) per job", options_.workers, options_.threads_per_job);
+}
+
+void JobService::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    if (!started_) return;
+    stopping_ = true;
+    for (auto& [id, running] : running_) running.stop.request_stop();
+  }
+  work_available_.notify_all();
+  notify_change();
+  for (auto& worker : workers_)
+    if (worker.joinable()) worker.join();
+  workers_.clear();
+  std::lock_guard lock(mutex_);
+  started_ = false;
+}
+
+bool JobService::stopping() {
+  std::lock_guard lock(mutex_);
+  return stopping_;
+}
+
+std::string JobService::new_id(const char* prefix) {
+  std::lock_guard lock(id_mutex_);
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%s-%012" PRIx64, prefix, static_cast<std::uint64_t>(id_generator_() & 0xffffffffffffull));
+  return buffer;
+}
+
+CollisionSpec JobService::resolve(const SubmittedSpec& submitted, const std::string& job_id) {
+  CollisionSpec spec = submitted.spec;
+  if (!spec.snapshots.directory.empty()) {
+    const std::filesystem::path requested(spec.snapshots.directory);
+    if (options_.data_dir.empty())
+      throw SpecError("snapshots.directory",
+                      "this daemon has no --data-dir, so it writes no snapshots (leave it empty)");
+    if (requested.is_absolute() || std::any_of(requested.begin(), requested.end(),
+                                               [](const auto& part) { return part == ".."; }))
+      throw SpecError("snapshots.directory",
+                      "must be a relative path without '..' (it is placed under the daemon's data directory)");
+    spec.snapshots.directory =
+        (std::filesystem::path(options_.data_dir) / "snapshots" / job_id / requested).string();
+  }
+  // The thread count becomes part of the stored spec, so a job shows (and its provenance records)
+  // what it ran with, whatever --threads-per-job the daemon has later.
+  if (!submitted.threads_set) spec.numerics.threads = options_.threads_per_job;
+  return spec;
+}
+
+void JobService::check_limits(const CollisionSpec& spec, const std::string& where) {
+  validate_spec(spec, kMaxParticlesPerRun);  // field ranges: SpecError -> INVALID_ARGUMENT
+  const std::uint64_t particles = estimated_particle_count(spec);
+  if (particles > options_.max_particles)
+    throw ResourceExhausted(where + "about " + std::to_string(particles) +
+                            " particles exceed this daemon's --max-particles " +
+                            std::to_string(options_.max_particles) +
+                            " (raise lattice_spacing_m or shrink the bodies)");
+}
+
+catalogue::Submitted JobService::submit(const SubmittedSpec& submitted, int priority) {
+  const std::string id = new_id("job");
+  const CollisionSpec spec = resolve(submitted, id);
+  check_limits(spec, "");
+  catalogue::NewJob job{id, spec, api::canonical_spec_json(spec),
+                        api::to_json(api::to_proto(spec), false), priority};
+  auto results = catalogue_.submit({job}, options_.code_version, options_.max_queued);
+  if (!results.front().duplicate) {
+    spdlog::info("job {} queued (priority {})", results.front().job.id, priority);
+    notify_change();
+    work_available_.notify_one();
+  }
+  return results.front();
+}
+
+SweepResult JobService::submit_sweep(const SubmittedSpec& base, const SweepAxes& axes,
+                                     int priority, const std::string& grid_json) {
+  const std::uint64_t size = sweep_size(axes);
+  if (size > options_.max_queued)
+    throw ResourceExhausted("the sweep has " + std::to_string(size) +
+                            " points, more than --max-queued " + std::to_string(options_.max_queued));
+  if (!base.spec.snapshots.directory.empty())
+    throw SpecError("snapshots.directory", "sweeps write no snapshots (leave it empty)");
+  const CollisionSpec base_spec = resolve(base, "");
+  const auto points = expand_sweep(base_spec, axes);
+  std::vector<catalogue::NewJob> jobs;
+  std::map<std::string, std::size_t> seen;  // canonical spec -> first index (repeated grid values)
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& point = points[i];
+    std::ostringstream where;
+    where << "sweep point " << i << " (velocity_mps=" << point.velocity_mps
+          << ", target.radius_m=" << point.target.radius_m
+          << ", projectile.radius_m=" << point.projectile.radius_m
+          << ", target.filling_factor=" << point.target.filling_factor
+          << ", projectile.filling_factor=" << point.projectile.filling_factor
+          << ", impact_parameter_m=" << point.impact_parameter_m << "): ";
+    try {
+      check_limits(point, where.str());
+    } catch (const SpecError& error) {
+      throw SpecError(error.field(), where.str() + spec_error_message(error));
+    }
+    std::string canonical = api::canonical_spec_json(point);
+    if (!seen.emplace(canonical, i).second) continue;
+    jobs.push_back({new_id("job"), point, std::move(canonical),
+                    api::to_json(api::to_proto(point), false), priority});
+  }
+  catalogue::SweepRecord sweep{new_id("sweep"), api::to_json(api::to_proto(base_spec), false),
+                               grid_json.empty() ? std::string("{}") : grid_json};
+  SweepResult result{sweep.id, catalogue_.submit(jobs, options_.code_version, options_.max_queued, sweep)};
+  spdlog::info("sweep {} submitted: {} point(s)", sweep.id, result.jobs.size());
+  notify_change();
+  work_available_.notify_all();
+  return result;
+}
+
+Job JobService::cancel(const std::string& job_id, std::chrono::milliseconds wait) {
+  {
+    std::lock_guard lock(mutex_);
+    const auto running = running_.find(job_id);
+    if (running == running_.end()) {
+      // Claims happen under mutex_, so a job not in running_ cannot start while we look.
+      if (catalogue_.record_cancelled(job_id, "cancelled by request while queued")) {
+        spdlog::info("job {} cancelled while queued", job_id);
+        notify_change();
+        return catalogue_.get_job(job_id);
+      }
+      Job job = catalogue_.get_job(job_id);  // NotFound for an unknown id
+      if (job.state == JobState::cancelled) return job;
+      if (job.state == JobState::running)
+        throw FailedPrecondition("job " + job_id + " is RUNNING in another daemon");
+      throw FailedPrecondition("job " + job_id + " is already " + job_state_name(job.state));
+    }
+    running->second.cancel_requested = true;
+    running->second.stop.request_stop();
+    spdlog::info("job {} asked to stop", job_id);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  std::uint64_t seen = change_count();
+  for (;;) {
+    Job job = catalogue_.get_job(job_id);
+    if (is_finished(job.state) || std::chrono::steady_clock::now() >= deadline) return job;
+    seen = wait_for_change(seen, std::chrono::milliseconds(100));
+  }
+}
+
+std::uint64_t JobService::change_count() {
+  std::lock_guard lock(change_mutex_);
+  return change_count_;
+}
+
+std::uint64_t JobService::wait_for_change(std::uint64_t seen, std::chrono::milliseconds timeout) {
+  if (stopping()) return change_count();
+  std::unique_lock lock(change_mutex_);
+  changed_.wait_for(lock, timeout, [&] { return change_count_ != seen; });
+  return change_count_;
+}
+
+void JobService::notify_change() {
+  {
+    std::lock_guard lock(change_mutex_);
+    ++change_count_;
+  }
+  changed_.notify_all();
+}
+
+void JobService::worker_loop(unsigned index) {
+  spdlog::debug("worker {} started", index);
+  for (;;) {
+    std::optional<Job> job;
+    std::stop_source stop;
+    {
+      std::unique_lock lock(mutex_);
+      if (stopping_) break;
+      try {
+        job = catalogue_.claim_next();
+      } catch (const std::exception& error) {
+        spdlog::error("worker {}: cannot claim a job: {}", index, error.what());
+      }
+      if (!job) {
+        // Polls once a second as well, for jobs another process put into the same catalogue.
+        work_available_.wait_for(lock, std::chrono::seconds(1));
+        continue;
+      }
+      running_.emplace(job->id, RunningJob{stop, false});
+    }
+    notify_change();
+    run_job(*job, stop);
+    {
+      std::lock_guard lock(mutex_);
+      running_.erase(job->id);
+    }
+    notify_change();
+  }
+  spdlog::debug("worker {} stopped", index);
+}
+
+void JobService::run_job(const Job& job, std::stop_source stop) {
+  const std::string& id = job.id;
+  spdlog::info("job {} running (attempt {})", id, job.attempts);
+  auto last_write = std::chrono::steady_clock::now() - options_.progress_interval;
+  const ProgressCallback progress = [&](const SimulationProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_write < options_.progress_interval) return;
+    last_write = now;
+    try {
+      catalogue_.record_progress(id, JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s});
+      notify_change();
+    } catch (const std::exception& error) {
+      // Progress is advisory: a failed write must not fail the run.
+      spdlog::warn("job {}: progress not stored: {}", id, error.what());
+    }
+  };
+  auto cancel_requested = [&] {
+    std::lock_guard lock(mutex_);
+    const auto running = running_.find(id);
+    return running != running_.end() && running->second.cancel_requested;
+  };
+  auto fail = [&](const std::string& message) {
+    spdlog::warn("job {} failed: {}", id, message);
+    try {
+      catalogue_.record_failure(id, message);
+    } catch (const std::exception& error) {
+      spdlog::error("job {}: failure not stored: {}", id, error.what());
+    }
+  };
+  try {
+    Outcome outcome = runner_(job.spec, progress, stop.get_token());
+    if (cancel_requested()) {
+      catalogue_.record_cancelled(id, "cancelled by request while running (its run had just finished)");
+      spdlog::info("job {} cancelled", id);
+      return;
+    }
+    v1::Outcome message = api::to_proto(outcome);
+    message.set_job_id(id);
+    try {
+      catalogue_.record_success(id, message);
+      spdlog::info("job {} succeeded ({} steps, {:.1f} s wall)", id, outcome.diagnostics.steps,
+                   outcome.diagnostics.wall_time_s);
+    } catch (const FailedPrecondition& error) {
+      spdlog::warn("{}", error.what());
+    } catch (const catalogue::DatabaseError& error) {
+      fail(std::string("the outcome could not be stored: ") + error.what());
+    }
+  } catch (const Cancelled&) {
+    try {
+      if (cancel_requested()) {
+        catalogue_.record_cancelled(id, "cancelled by request while running");
+        spdlog::info("job {} cancelled", id);
+      } else {
+        catalogue_.requeue(id, "requeued: the daemon stopped while it ran");
+        spdlog::info("job {} interrupted by shutdown, back in the queue", id);
+      }
+    } catch (const std::exception& error) {
+      spdlog::error("job {}: cancellation not stored: {}", id, error.what());
+    }
+  } catch (const SpecError& error) {
+    fail(std::string("invalid spec: ") + error.what());
+  } catch (const SimulationError& error) {
+    fail(std::string("simulation failed: ") + error.what());
+  } catch (const InvariantViolation& error) {
+    fail(std::string("analysis invariant violated (a bug, please report): ") + error.what());
+  } catch (const std::exception& error) {
+    fail(std::string("internal error: ") + error.what());
+  } catch (...) {
+    fail("internal error: unknown exception");
+  }
+}
+
+}  // namespace fourpop::server

@@ -1,0 +1,134 @@
+#pragma once
+// The job service of fourpopd: submission (validation, caps, dedup, sweeps), the worker pool that
+// runs queued jobs through the core, cancellation, and change notification for watchers. Plain
+// C++ over the catalogue: the gRPC adapter is a thin layer on top.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <random>
+#include <stop_token>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "catalogue/catalogue.hpp"
+#include "fourpop/analysis/outcome.hpp"
+#include "job/job.hpp"
+
+namespace fourpop::server {
+
+// What a worker calls to run one collision: run_collision in production, a stand-in in tests of
+// the queue. Must throw fourpop::Cancelled soon after `stop` is requested.
+using CollisionRunner =
+    std::function<Outcome(const CollisionSpec&, const ProgressCallback&, std::stop_token)>;
+
+struct JobServiceOptions {
+  unsigned workers = 1;
+  unsigned threads_per_job = 1;  // numerics.threads of a job whose spec does not set it (0 = all cores)
+  std::uint64_t max_particles = kMaxParticlesPerRun;  // per job; more is RESOURCE_EXHAUSTED
+  std::uint64_t max_queued = 10'000;                  // QUEUED jobs; more is RESOURCE_EXHAUSTED
+  std::string code_version = FOURPOP_CODE_VERSION;
+  std::chrono::milliseconds progress_interval{1000};  // at most one progress write per job per interval
+  // Snapshot output goes under <data_dir>/snapshots/<job id>/<spec's snapshots.directory>; with
+  // no data_dir a spec asking for snapshots is refused (a client never picks a server path).
+  std::string data_dir;
+};
+
+// A spec as submitted: whether it named its own thread count decides if threads_per_job applies.
+struct SubmittedSpec {
+  CollisionSpec spec;
+  bool threads_set = false;
+};
+
+// The axes of a sweep (fourpop.v1.SweepGrid): every combination of the non-empty lists.
+struct SweepAxes {
+  std::vector<double> velocity_mps;
+  std::vector<double> target_radius_m;
+  std::vector<double> projectile_radius_m;
+  std::vector<double> target_filling_factor;
+  std::vector<double> projectile_filling_factor;
+  std::vector<double> impact_parameter_m;
+};
+
+struct SweepResult {
+  std::string sweep_id;
+  std::vector<catalogue::Submitted> jobs;  // one per distinct grid point, in grid order
+};
+
+// The cartesian product of the axes over the base spec, velocity varying slowest.
+std::vector<CollisionSpec> expand_sweep(const CollisionSpec& base, const SweepAxes& axes);
+std::uint64_t sweep_size(const SweepAxes& axes);
+
+class JobService {
+ public:
+  JobService(catalogue::Catalogue& catalogue, CollisionRunner runner, JobServiceOptions options);
+  ~JobService();
+  JobService(const JobService&) = delete;
+  JobService& operator=(const JobService&) = delete;
+
+  // Requeues jobs a previous daemon left RUNNING, then starts the workers.
+  void start();
+  // Stops the workers: running jobs are interrupted and go back to QUEUED (not CANCELLED), so the
+  // next start runs them again. Idempotent.
+  void stop();
+
+  // Validates (SpecError naming the field and range; ResourceExhausted for the particle cap and
+  // the queue cap) and writes the job before returning. An identical run already QUEUED, RUNNING
+  // or SUCCEEDED is returned instead, with duplicate = true.
+  catalogue::Submitted submit(const SubmittedSpec& submitted, int priority);
+  // Validates every grid point before writing any; all points are written or none.
+  SweepResult submit_sweep(const SubmittedSpec& base, const SweepAxes& axes, int priority,
+                           const std::string& grid_json);
+
+  // A QUEUED job is CANCELLED at once. A RUNNING job is told to stop and CANCELLED when its run
+  // returns (within about a second); this waits up to `wait` for that. Cancelling a CANCELLED
+  // job returns it; a SUCCEEDED or FAILED one is FailedPrecondition; unknown is NotFound.
+  Job cancel(const std::string& job_id, std::chrono::milliseconds wait = std::chrono::seconds(5));
+
+  Job get(const std::string& job_id) { return catalogue_.get_job(job_id); }
+  catalogue::Catalogue& catalogue() { return catalogue_; }
+  const JobServiceOptions& options() const { return options_; }
+
+  // Change notification for watchers: a counter that grows with every state transition and
+  // stored progress. wait_for_change returns the counter once it differs from `seen`, after
+  // `timeout`, or at once when the service is stopping.
+  std::uint64_t change_count();
+  std::uint64_t wait_for_change(std::uint64_t seen, std::chrono::milliseconds timeout);
+  bool stopping();
+
+ private:
+  struct RunningJob {
+    std::stop_source stop;
+    bool cancel_requested = false;  // by a user (else a stop is the daemon stopping)
+  };
+
+  void worker_loop(unsigned index);
+  void run_job(const Job& job, std::stop_source stop);
+  void notify_change();
+  CollisionSpec resolve(const SubmittedSpec& submitted, const std::string& job_id);
+  void check_limits(const CollisionSpec& spec, const std::string& where);
+  std::string new_id(const char* prefix);
+
+  catalogue::Catalogue& catalogue_;
+  CollisionRunner runner_;
+  JobServiceOptions options_;
+
+  std::mutex mutex_;  // guards running_, stopping_, started_, and orders claims against cancels
+  std::condition_variable work_available_;
+  std::map<std::string, RunningJob> running_;
+  bool stopping_ = false;
+  bool started_ = false;
+  std::vector<std::thread> workers_;
+
+  std::mutex change_mutex_;
+  std::condition_variable changed_;
+  std::uint64_t change_count_ = 0;
+
+  std::mutex id_mutex_;
+  std::mt19937_64 id_generator_;
+};
+
+}  // namespace fourpop::server
