@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "fourpop/io/snapshot.hpp"
 
@@ -199,6 +200,28 @@ TEST_F(SnapshotTest, ReadErrorsNameThePathAndTheProblem) {
     EXPECT_NE(std::string(error.what()).find("/particles/no_such_dataset"), std::string::npos)
         << error.what();
   }
+}
+
+// Several simulations run in one process (DESIGN.md §4), so concurrent snapshots must neither
+// crash nor mix up their files.
+TEST_F(SnapshotTest, ConcurrentWritersAndReadersKeepTheirOwnFiles) {
+  constexpr int kThreads = 4;
+  std::vector<std::thread> threads;
+  std::vector<int> failures(kThreads, 0);
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      const std::string directory = (directory_ / ("job" + std::to_string(t))).string();
+      for (std::uint32_t index = 0; index < 3; ++index) {
+        const ParticleSet written = random_particles(200 + 10 * t, 100 * t + index);
+        write_snapshot(directory, index, t + 0.5 * index, written, MaterialParameters{});
+        const Snapshot read = read_snapshot(snapshot_path(directory, index));
+        if (read.particles.x != written.x || read.particles.id != written.id ||
+            read.time_s != t + 0.5 * index)
+          ++failures[t];
+      }
+    });
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(failures[t], 0) << "thread " << t;
 }
 
 TEST_F(SnapshotTest, RefusesArraysOfDifferentLengths) {

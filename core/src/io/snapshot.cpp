@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -216,9 +217,15 @@ void write_h5(const std::string& path, std::uint32_t index, double time_s,
   if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0) fail(path, "cannot flush file");
 }
 
+// The shortest decimal that reads back as the same double ("0.1", not "0.10000000000000001").
+std::string shortest_decimal(double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
+
 std::string xdmf_text(const std::string& h5_name, double time_s, std::size_t n) {
   std::ostringstream xml;
-  xml.precision(17);
   const auto data_item = [&](const std::string& dataset, int columns, const char* number_type,
                              int precision) {
     xml << "        <DataItem Dimensions=\"" << n;
@@ -235,10 +242,10 @@ std::string xdmf_text(const std::string& h5_name, double time_s, std::size_t n) 
   };
   xml << "<?xml version=\"1.0\" ?>\n"
       << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-      << "<Xdmf Version=\"3.0\">\n"
+      << "<Xdmf Version=\"2.0\">\n"
       << "  <Domain>\n"
       << "    <Grid Name=\"particles\" GridType=\"Uniform\">\n"
-      << "      <Time Value=\"" << time_s << "\"/>\n"
+      << "      <Time Value=\"" << shortest_decimal(time_s) << "\"/>\n"
       << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
       << "\" NodesPerElement=\"1\"/>\n"
       << "      <Geometry GeometryType=\"XYZ\">\n";
@@ -338,6 +345,30 @@ std::string read_string_attribute(hid_t location, const char* name, const std::s
   return value;
 }
 
+// Opens a snapshot file and its /particles group for reading.
+struct OpenParticles {
+  Hid file{-1, H5Fclose};
+  Hid group{-1, H5Gclose};
+};
+std::unique_ptr<OpenParticles> open_particles(const std::string& h5_path) {
+  if (!std::filesystem::exists(h5_path))
+    throw std::runtime_error("snapshot " + h5_path + ": no such file");
+  if (H5Fis_hdf5(h5_path.c_str()) <= 0) fail_format(h5_path, "not an HDF5 file");
+  auto open = std::make_unique<OpenParticles>();
+  open->file.reset(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!open->file.valid()) fail(h5_path, "cannot open file");
+  if (H5Lexists(open->file.get(), kGroup, H5P_DEFAULT) <= 0)
+    fail_format(h5_path, "missing group /particles");
+  open->group.reset(H5Gopen2(open->file.get(), kGroup, H5P_DEFAULT));
+  if (!open->group.valid()) fail(h5_path, "cannot open group /particles");
+  return open;
+}
+
+herr_t collect_link_name(hid_t, const char* name, const H5L_info_t*, void* names) {
+  static_cast<std::vector<std::string>*>(names)->emplace_back(name);
+  return 0;
+}
+
 }  // namespace
 
 std::string snapshot_path(const std::string& directory, std::uint32_t index) {
@@ -387,72 +418,39 @@ void write_snapshot(const std::string& directory, std::uint32_t index, double ti
 
 Snapshot read_snapshot(const std::string& h5_path) {
   SilenceHdf5Errors silence;
-  if (!std::filesystem::exists(h5_path))
-    throw std::runtime_error("snapshot " + h5_path + ": no such file");
-  if (H5Fis_hdf5(h5_path.c_str()) <= 0) fail_format(h5_path, "not an HDF5 file");
-  Hid file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) fail(h5_path, "cannot open file");
-
-  const std::string format = read_string_attribute(file.get(), "format", h5_path);
+  const auto open = open_particles(h5_path);
+  const hid_t file = open->file.get();
+  const std::string format = read_string_attribute(file, "format", h5_path);
   if (format != kFormatName) fail_format(h5_path, "not a fourpop snapshot (no format attribute)");
-  const int version = read_attribute<int>(file.get(), "format_version", H5T_NATIVE_INT, h5_path);
+  const int version = read_attribute<int>(file, "format_version", H5T_NATIVE_INT, h5_path);
   if (version != kSnapshotFormatVersion)
     fail_format(h5_path, "format version " + std::to_string(version) + " (this build reads " +
                              std::to_string(kSnapshotFormatVersion) + ")");
 
   Snapshot snapshot;
-  snapshot.time_s = read_attribute<double>(file.get(), "time_s", H5T_NATIVE_DOUBLE, h5_path);
+  snapshot.time_s = read_attribute<double>(file, "time_s", H5T_NATIVE_DOUBLE, h5_path);
   snapshot.matrix_density_kgpm3 =
-      read_attribute<double>(file.get(), "matrix_density_kgpm3", H5T_NATIVE_DOUBLE, h5_path);
+      read_attribute<double>(file, "matrix_density_kgpm3", H5T_NATIVE_DOUBLE, h5_path);
   const auto n = static_cast<std::size_t>(
-      read_attribute<std::uint64_t>(file.get(), "particle_count", H5T_NATIVE_UINT64, h5_path));
+      read_attribute<std::uint64_t>(file, "particle_count", H5T_NATIVE_UINT64, h5_path));
 
-  if (H5Lexists(file.get(), kGroup, H5P_DEFAULT) <= 0)
-    fail_format(h5_path, "missing group /particles");
-  Hid group(H5Gopen2(file.get(), kGroup, H5P_DEFAULT), H5Gclose);
-  if (!group.valid()) fail(h5_path, "cannot open group /particles");
+  const hid_t group = open->group.get();
 
   ParticleSet& particles = snapshot.particles;
   particles.resize(n);
   std::vector<double> buffer;
   for (const auto& [name, columns] : real_datasets()) {
-    read_dataset(group.get(), name, H5T_NATIVE_DOUBLE, n, columns, buffer, h5_path);
+    read_dataset(group, name, H5T_NATIVE_DOUBLE, n, columns, buffer, h5_path);
     for (const auto& stored : kStoredColumns) {
       if (stored.dataset != name) continue;
       auto& values = particles.*stored.member;
       for (std::size_t i = 0; i < n; ++i) values[i] = buffer[i * columns + stored.column];
     }
   }
-  read_dataset(group.get(), "body", H5T_NATIVE_UINT8, n, 1, particles.body, h5_path);
-  read_dataset(group.get(), "id", H5T_NATIVE_UINT32, n, 1, particles.id, h5_path);
+  read_dataset(group, "body", H5T_NATIVE_UINT8, n, 1, particles.body, h5_path);
+  read_dataset(group, "id", H5T_NATIVE_UINT32, n, 1, particles.id, h5_path);
   return snapshot;
 }
-
-// Opens /particles of a fourpop snapshot for the inspection functions below.
-namespace {
-struct OpenParticles {
-  Hid file{-1, H5Fclose};
-  Hid group{-1, H5Gclose};
-};
-std::unique_ptr<OpenParticles> open_particles(const std::string& h5_path) {
-  if (!std::filesystem::exists(h5_path))
-    throw std::runtime_error("snapshot " + h5_path + ": no such file");
-  if (H5Fis_hdf5(h5_path.c_str()) <= 0) fail_format(h5_path, "not an HDF5 file");
-  auto open = std::make_unique<OpenParticles>();
-  open->file.reset(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!open->file.valid()) fail(h5_path, "cannot open file");
-  if (H5Lexists(open->file.get(), kGroup, H5P_DEFAULT) <= 0)
-    fail_format(h5_path, "missing group /particles");
-  open->group.reset(H5Gopen2(open->file.get(), kGroup, H5P_DEFAULT));
-  if (!open->group.valid()) fail(h5_path, "cannot open group /particles");
-  return open;
-}
-
-herr_t collect_link_name(hid_t, const char* name, const H5L_info_t*, void* names) {
-  static_cast<std::vector<std::string>*>(names)->emplace_back(name);
-  return 0;
-}
-}  // namespace
 
 std::vector<SnapshotDataset> list_snapshot_datasets(const std::string& h5_path) {
   SilenceHdf5Errors silence;
