@@ -39,7 +39,8 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
   provenance.material_preset = spec.material.preset;
   provenance.material = material_to_map(result.material);
   provenance.numerics = spec.numerics;
-  provenance.choices = analysis_choices(options);
+  provenance.choices = numerics_choices(spec.numerics);
+  provenance.choices.merge(analysis_choices(options));  // disjoint names: "analysis.*", "classification.*"
   provenance.created_at = utc_now_rfc3339();
   return outcome;
 }

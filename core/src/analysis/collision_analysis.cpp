@@ -138,15 +138,30 @@ Outcome analyse_collision(const SimulationResult& result, const AnalysisOptions&
   o.removed_mass_kg = removed_mass.value();
   o.mass_transfer = mass_transfer(final_particles, populations);
 
+  // The bodies' masses are re-summed here (compensated) rather than taken from result.bodies:
+  // a naive sum of N equal masses drifts by up to ~εN/4 relative (6e-12 at the reference
+  // geometry's 290k particles), which would trip the 1e-12 mass invariant for no real error.
+  // result.bodies is cross-checked instead: its counts exactly, its masses at kBodiesTolerance.
   const BodyTotals before = body_totals(result.initial, rho_s);
-  o.initial = result.bodies;
-  if (o.initial.target_mass_kg == 0 && o.initial.projectile_mass_kg == 0) {
-    o.initial.target_mass_kg = before.mass[0];
-    o.initial.projectile_mass_kg = before.mass[1];
-  }
-  if (o.initial.target_particles == 0 && o.initial.projectile_particles == 0) {
-    o.initial.target_particles = before.particles[0];
-    o.initial.projectile_particles = before.particles[1];
+  o.initial.target_mass_kg = before.mass[0];
+  o.initial.projectile_mass_kg = before.mass[1];
+  o.initial.target_particles = before.particles[0];
+  o.initial.projectile_particles = before.particles[1];
+  const InitialBodies& reported = result.bodies;
+  if (reported.target_particles + reported.projectile_particles > 0) {
+    // ε N / 4 for N = kMaxParticlesPerRun = 2e7 is 5.5e-10: any naive sum fits under 1e-9.
+    constexpr double kBodiesTolerance = 1e-9;
+    const bool counts_agree = reported.target_particles == o.initial.target_particles &&
+                              reported.projectile_particles == o.initial.projectile_particles;
+    const bool masses_agree =
+        std::abs(reported.target_mass_kg - o.initial.target_mass_kg) <=
+            kBodiesTolerance * o.initial.target_mass_kg &&
+        std::abs(reported.projectile_mass_kg - o.initial.projectile_mass_kg) <=
+            kBodiesTolerance * o.initial.projectile_mass_kg;
+    if (!counts_agree || !masses_agree) {
+      throw InvariantViolation(
+          "analysis: the simulation's body totals disagree with its initial particle state");
+    }
   }
   o.diagnostics = result.diagnostics;
   o.final_particles = final_particles.size();
