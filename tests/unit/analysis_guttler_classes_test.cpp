@@ -61,6 +61,13 @@ TEST(GuttlerClasses, MassTransferS4) {
   EXPECT_EQ(o.mass_transfer.target_mass_in_second_kg, 0);
   EXPECT_EQ(o.classification.broad, BroadClass::sticking);
   EXPECT_EQ(o.classification.guttler, GuttlerType::s4) << o.classification.reason;
+  // The worked example of docs/analysis.md §9: 5 points in the upper decade, κ = Σxy/Σx²
+  // evaluated by hand to 2.2862 (r² 0.9261).
+  EXPECT_TRUE(o.power_law_fit.valid);
+  EXPECT_EQ(o.power_law_fit.fit_points, 5u);
+  EXPECT_NEAR(o.power_law_fit.mu_pw, 10.0 / 33, 1e-14);
+  EXPECT_NEAR(o.power_law_fit.kappa, 2.28623, 1e-5);
+  EXPECT_NEAR(o.power_law_fit.r_squared, 0.92614, 1e-5);
 }
 
 TEST(GuttlerClasses, BouncingWithCompactionB1) {
