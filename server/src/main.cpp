@@ -1,14 +1,142 @@
-// fourpopd: the collision job daemon (DESIGN.md §3). The service itself arrives with issue 5.
+// fourpopd: the collision job daemon (DESIGN.md §3). It owns the SQLite catalogue, runs queued
+// jobs on a worker pool and serves fourpop.v1.CollisionService, grpc.health.v1 and reflection.
+//
+// Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
+// command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
+// start, 2 for a usage error.
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "catalogue/catalogue.hpp"
+#include "catalogue/schema.hpp"
+#include "grpc/auth.hpp"
+#include "grpc/collision_service.hpp"
+#include "job/core_runner.hpp"
+#include "job/job_service.hpp"
+
+namespace {
+
+struct DaemonFlags {
+  std::string listen = "127.0.0.1:50051";
+  std::string db = "var/fourpop.db";
+  unsigned workers = 1;
+  unsigned threads_per_job = 1;
+  std::string data_dir;
+  std::string auth_token_file;
+  std::string tls_cert;
+  std::string tls_key;
+  std::string log_level = "info";
+  std::uint64_t max_particles = 2'000'000;
+  std::uint64_t max_queued = 10'000;
+};
+
+int run(const DaemonFlags& flags) {
+  using namespace fourpop;
+  // Block the stop signals in every thread (threads inherit the mask); this thread alone takes
+  // them with sigwait, so no work ever happens in a signal handler.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  std::optional<std::string> token;
+  if (!flags.auth_token_file.empty()) token = server::read_token_file(flags.auth_token_file);
+
+  const std::filesystem::path db_path(flags.db);
+  if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
+  if (!flags.data_dir.empty()) std::filesystem::create_directories(flags.data_dir);
+
+  catalogue::Catalogue catalogue(flags.db);
+  spdlog::info("catalogue {} (schema version {})", flags.db, catalogue::kSchemaVersion);
+
+  server::JobServiceOptions options;
+  options.workers = flags.workers;
+  options.threads_per_job = flags.threads_per_job;
+  options.max_particles = flags.max_particles;
+  options.max_queued = flags.max_queued;
+  options.data_dir = flags.data_dir.empty() ? std::string()
+                                            : std::filesystem::absolute(flags.data_dir).string();
+  server::JobService jobs(catalogue, server::core_collision_runner(), options);
+
+  server::ApiServerOptions api;
+  api.listen = flags.listen;
+  api.token = token;
+  api.tls_cert_file = flags.tls_cert;
+  api.tls_key_file = flags.tls_key;
+  server::ApiServer server(jobs, api);
+  server.start();  // refuses non-loopback without a token before any job runs
+  jobs.start();
+  spdlog::info("fourpopd {} ready", FOURPOP_CODE_VERSION);
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  spdlog::info("signal {} received: stopping", signal_number);
+  // Stop taking calls first (open Watch streams end at the deadline), then interrupt running
+  // jobs, which go back to QUEUED for the next start, then close the catalogue.
+  server.shutdown(std::chrono::seconds(2));
+  jobs.stop();
+  spdlog::info("stopped cleanly");
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fourpopd: the fourpop collision job daemon (gRPC service; not yet implemented)"};
+  CLI::App app{"fourpopd: the fourpop collision job daemon (gRPC, SQLite catalogue, worker pool)"};
+  DaemonFlags flags;
+  app.add_option("--listen", flags.listen, "address:port to serve on")
+      ->envname("FOURPOPD_LISTEN")->capture_default_str();
+  app.add_option("--db", flags.db, "SQLite catalogue file (created if missing)")
+      ->envname("FOURPOPD_DB")->capture_default_str();
+  app.add_option("--workers", flags.workers, "jobs run at once")
+      ->envname("FOURPOPD_WORKERS")->check(CLI::Range(1u, 256u))->capture_default_str();
+  app.add_option("--threads-per-job", flags.threads_per_job,
+                 "threads of a job whose spec does not set numerics.threads (0 = all cores)")
+      ->envname("FOURPOPD_THREADS_PER_JOB")->check(CLI::Range(0u, 1024u))->capture_default_str();
+  app.add_option("--data-dir", flags.data_dir, "directory for job snapshots (none: snapshots refused)")
+      ->envname("FOURPOPD_DATA_DIR");
+  app.add_option("--auth-token-file", flags.auth_token_file,
+                 "file holding the bearer token clients must send (required off loopback)")
+      ->envname("FOURPOPD_AUTH_TOKEN_FILE")->check(CLI::ExistingFile);
+  app.add_option("--tls-cert", flags.tls_cert, "PEM certificate chain: serve TLS")
+      ->envname("FOURPOPD_TLS_CERT")->check(CLI::ExistingFile);
+  app.add_option("--tls-key", flags.tls_key, "PEM private key of --tls-cert")
+      ->envname("FOURPOPD_TLS_KEY")->check(CLI::ExistingFile);
+  app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error, critical, off")
+      ->envname("FOURPOPD_LOG_LEVEL")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
+      ->capture_default_str();
+  app.add_option("--max-particles", flags.max_particles,
+                 "largest job accepted, in particles (more is RESOURCE_EXHAUSTED)")
+      ->envname("FOURPOPD_MAX_PARTICLES")
+      ->check(CLI::Range(std::uint64_t{1}, fourpop::kMaxParticlesPerRun))->capture_default_str();
+  app.add_option("--max-queued", flags.max_queued, "QUEUED jobs accepted (more is RESOURCE_EXHAUSTED)")
+      ->envname("FOURPOPD_MAX_QUEUED")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;
   }
-  std::cerr << "fourpopd: the job service is not implemented in this build\n";
-  return 1;
+
+  auto logger = spdlog::stderr_color_mt("fourpopd");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(flags.log_level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %^%l%$ %v", spdlog::pattern_time_type::utc);
+  try {
+    return run(flags);
+  } catch (const std::exception& error) {
+    spdlog::critical("cannot run: {}", error.what());
+    return 1;
+  }
 }
