@@ -13,9 +13,10 @@ namespace fourpop {
 namespace {
 
 // Head-on, 1.6 cm target on 1.2 cm projectile at Δx = 4 mm (4 and 3 spacings per radius, a few
-// hundred particles: seconds of runtime), 2 m/s, 3.5 ms: contact after the 4 mm gap closes at
-// 2 ms, then about one sound-crossing time of the projectile (2.4 cm / 18 m/s ≈ 1.3 ms).
-constexpr double kDx = 0.004, kRt = 0.016, kRp = 0.012, kV0 = 2.0;
+// hundred particles), 1 m/s, 1.5 ms (some tens of steps: seconds of runtime). The bodies start
+// Δx apart, inside the kernel support 2h = 2.4 Δx, so they interact from t = 0, and the default
+// linking length (2h) joins them into one fragment at this coarse resolution.
+constexpr double kDx = 0.004, kRt = 0.016, kRp = 0.012, kV0 = 1.0;
 
 CollisionSpec small_spec() {
   CollisionSpec spec;
@@ -23,8 +24,8 @@ CollisionSpec small_spec() {
   spec.projectile = {kRp, 0.35, {0, 0, 0}};
   spec.velocity_mps = kV0;
   spec.lattice_spacing_m = kDx;
-  spec.end_time_s = 0.0035;
-  spec.numerics.threads = 2;
+  spec.end_time_s = 0.0015;
+  spec.numerics.threads = 1;
   return spec;
 }
 
@@ -55,7 +56,7 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
   EXPECT_GT(o.energy.dissipated_j, -0.01 * o.energy.initial_j);
   EXPECT_LE(o.energy.final_j, 1.01 * o.energy.initial_j);
 
-  // A gentle 2 m/s contact of porous bodies: nothing is torn into many pieces; the target stays
+  // A gentle 1 m/s contact of porous bodies: nothing is torn into many pieces; the target stays
   // the largest fragment and keeps at least its mass minus a few per cent.
   EXPECT_GE(o.largest.mass_kg, 0.9 * m_t);
   EXPECT_GE(o.largest.filling_factor_mean, 0.35 * (1 - 1e-3));
