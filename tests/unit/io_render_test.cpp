@@ -118,6 +118,55 @@ TEST(RenderCut, DrawsEachBodyInItsFillingFactorColourOnTheBackground) {
   EXPECT_LT(target_pixels * pixel_area, std::numbers::pi * (kRadius + h) * (kRadius + h));
 }
 
+TEST(RenderCut, ALoneParticleIsADiscOfItsSmoothingLength) {
+  // Three isolated particles of different h and φ: each is drawn as a disc of radius h centred
+  // on its position.
+  ParticleSet particles;
+  particles.resize(3);
+  const double h[3] = {0.01, 0.02, 0.03}, phi[3] = {0.2, 0.35, 0.5}, x[3] = {-0.1, 0.0, 0.1};
+  for (std::size_t i = 0; i < 3; ++i) {
+    particles.x[i] = x[i];
+    particles.mass[i] = 1.0;
+    particles.smoothing_length[i] = h[i];
+    particles.density[i] = phi[i] * kMatrixDensity;
+  }
+  RenderOptions options;
+  options.view_half_width_m = 0.2;
+  options.slab_half_thickness_m = 0.01;
+  const std::string png = temp_png("lone.png");
+  render_cut_png(particles, kMatrixDensity, options, png);
+  const RgbImage image = read_png_rgb(png);
+  fs::remove(png);
+  const CutProjection projection = cut_projection(particles, options);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Rgb colour = filling_factor_colour(phi[i], options);
+    // Pixels fully inside the disc have its exact colour; edge pixels are blends with the
+    // background. The disc's true area lies between the two counts.
+    const double radius_px = h[i] / projection.metres_per_pixel;
+    const int c0 = static_cast<int>(projection.column_of(x[i]) - radius_px) - 2;
+    const int r0 = static_cast<int>(projection.row_of(0.0) - radius_px) - 2;
+    int inside = 0, touched = 0;
+    double column_sum = 0, row_sum = 0;
+    for (int row = r0; row <= r0 + 2 * radius_px + 4; ++row)
+      for (int column = c0; column <= c0 + 2 * radius_px + 4; ++column) {
+        const Rgb pixel = image.pixel(column, row);
+        if (pixel == colour) {
+          ++inside;
+          column_sum += column + 0.5;
+          row_sum += row + 0.5;
+        }
+        touched += pixel != options.background;
+      }
+    const double area_px = std::numbers::pi * radius_px * radius_px;
+    EXPECT_LE(inside, area_px) << "particle " << i;
+    EXPECT_GE(touched, area_px) << "particle " << i;
+    // The blended rim is about one pixel wide.
+    EXPECT_LT(touched - inside, 2 * std::numbers::pi * radius_px * 1.5) << "particle " << i;
+    EXPECT_NEAR(column_sum / inside, projection.column_of(x[i]), 0.5) << "particle " << i;
+    EXPECT_NEAR(row_sum / inside, projection.row_of(0.0), 0.5) << "particle " << i;
+  }
+}
+
 TEST(RenderCut, AutoSlabIsTheMedianSmoothingLengthAndFitsTheBodies) {
   const ParticleSet particles = two_spheres(0.35, 0.35);
   const CutProjection projection = cut_projection(particles, RenderOptions{});
