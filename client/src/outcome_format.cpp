@@ -77,7 +77,8 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << (c.transition() ? " (within tolerance of a class boundary)" : "") << '\n'
       << "  tolerances: relative mass " << readable(c.mass_tolerance()) << ", ejected particles < "
       << c.max_ejected_particles() << ", debris mass fraction " << readable(c.debris_mass_tolerance())
-      << '\n';
+      << ",\n              erosion mass fraction " << readable(c.erosion_mass_fraction())
+      << ", accretion fraction " << readable(c.accretion_fraction()) << '\n';
   if (!c.reason().empty()) out << "  reason:  " << c.reason() << '\n';
 
   const auto& fit = o.power_law_fit();
