@@ -50,6 +50,9 @@ int run(const DaemonFlags& flags) {
 
   std::optional<std::string> token;
   if (!flags.auth_token_file.empty()) token = server::read_token_file(flags.auth_token_file);
+  if (!token && !server::is_loopback_address(flags.listen))
+    throw std::runtime_error("refusing to listen on " + flags.listen +
+                             " (not loopback) without --auth-token-file");
 
   const std::filesystem::path db_path(flags.db);
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());

@@ -187,7 +187,7 @@ grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
       }
       if (is_finished(job.state)) return grpc::Status::OK;
       if (context->IsCancelled()) return grpc::Status::CANCELLED;
-      if (jobs_.stopping()) return {grpc::StatusCode::UNAVAILABLE, "the daemon is stopping"};
+      if (closing_ || jobs_.stopping()) return {grpc::StatusCode::UNAVAILABLE, "the daemon is stopping"};
       seen = jobs_.wait_for_change(seen, std::chrono::milliseconds(250));
     }
   });
@@ -336,6 +336,7 @@ void ApiServer::start() {
 void ApiServer::shutdown(std::chrono::milliseconds deadline) {
   if (!server_) return;
   server_->GetHealthCheckService()->SetServingStatus(false);
+  service_->close();
   // With a deadline: open Watch streams would otherwise hold Shutdown forever.
   server_->Shutdown(std::chrono::system_clock::now() + deadline);
   server_->Wait();

@@ -4,6 +4,7 @@
 // SpecError / InvalidArgument -> INVALID_ARGUMENT, NotFound -> NOT_FOUND, ResourceExhausted ->
 // RESOURCE_EXHAUSTED, FailedPrecondition -> FAILED_PRECONDITION, a busy database -> UNAVAILABLE.
 // Simulations run on the worker pool only, never on a gRPC thread.
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -20,6 +21,8 @@ v1::Job to_proto(const Job& job);
 class CollisionServiceImpl final : public v1::CollisionService::Service {
  public:
   CollisionServiceImpl(JobService& jobs, const TokenCheck& auth) : jobs_(jobs), auth_(auth) {}
+  // Ends open Watch streams (UNAVAILABLE) so a shutdown need not wait for its deadline.
+  void close() { closing_ = true; }
 
   grpc::Status SubmitCollision(grpc::ServerContext* context, const v1::SubmitCollisionRequest* request,
                                v1::SubmitCollisionResponse* response) override;
@@ -41,6 +44,7 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
  private:
   JobService& jobs_;
   const TokenCheck& auth_;
+  std::atomic<bool> closing_{false};
 };
 
 struct ApiServerOptions {
