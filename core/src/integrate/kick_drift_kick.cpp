@@ -46,11 +46,11 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   if (!options_.prescribed.empty() && options_.prescribed.size() != p_.size())
     throw std::invalid_argument("KickDriftKick: prescribed flags must match the particle count");
   if (options_.resort_interval > 0) resort();
-  update_pressure_and_yield(p_, material_, options_.prescribed, true, threads_);
+  update_pressure_and_yield(p_, material_, options_.prescribed, true, team());
   if (options_.boundary_update) options_.boundary_update(p_);
   evaluate_rates(rates_);
   check_finite("initial state");
-  limit_ = time_step_limit(p_, rates_, material_, numerics_, options_.prescribed, threads_);
+  limit_ = time_step_limit(p_, rates_, material_, numerics_, options_.prescribed, team());
   proposed_dt_ = limit_.dt_s;
 }
 
@@ -61,7 +61,7 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
   for (double h : p_.smoothing_length) max_h = std::max(max_h, h);
   if (n > 0) {
     cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
-    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, threads_, list_);
+    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_);
   } else {
     list_.offsets.assign(1, 0);
     list_.neighbours.clear();
@@ -69,13 +69,13 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
   times_.neighbours_s += seconds_since(start);
 
   start = Clock::now();
-  continuity_and_velocity_gradient(p_, list_, sph_, options_.prescribed, threads_, work_, out);
+  continuity_and_velocity_gradient(p_, list_, sph_, options_.prescribed, team(), work_, out);
   times_.forces_s += seconds_since(start);
   start = Clock::now();
-  stress_rates_and_stress_terms(p_, material_, sph_, options_.prescribed, threads_, work_, out);
+  stress_rates_and_stress_terms(p_, material_, sph_, options_.prescribed, team(), work_, out);
   times_.material_s += seconds_since(start);
   start = Clock::now();
-  momentum_equation(p_, list_, sph_, options_.prescribed, threads_, work_, out);
+  momentum_equation(p_, list_, sph_, options_.prescribed, team(), work_, out);
   times_.forces_s += seconds_since(start);
   times_.evaluations += 1;
   times_.particle_evaluations += n;
@@ -128,7 +128,7 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt2 = 0.5 * dt * dt;
     const SphRates& r = rates_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(team())
     for (std::size_t i = 0; i < n; ++i) {
       if (!fixed.empty() && fixed[i]) {
         p_.x[i] = x0_[i] + dt * vx0_[i];
@@ -153,13 +153,13 @@ double KickDriftKick::step(double max_dt) {
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
-    update_pressure_and_yield(p_, material_, fixed, false, threads_);
+    update_pressure_and_yield(p_, material_, fixed, false, team());
     times_.material_s += seconds_since(start);
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
     start = Clock::now();
     const TimeStepLimit trial_limit =
-        time_step_limit(p_, trial_, material_, numerics_, fixed, threads_);
+        time_step_limit(p_, trial_, material_, numerics_, fixed, team());
     times_.integration_s += seconds_since(start);
     if (!(trial_limit.dt_s > 0)) {
       check_finite("predicted state");
@@ -178,7 +178,7 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt = 0.5 * dt;
     const SphRates& t = trial_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(team())
     for (std::size_t i = 0; i < n; ++i) {
       if (!fixed.empty() && fixed[i]) continue;
       // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
@@ -196,7 +196,7 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
-    update_pressure_and_yield(p_, material_, fixed, true, threads_);
+    update_pressure_and_yield(p_, material_, fixed, true, team());
     times_.material_s += seconds_since(start);
     start = Clock::now();
     check_finite("accepted step");
@@ -225,7 +225,7 @@ void KickDriftKick::check_finite(const char* stage) const {
   for (const Field& f : fields) {
     const std::vector<double>& v = *f.values;
     bool bad = false;
-#pragma omp parallel for reduction(|| : bad) schedule(static) num_threads(threads_)
+#pragma omp parallel for reduction(|| : bad) schedule(static) num_threads(team())
     for (std::size_t i = 0; i < n; ++i) bad = bad || !std::isfinite(v[i]);
     if (!bad) continue;
     for (std::size_t i = 0; i < n; ++i)

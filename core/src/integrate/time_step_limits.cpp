@@ -28,6 +28,7 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
   std::vector<std::uint8_t> which(n, 0);
   const double courant = numerics.courant_factor;
   const double delta = numerics.max_relative_change;
+  const double delta_stress = numerics.max_stress_change;
   const double alpha = numerics.viscosity_alpha, beta = numerics.viscosity_beta;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
@@ -55,7 +56,7 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
       const double strength =
           shear_strength(p.density[i] / material.matrix_density_kgpm3, material);
       if (std::isfinite(strength)) {
-        const double t = delta * (std::sqrt(3.0 * second_invariant(s)) + strength) / rate;
+        const double t = delta_stress * (std::sqrt(3.0 * second_invariant(s)) + strength) / rate;
         if (t < best) best = t, limiter = 3;
       }
     }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "fourpop/material/sirono_porosity.hpp"
 
@@ -55,6 +57,48 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
   }
 }
 
+double closest_approach_offset(const std::vector<Vec3>& target,
+                               const std::vector<Vec3>& projectile, double spacing) {
+  // Along the collision axis only the leading particle of each lattice column (fixed y, z)
+  // matters: the rightmost of the target's, the leftmost of the projectile's.
+  auto columns = [spacing](const std::vector<Vec3>& points, bool rightmost) {
+    std::map<std::pair<long, long>, Vec3> out;
+    for (const Vec3& q : points) {
+      const std::pair<long, long> key{std::lround(q[1] / spacing * 2), std::lround(q[2] / spacing * 2)};
+      auto [it, inserted] = out.emplace(key, q);
+      if (!inserted && (rightmost ? q[0] > it->second[0] : q[0] < it->second[0])) it->second = q;
+    }
+    return out;
+  };
+  const auto leading_target = columns(target, true);
+  const auto leading_projectile = columns(projectile, false);
+  // A pair with lateral distance ρ < Δx is exactly Δx apart when the projectile is shifted by
+  // x_t − x_p + sqrt(Δx² − ρ²); the largest such shift keeps every pair at >= Δx.
+  double offset = -std::numeric_limits<double>::infinity();
+  for (const auto& [key_t, t] : leading_target)
+    for (long dj = -3; dj <= 3; ++dj)
+      for (long dk = -3; dk <= 3; ++dk) {
+        const auto it = leading_projectile.find({key_t.first + dj, key_t.second + dk});
+        if (it == leading_projectile.end()) continue;
+        const Vec3& q = it->second;
+        const double lateral2 = (t[1] - q[1]) * (t[1] - q[1]) + (t[2] - q[2]) * (t[2] - q[2]);
+        if (lateral2 >= spacing * spacing) continue;
+        offset = std::max(offset, t[0] - q[0] + std::sqrt(spacing * spacing - lateral2));
+      }
+  if (std::isfinite(offset)) return offset;
+  // No column of one body faces the other (a grazing b): separate the bounding spheres instead.
+  auto outermost = [](const std::vector<Vec3>& points, double y0) {
+    double r2 = 0;
+    for (const Vec3& q : points)
+      r2 = std::max(r2, q[0] * q[0] + (q[1] - y0) * (q[1] - y0) + q[2] * q[2]);
+    return std::sqrt(r2);
+  };
+  double y_p = 0;
+  for (const Vec3& q : projectile) y_p += q[1] / double(projectile.size());
+  const double d = outermost(target, 0) + outermost(projectile, y_p) + spacing;
+  return std::sqrt(std::max(d * d - y_p * y_p, 0.0));
+}
+
 CollisionBodies make_collision_bodies(const CollisionSpec& spec,
                                       const MaterialParameters& material) {
   const double dx = spec.lattice_spacing_m;
@@ -62,22 +106,12 @@ CollisionBodies make_collision_bodies(const CollisionSpec& spec,
   std::vector<Vec3> target = lattice_sphere(spec.target.radius_m, dx, kTargetLatticeOffset);
   std::vector<Vec3> projectile =
       lattice_sphere(spec.projectile.radius_m, dx, kProjectileLatticeOffset);
-  auto outermost = [](const std::vector<Vec3>& points) {
-    double r2 = 0;
-    for (const Vec3& p : points) r2 = std::max(r2, p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    return std::sqrt(r2);
-  };
-  // Centre distance = outermost layer radii + Δx: by the triangle inequality no pair of
-  // particles is closer than Δx, and the pair on the line of centres is Δx apart.
-  const double distance = outermost(target) + outermost(projectile) + dx;
   const double b = spec.impact_parameter_m;
+  for (Vec3& q : projectile) q[1] += b;
   CollisionBodies bodies;
   bodies.target_centre = {0, 0, 0};
-  bodies.projectile_centre = {std::sqrt(std::max(distance * distance - b * b, 0.0)), b, 0};
-  for (Vec3& p : projectile)
-    for (int a = 0; a < 3; ++a) p[std::size_t(a)] += bodies.projectile_centre[std::size_t(a)];
-  // If b is so large that the centres are nearly level in x, distance − b² → the projectile
-  // sits beside the target; validate_spec keeps b < r_t + r_p.
+  bodies.projectile_centre = {closest_approach_offset(target, projectile, dx), b, 0};
+  for (Vec3& q : projectile) q[0] += bodies.projectile_centre[0];
   append_body(bodies.particles, target, bodies.target_centre, {0, 0, 0},
               spec.target.angular_velocity_radps, spec.target.filling_factor, dx, h,
               BodyId::target, material);

@@ -13,7 +13,7 @@ namespace {
 
 // Spec fields in spec-path form. Ranges are what the model and the code can honour, not what
 // is cheap: the particle-count limit below bounds the cost.
-constexpr std::array<ParameterDeclaration, 22> kSpecParameters{{
+constexpr std::array<ParameterDeclaration, 23> kSpecParameters{{
     {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
     {"target.filling_factor", "1", 0.0, 0.58, false, false, "target filling factor (< φ_max)"},
     {"target.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "target spin, per component"},
@@ -34,7 +34,9 @@ constexpr std::array<ParameterDeclaration, 22> kSpecParameters{{
     {"numerics.linking_length_factor", "1", 0.0, 10.0, false, true, "linking length / h"},
     {"numerics.threads", "1", 0.0, 1024.0, true, true, "threads (0 = all cores)"},
     {"numerics.min_time_step_s", "s", 0.0, 1.0, false, true, "time-step floor"},
-    {"numerics.max_relative_change", "1", 0.0, 1.0, false, true, "per-step change limit"},
+    {"numerics.max_relative_change", "1", 0.0, 1.0, false, true, "per-step |Δρ|/ρ limit"},
+    {"numerics.max_stress_change", "1", 0.0, 1.0, false, true,
+     "per-step |ΔS| limit relative to (sqrt(3 J2) + Y)"},
     {"snapshots.count", "1", 0.0, 10000.0, true, true, "snapshots"},
 }};
 
@@ -114,6 +116,7 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   check("numerics.threads", n.threads);
   check("numerics.min_time_step_s", n.min_time_step_s);
   check("numerics.max_relative_change", n.max_relative_change);
+  check("numerics.max_stress_change", n.max_stress_change);
   check("snapshots.count", spec.snapshots.count);
   if (spec.snapshots.count > 0 && spec.snapshots.directory.empty())
     throw SpecError("snapshots.directory", "must be set when snapshots.count > 0");

@@ -57,8 +57,9 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
        "kick-drift-kick, one rate evaluation per step at the predicted state, second order"},
       {"time_step",
        "min of C h/(c_l + 0.6(α c_l + β μ_max)), C sqrt(h/|a|), δ ρ/|dρ/dt|, "
-       "δ (sqrt(3 J2(S)) + Y)/sqrt(3 J2(dS/dt)); C = " +
-           number(n.courant_factor) + ", δ = " + number(n.max_relative_change)},
+       "δ_S (sqrt(3 J2(S)) + Y)/sqrt(3 J2(dS/dt)); C = " +
+           number(n.courant_factor) + ", δ = " + number(n.max_relative_change) +
+           ", δ_S = " + number(n.max_stress_change)},
       {"step_rejection", "reject and retry when the end-of-step limit < dt/" +
                              number(KickDriftKick::kRejectionRatio) + "; growth <= " +
                              number(KickDriftKick::kGrowthFactor) + " per step"},

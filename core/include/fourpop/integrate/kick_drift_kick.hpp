@@ -49,6 +49,10 @@ class KickDriftKick {
   static constexpr double kRejectionRatio = 1.5;
   // The proposed step grows by at most this factor per step.
   static constexpr double kGrowthFactor = 1.25;
+  // Below this many particles a step runs on one thread: a dozen parallel regions per step cost
+  // more than they gain, and on a busy machine (several jobs) OpenMP's spin-waiting at each
+  // barrier dominated small runs completely.
+  static constexpr std::size_t kSerialBelow = 6000;
 
   KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                 const Numerics& numerics, StepperOptions options = {});
@@ -66,6 +70,8 @@ class KickDriftKick {
   const TimeStepLimit& last_limit() const noexcept { return limit_; }
   const PhaseTimes& phase_times() const noexcept { return times_; }
   int threads() const noexcept { return threads_; }
+  // Threads used for the current particle count.
+  int team() const noexcept { return p_.size() < kSerialBelow ? 1 : threads_; }
   const NeighbourList& neighbour_list() const noexcept { return list_; }
   const SphRates& rates() const noexcept { return rates_; }
   const std::vector<std::uint8_t>& prescribed() const noexcept { return options_.prescribed; }

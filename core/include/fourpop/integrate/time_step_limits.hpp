@@ -25,8 +25,9 @@ struct TimeStepLimit {
 //   Courant   C h / (c_l + 0.6 (α c_l + β max_j μ_ij))       (Monaghan 1992, viscous signal terms)
 //   force     C sqrt(h / |a|)
 //   density   δ ρ / |dρ/dt|
-//   stress    δ (sqrt(3 J2(S)) + Y(φ)) / sqrt(3 J2(dS/dt))  (von Mises measure, floor = strength)
-// with C = numerics.courant_factor and δ = numerics.max_relative_change; the minimum over the
+//   stress    δ_S (sqrt(3 J2(S)) + Y(φ)) / sqrt(3 J2(dS/dt)) (von Mises measure, floor = strength)
+// with C = numerics.courant_factor, δ = numerics.max_relative_change and
+// δ_S = numerics.max_stress_change; the minimum over the
 // particles not flagged in `prescribed`.
 TimeStepLimit time_step_limit(const ParticleSet& particles, const SphRates& rates,
                               const MaterialParameters& material, const Numerics& numerics,

@@ -26,9 +26,15 @@ struct CollisionBodies {
   std::size_t projectile_particles = 0;
 };
 
+// The x shift of the projectile's particles (given relative to its centre, impact parameter
+// already applied in y) that makes the closest target–projectile pair exactly `spacing` apart,
+// all others farther: "one lattice spacing apart at the closest point" (MODEL.md §5).
+double closest_approach_offset(const std::vector<Vec3>& target,
+                               const std::vector<Vec3>& projectile, double spacing);
+
 // MODEL.md §5: target at rest at the origin; projectile at (d_x, b, 0) moving with −v0 along x,
-// d_x chosen so that the outermost particle layers of the two bodies are exactly Δx apart along
-// the line of centres (no particle pair starts closer than Δx); spin v += ω × (r − centre);
+// d_x = closest_approach_offset (no particle pair starts closer than Δx, the closest exactly
+// Δx apart); spin v += ω × (r − centre);
 // m = φ ρ_s Δx³, ρ = φ ρ_s, h = smoothing_length_factor·Δx (h = half the kernel support),
 // p = 0, S = 0, porosity history of the body's φ.
 CollisionBodies make_collision_bodies(const CollisionSpec& spec, const MaterialParameters& material);

@@ -41,7 +41,11 @@ struct Numerics {
   double linking_length_factor = 2.0;    // friends-of-friends linking length / h, 1
   std::uint32_t threads = 0;             // 0 = all cores
   double min_time_step_s = 1e-10;        // s
-  double max_relative_change = 0.02;     // per-step limit on |Δρ|/ρ and |ΔS|/strength, 1
+  double max_relative_change = 0.02;     // per-step limit on |Δρ|/ρ, 1
+  // Per-step limit on the von Mises measure of ΔS relative to (sqrt(3 J2) + Y(φ)), 1. Separate
+  // from the density limit because the elastic stress change per Courant step is ~3Y per m/s of
+  // impact speed (docs/numerics.md): 0.02 would cut the step 100-fold at 1 m/s.
+  double max_stress_change = 0.1;
 };
 
 struct SnapshotOptions {
