@@ -51,6 +51,8 @@ EXPOSE 50051
 USER 10001:10001
 WORKDIR /var/lib/fourpop
 
-HEALTHCHECK --interval=30s --timeout=10s --start-period=30s --retries=3 CMD ["fourpop", "--token-file", "/run/secrets/fourpop_token", "--timeout", "5", "health"]
+# grpc.health.v1 needs no token (fourpopd serves it to probes without one), so the check works
+# wherever the token file is mounted; FOURPOP_SERVER above points it at the daemon.
+HEALTHCHECK --interval=30s --timeout=10s --start-period=30s --retries=3 CMD ["fourpop", "--timeout", "5", "health"]
 ENTRYPOINT ["/usr/local/bin/fourpopd"]
 CMD []
