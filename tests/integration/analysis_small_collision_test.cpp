@@ -85,6 +85,24 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
               o.classification.reason.c_str());
 }
 
+TEST(AnalysisSmallCollision, RemovedParticlesAreAccounted) {
+  // Removal radius just above r_t + r_p (the smallest the spec allows) about the initial centre
+  // of mass, which lies ~1 cm from the target's centre towards the projectile: the back of the
+  // projectile, ~3 cm from it, is removed at the first step. The mass invariant then holds only
+  // if removed mass is counted.
+  CollisionSpec spec = small_spec();
+  spec.numerics.removal_radius_m = kRt + kRp + 1e-4;
+  const Outcome o = run_collision(spec, {}, std::stop_token{});
+  ASSERT_GT(o.diagnostics.removed_particles, 0u);
+  const double cell_mass = 0.35 * 2000 * std::pow(kDx, 3);
+  EXPECT_NEAR(o.removed_mass_kg, static_cast<double>(o.diagnostics.removed_particles) * cell_mass,
+              1e-12 * o.removed_mass_kg);
+  EXPECT_GT(o.energy.removed_j, 0);
+  EXPECT_NE(o.classification.reason.find("removed"), std::string::npos);
+  EXPECT_EQ(o.final_particles + o.diagnostics.removed_particles,
+            o.initial.target_particles + o.initial.projectile_particles);
+}
+
 TEST(AnalysisSmallCollision, RefusesABadSpecAndHonoursCancellation) {
   CollisionSpec bad = small_spec();
   bad.velocity_mps = -1;
