@@ -1,0 +1,204 @@
+// build/bin/fourpopd as a process: kill -9 while a job runs, restart, and the job is requeued,
+// finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
+// into the queue and exits 0; a usage error exits 2.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include "catalogue/catalogue.hpp"
+#include "fourpop/v1/service.grpc.pb.h"
+#include "grpc/convert.hpp"
+#include "unit/server_test_support.hpp"
+
+namespace fourpop::server {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::eventually;
+using testing::TempDir;
+
+int free_loopback_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  socklen_t length = sizeof address;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  ::close(fd);
+  return ntohs(address.sin_port);
+}
+
+class DaemonProcess {
+ public:
+  DaemonProcess(const std::string& db, int port, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{std::string(FOURPOP_BIN_DIR) + "/fourpopd",
+                                  "--listen", "127.0.0.1:" + std::to_string(port),
+                                  "--db", db, "--workers", "1", "--threads-per-job", "1",
+                                  "--log-level", "warn"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::vector<char*> argv;
+      for (auto& arg : args) argv.push_back(arg.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  ~DaemonProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  void kill9() {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+  // SIGTERM, then the exit status (or -1 if it did not exit within the timeout).
+  int terminate(std::chrono::seconds timeout = 20s) {
+    ::kill(pid_, SIGTERM);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return -1;
+  }
+  int wait_exit() {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+class Api {
+ public:
+  explicit Api(int port)
+      : stub_(v1::CollisionService::NewStub(grpc::CreateChannel(
+            "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()))) {}
+  // Waits until the daemon answers a call.
+  bool wait_up(std::chrono::seconds timeout = 30s) {
+    return eventually([&] {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + 500ms);
+      v1::ListJobsResponse listed;
+      return stub_->ListJobs(&context, {}, &listed).ok();
+    }, timeout);
+  }
+  std::string submit(const CollisionSpec& spec) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + 10s);
+    v1::SubmitCollisionRequest request;
+    *request.mutable_spec() = api::to_proto(spec);
+    request.mutable_spec()->clear_numerics();
+    v1::SubmitCollisionResponse response;
+    const auto status = stub_->SubmitCollision(&context, request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return response.job().id();
+  }
+  v1::JobState state(const std::string& id) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + 5s);
+    v1::GetJobRequest request;
+    request.set_job_id(id);
+    v1::Job job;
+    return stub_->GetJob(&context, request, &job).ok() ? job.state() : v1::JOB_STATE_UNSPECIFIED;
+  }
+
+ private:
+  std::unique_ptr<v1::CollisionService::Stub> stub_;
+};
+
+// Runs a few seconds of wall time with one thread: long enough to be killed in the middle.
+CollisionSpec seconds_long_spec() {
+  auto spec = testing::tiny_spec(1.0);
+  spec.end_time_s = 0.01;
+  return spec;
+}
+
+TEST(ServerDaemonProcess, KillNineWhileRunningThenRestartFinishesTheJobExactlyOnce) {
+  TempDir dir;
+  const std::string db = dir.file("c.db");
+  const int port = free_loopback_port();
+  std::string running, queued;
+  {
+    DaemonProcess daemon(db, port);
+    Api api(port);
+    ASSERT_TRUE(api.wait_up());
+    running = api.submit(seconds_long_spec());
+    queued = api.submit(testing::tiny_spec(2.0));
+    ASSERT_TRUE(eventually([&] { return api.state(running) == v1::RUNNING; }));
+    daemon.kill9();
+  }
+  {
+    catalogue::Catalogue catalogue(db);  // what the dead daemon left
+    EXPECT_EQ(catalogue.get_job(running).state, JobState::running);
+    EXPECT_TRUE(catalogue.check_integrity().ok());
+  }
+  DaemonProcess daemon(db, port);
+  Api api(port);
+  ASSERT_TRUE(api.wait_up());
+  ASSERT_TRUE(eventually([&] { return api.state(running) == v1::SUCCEEDED && api.state(queued) == v1::SUCCEEDED; },
+                         180s));
+  EXPECT_EQ(daemon.terminate(), 0);
+  catalogue::Catalogue catalogue(db);
+  const Job job = catalogue.get_job(running);
+  EXPECT_EQ(job.attempts, 2u);
+  int requeues = 0, successes = 0;
+  for (const auto& event : catalogue.events(running)) {
+    requeues += event.from == JobState::running && event.to == JobState::queued;
+    successes += event.to == JobState::succeeded;
+  }
+  EXPECT_EQ(requeues, 1);
+  EXPECT_EQ(successes, 1);
+  const auto report = catalogue.check_integrity();
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems.front());
+  EXPECT_EQ(catalogue.count_jobs(JobState::succeeded), 2u);
+}
+
+TEST(ServerDaemonProcess, SigtermPutsTheRunningJobBackInTheQueueAndExitsZero) {
+  TempDir dir;
+  const std::string db = dir.file("c.db");
+  const int port = free_loopback_port();
+  DaemonProcess daemon(db, port);
+  Api api(port);
+  ASSERT_TRUE(api.wait_up());
+  auto spec = testing::tiny_spec(1.0);
+  spec.end_time_s = 50.0;  // would run for a long time
+  const std::string id = api.submit(spec);
+  ASSERT_TRUE(eventually([&] { return api.state(id) == v1::RUNNING; }));
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(daemon.terminate(), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);
+  catalogue::Catalogue catalogue(db);
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::queued);
+  EXPECT_TRUE(catalogue.check_integrity().ok());
+}
+
+TEST(ServerDaemonProcess, UsageErrorsExitTwo) {
+  TempDir dir;
+  DaemonProcess daemon(dir.file("c.db"), free_loopback_port(), {"--workers", "zero"});
+  EXPECT_EQ(daemon.wait_exit(), 2);
+  DaemonProcess unknown(dir.file("c.db"), free_loopback_port(), {"--no-such-flag"});
+  EXPECT_EQ(unknown.wait_exit(), 2);
+}
+
+}  // namespace
+}  // namespace fourpop::server
