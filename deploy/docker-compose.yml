@@ -36,8 +36,9 @@ services:
       fourpopd:
         condition: service_healthy
     entrypoint: ["fourpop"]
-    # The collision of k8s/batch/small-collision.json, given as flags (about 2,100 particles;
-    # the filling factors default to 0.35 and the lattice spacing to 2.6 mm).
+    # The collision of k8s/batch/small-collision.json, given as flags: about 2,200 particles,
+    # 4.5 ms of contact after 0.5 ms of approach (the filling factors default to 0.35 and the
+    # lattice spacing to 2.6 mm). Raise --end-time to follow it to its final state.
     command:
       - --server
       - fourpopd:50051
@@ -51,7 +52,7 @@ services:
       - --velocity
       - "5"
       - --end-time
-      - "0.02"
+      - "0.005"
       - --wait
     secrets:
       - fourpop_token
