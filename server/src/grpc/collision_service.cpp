@@ -298,6 +298,9 @@ void ApiServer::start() {
   if (!is_loopback_address(options_.listen) && !options_.token)
     throw std::runtime_error("refusing to listen on " + options_.listen +
                              " (not loopback) without --auth-token-file");
+  if (!tls && !is_loopback_address(options_.listen))
+    spdlog::warn("serving {} without TLS: the bearer token crosses the network in clear text "
+                 "(use --tls-cert and --tls-key)", options_.listen);
   std::shared_ptr<grpc::ServerCredentials> credentials;
   if (tls) {
     grpc::SslServerCredentialsOptions ssl;
