@@ -38,15 +38,20 @@ struct DaemonFlags {
   std::uint64_t max_queued = 10'000;
 };
 
+// The stop signals are blocked from the first line of main, so every thread inherits the mask
+// and a signal that arrives during start-up waits for sigwait; no work happens in a handler.
+sigset_t blocked_stop_signals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
+
 int run(const DaemonFlags& flags) {
   using namespace fourpop;
-  // Block the stop signals in every thread (threads inherit the mask); this thread alone takes
-  // them with sigwait, so no work ever happens in a signal handler.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  const sigset_t stop_signals = blocked_stop_signals();
 
   std::optional<std::string> token;
   if (!flags.auth_token_file.empty()) token = server::read_token_file(flags.auth_token_file);
@@ -94,6 +99,7 @@ int run(const DaemonFlags& flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  blocked_stop_signals();
   CLI::App app{"fourpopd: the fourpop collision job daemon (gRPC, SQLite catalogue, worker pool)"};
   DaemonFlags flags;
   app.add_option("--listen", flags.listen, "address:port to serve on")
