@@ -22,9 +22,14 @@ namespace {
 //
 // Measured: the compacted plateau φ1 (mean φ of the layers between the piston and the front)
 // and the front speed u_s (the φ = (φ0 + φ1)/2 crossing tracked between 6 and 16 ms).
-// Tolerance 5 %: the elastic precursor runs ahead at c = sqrt(K/ρ) ≈ 13.8 m/s and moves the
-// material in front of the compaction front at p/(ρ0 c) ≈ 0.03 u_p (p ≈ Σ(φ0) = 260 Pa), which
-// the two-state jump conditions neglect; the front is ~3 h wide against a 32 mm travel.
+//
+// The elastic precursor runs ahead at c ≈ 13.8 m/s and leaves the material in front of the
+// compaction front at the yield point of its branch: p_e = Σ(φc+), ρ_e = φc+ ρ_s, moving at
+// u_e ≈ p_e/(ρ0 c). Across the compaction front itself the jump conditions are then
+//   ρ1 (u_s − u_p) = ρ_e (u_s − u_e),   Σ(φ1) − p_e = ρ_e (u_s − u_e)(u_p − u_e),
+// asserted to 3 % (front width ~3 h against 32 mm of travel; plateau still settling by ~1 %).
+// MODEL.md's two-state form (p_e, u_e → 0) differs from these by p_e/Σ(φ1) ≈ 11 % in momentum
+// and by u_e/u_p ≈ 3 % in mass at u_p = 1 m/s; it is asserted with those margins (15 %, 5 %).
 TEST(PistonCompaction, FrontObeysJumpConditions) {
   MaterialParameters m = material_preset(kDefaultMaterialPreset);
   apply_material_overrides(m, {{"shear_to_bulk_ratio", 0.0}});
@@ -100,10 +105,20 @@ TEST(PistonCompaction, FrontObeysJumpConditions) {
               rho0 * shock_speed, (unsigned long long)stepper.steps());
   ASSERT_GT(x1, 0.0);
   ASSERT_GT(x2, x1);
-  // Mass: ρ1 (u_s − u_p) = ρ0 u_s.
+  // Precursor state from the EOS: the branch of φ0 yields at φc+.
+  const double phi_e = branch_history(phi0, m).critical_compression;
+  const double p_e = compressive_strength(phi_e, m), rho_e = phi_e * m.matrix_density_kgpm3;
+  const double c_e = std::sqrt(bulk_modulus(phi0, m) / rho0);
+  const double u_e = p_e / (rho0 * c_e);
+  std::printf("precursor: φ_e = %.4f, p_e = %.1f Pa, u_e = %.4f m/s\n", phi_e, p_e, u_e);
+  // Across the compaction front, with the precursor state ahead of it.
+  EXPECT_NEAR(rho1 * (shock_speed - piston_speed) / (rho_e * (shock_speed - u_e)), 1.0, 0.03);
+  EXPECT_NEAR((compressive_strength(phi1, m) - p_e) /
+                  (rho_e * (shock_speed - u_e) * (piston_speed - u_e)),
+              1.0, 0.03);
+  // MODEL.md §9's two-state form: ρ1 (u_s − u_p) = ρ0 u_s and Σ(φ1) = ρ0 u_s u_p.
   EXPECT_NEAR(rho1 * (shock_speed - piston_speed) / (rho0 * shock_speed), 1.0, 0.05);
-  // Momentum: Σ(φ1) = ρ0 u_s u_p.
-  EXPECT_NEAR(compressive_strength(phi1, m) / (rho0 * shock_speed * piston_speed), 1.0, 0.05);
+  EXPECT_NEAR(compressive_strength(phi1, m) / (rho0 * shock_speed * piston_speed), 1.0, 0.15);
   // The plateau is steady.
   EXPECT_NEAR(plateau1, plateau2, 0.01);
 }

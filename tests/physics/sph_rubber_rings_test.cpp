@@ -80,7 +80,8 @@ RingOutcome collide_rings(bool tensile_correction) {
   numerics.tensile_correction = tensile_correction;
   KickDriftKick stepper(p, m, numerics);
   RingOutcome out;
-  const double limit = 0.035;  // s: contact at once, reversal by ~25 ms
+  double reversed_at = -1;
+  const double limit = 0.09;  // s: contact at once, reversal after ~40–60 ms at this resolution
   while (stepper.time() < limit) {
     stepper.step(limit);
     bool contact = false;
@@ -93,10 +94,13 @@ RingOutcome collide_rings(bool tensile_correction) {
         }
     for (double rho : p.density) out.max_strain = std::max(out.max_strain, std::abs(rho / 700.0 - 1));
     if (contact) out.touched = true;
-    if (out.touched && !contact) {
-      out.separated = true;
-      break;
-    }
+    if (out.touched && !contact) out.separated = true;
+    // Stop 5 ms after ring A's centre of mass turned round (the rebound).
+    double momentum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.body[i] == std::uint8_t(BodyId::target)) momentum += p.mass[i] * p.vx[i];
+    if (momentum < 0 && reversed_at < 0) reversed_at = stepper.time();
+    if (reversed_at > 0 && stepper.time() > reversed_at + 0.005) break;
   }
   out.components_a = components(p, stepper.neighbour_list(), std::uint8_t(BodyId::target));
   out.components_b = components(p, stepper.neighbour_list(), std::uint8_t(BodyId::projectile));
@@ -119,7 +123,7 @@ RingOutcome collide_rings(bool tensile_correction) {
 // reversed). Qualitative outcomes, as in the papers: rings that fracture or clump through the
 // tensile instability fail the component check. At 4 particles across the ring (the papers use
 // 10 in 2D) the artificial viscosity (α = 1, β = 2) takes most of the energy, so the rings
-// rebound slowly and are not yet apart at the end; the restitution is printed, not asserted.
+// rebound slowly (turning round after ~40–60 ms) and the restitution is printed, not asserted.
 TEST(RubberRings, ReboundIntactWithTensileCorrection) {
   const RingOutcome r = collide_rings(true);
   EXPECT_TRUE(r.touched);

@@ -132,6 +132,15 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
         }
   }
 
+  // Copies of the coordinates in cell order: the candidate loops below then stream through
+  // contiguous memory instead of gathering through the index array.
+  std::vector<double> xs(n), ys(n), zs(n), hs(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = sorted_[k];
+    xs[k] = x[i], ys[k] = y[i], zs[k] = z[i], hs[k] = h[i];
+  }
+
   out.offsets.assign(n + 1, 0);
   const int team = std::max(threads, 1);
   std::vector<std::vector<std::uint32_t>> chunks(static_cast<std::size_t>(team));
@@ -160,10 +169,10 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
       for (int slot = 0; slot < 27; ++slot) {
         const std::uint32_t b = cell_ranges[2 * slot], e = cell_ranges[2 * slot + 1];
         for (std::uint32_t k = b; k < e; ++k) {
-          const std::uint32_t j = sorted_[k];
-          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-          const double support = half_support * (hi + h[j]);
-          if (dx * dx + dy * dy + dz * dz < support * support && j != i) local.push_back(j);
+          const double dx = xi - xs[k], dy = yi - ys[k], dz = zi - zs[k];
+          const double support = half_support * (hi + hs[k]);
+          if (dx * dx + dy * dy + dz * dz < support * support && sorted_[k] != i)
+            local.push_back(sorted_[k]);
         }
       }
       out.offsets[i + 1] = local.size() - row_start;

@@ -39,8 +39,10 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
     const double hi = h[i], ci = c[i], rhoi = rho[i];
     const double axxi = axx[i], ayyi = ayy[i], azzi = azz[i];
     const double axyi = axy[i], axzi = axz[i], ayzi = ayz[i];
-    const double rxxi = rxx[i], ryyi = ryy[i], rzzi = rzz[i];
-    const double rxyi = rxy[i], rxzi = rxz[i], ryzi = ryz[i];
+    // The artificial-stress arrays exist only when the correction is on.
+    const double rxxi = tensile ? rxx[i] : 0, ryyi = tensile ? ryy[i] : 0;
+    const double rzzi = tensile ? rzz[i] : 0, rxyi = tensile ? rxy[i] : 0;
+    const double rxzi = tensile ? rxz[i] : 0, ryzi = tensile ? ryz[i] : 0;
     double ax = 0, ay = 0, az = 0, max_mu = 0;
     const std::uint64_t begin = list.offsets[i], end = list.offsets[i + 1];
     for (std::uint64_t k = begin; k < end; ++k) {
