@@ -1,0 +1,217 @@
+// End to end: a real fourpopd on a free loopback port with a temporary catalogue, driven only by
+// the `fourpop` binary: submit --wait, status, show, list, query, export, cancel, watch, the
+// not-found / usage / unauthenticated exit codes.
+#include <gtest/gtest.h>
+#include <google/protobuf/util/json_util.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fourpop/v1/collision.pb.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Process {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int unused_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  socklen_t length = sizeof address;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  const int port = ntohs(address.sin_port);
+  close(fd);
+  return port;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+class ClientDaemon : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const fs::path daemon = FOURPOP_BIN_DIR "/fourpopd";
+    if (!fs::exists(daemon)) GTEST_SKIP() << "fourpopd is not built in " FOURPOP_BIN_DIR;
+    dir_ = fs::temp_directory_path() / ("fourpop_client_daemon_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    {
+      std::ofstream token(dir_ / "token");
+      token << "e2e-secret-token\n";
+    }
+    address_ = "127.0.0.1:" + std::to_string(unused_port());
+    const std::string log = (dir_ / "fourpopd.log").string();
+    daemon_ = fork();
+    if (daemon_ == 0) {
+      const std::string db = (dir_ / "fourpop.db").string();
+      const std::string token = (dir_ / "token").string();
+      freopen(log.c_str(), "w", stdout);
+      freopen(log.c_str(), "a", stderr);
+      execl(daemon.c_str(), "fourpopd", "--listen", address_.c_str(), "--db", db.c_str(),
+            "--workers", "1", "--threads-per-job", "1", "--auth-token-file", token.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Ready when the health check answers (the daemon opens the catalogue first).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (fourpop("--timeout 2 health").code == 0) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    FAIL() << "fourpopd did not become healthy at " << address_ << ":\n" << slurp(log);
+  }
+
+  void TearDown() override {
+    if (daemon_ > 0) {
+      kill(daemon_, SIGTERM);
+      int status = 0;
+      waitpid(daemon_, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+          << "fourpopd did not stop cleanly:\n" << slurp(dir_ / "fourpopd.log");
+    }
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+
+  // `fourpop --server ADDR --token-file TOKEN ARGS`
+  Process fourpop(const std::string& args, bool with_token = true, int limit_s = 120) {
+    const fs::path out = dir_ / "out", err = dir_ / "err";
+    const std::string command =
+        "timeout " + std::to_string(limit_s) + " " FOURPOP_BIN_DIR "/fourpop --server " +
+        address_ + (with_token ? " --token-file " + (dir_ / "token").string() : std::string()) +
+        " " + args + " </dev/null >" + out.string() + " 2>" + err.string();
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  fs::path dir_;
+  std::string address_;
+  pid_t daemon_ = -1;
+};
+
+// About 500 particles for 2 ms of simulated time: seconds of compute.
+const std::string kTiny =
+    "--target-radius 0.03 --projectile-radius 0.015 --velocity 1 --spacing 0.005 --end-time 0.002";
+
+TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
+  const auto submitted = fourpop("submit --wait --format json " + kTiny);
+  ASSERT_EQ(submitted.code, 0) << submitted.err;
+  fourpop::v1::Outcome outcome;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(submitted.out, &outcome).ok())
+      << submitted.out;
+  const std::string job = outcome.job_id();
+  ASSERT_FALSE(job.empty());
+  EXPECT_EQ(outcome.spec().velocity_mps(), 1.0);
+  EXPECT_GT(outcome.largest().mass_kg(), 0.0);
+  EXPECT_NE(submitted.err.find("submitted job " + job), std::string::npos) << submitted.err;
+
+  const auto status = fourpop("status " + job);
+  EXPECT_EQ(status.code, 0);
+  EXPECT_NE(status.out.find("SUCCEEDED"), std::string::npos) << status.out;
+
+  const auto shown = fourpop("show " + job + " --format json");
+  ASSERT_EQ(shown.code, 0) << shown.err;
+  fourpop::v1::Outcome again;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(shown.out, &again).ok());
+  EXPECT_EQ(again.largest().mass_kg(), outcome.largest().mass_kg());
+  EXPECT_EQ(again.classification().broad(), outcome.classification().broad());
+  const auto table = fourpop("show " + job);
+  EXPECT_NE(table.out.find("sub_resolution"), std::string::npos);
+
+  // The same spec again is the same run: the daemon returns the existing job.
+  const auto duplicate = fourpop("submit --format json " + kTiny);
+  EXPECT_EQ(duplicate.code, 0) << duplicate.err;
+  EXPECT_NE(duplicate.err.find("already submitted: job " + job), std::string::npos) << duplicate.err;
+
+  const auto listed = fourpop("list --format csv");
+  ASSERT_EQ(listed.code, 0) << listed.err;
+  const auto list_lines = lines_of(listed.out);
+  ASSERT_EQ(list_lines.size(), 2u) << listed.out;
+  EXPECT_EQ(list_lines[1].rfind(job + ",SUCCEEDED,", 0), 0u) << list_lines[1];
+  EXPECT_EQ(fourpop("list --state running").out.find(job), std::string::npos);
+
+  const auto hit = fourpop("query --filter velocity_mps=0.5:1.5 --format csv");
+  ASSERT_EQ(hit.code, 0) << hit.err;
+  ASSERT_EQ(lines_of(hit.out).size(), 2u) << hit.out;
+  EXPECT_EQ(lines_of(hit.out)[1].rfind(job + ",", 0), 0u);
+  const auto miss = fourpop("query --filter velocity_mps=5: --format csv");
+  ASSERT_EQ(miss.code, 0) << miss.err;
+  EXPECT_EQ(lines_of(miss.out).size(), 1u) << miss.out;  // header only
+  const auto by_class = fourpop("query --class " +
+                                fourpop::v1::BroadClass_Name(outcome.classification().broad()));
+  EXPECT_NE(by_class.out.find(job), std::string::npos) << by_class.out << by_class.err;
+  EXPECT_EQ(fourpop("query --filter no_such_column=1:2").code, 2);
+
+  const fs::path csv = dir_ / "export.csv";
+  const auto exported = fourpop("export --output " + csv.string());
+  ASSERT_EQ(exported.code, 0) << exported.err;
+  const auto csv_lines = lines_of(slurp(csv));
+  ASSERT_EQ(csv_lines.size(), 2u);
+  EXPECT_EQ(csv_lines[0].rfind("job_id,target_radius_m,", 0), 0u);
+  const auto jsonl = fourpop("export --format jsonl");
+  ASSERT_EQ(jsonl.code, 0) << jsonl.err;
+  ASSERT_EQ(lines_of(jsonl.out).size(), 1u);
+  fourpop::v1::Outcome exported_outcome;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(lines_of(jsonl.out)[0], &exported_outcome).ok());
+  EXPECT_EQ(exported_outcome.job_id(), job);
+
+  EXPECT_EQ(fourpop("show no-such-job").code, 3);
+  EXPECT_EQ(fourpop("status no-such-job").code, 3);
+}
+
+TEST_F(ClientDaemon, CancelAQueuedOrRunningJob) {
+  // Long enough (5 s simulated) that it is still queued or running when cancelled.
+  const auto submitted = fourpop("submit --format json --target-radius 0.03 --projectile-radius "
+                                 "0.015 --velocity 1 --spacing 0.005 --end-time 5");
+  ASSERT_EQ(submitted.code, 0) << submitted.err;
+  const auto start = submitted.out.find("\"id\": \"");
+  ASSERT_NE(start, std::string::npos) << submitted.out;
+  const std::string job =
+      submitted.out.substr(start + 7, submitted.out.find('"', start + 7) - start - 7);
+  const auto cancelled = fourpop("cancel " + job);
+  ASSERT_EQ(cancelled.code, 0) << cancelled.err;
+  const auto watched = fourpop("watch " + job);
+  EXPECT_EQ(watched.code, 6) << watched.out << watched.err;  // CANCELLED
+  EXPECT_NE(watched.out.find("CANCELLED"), std::string::npos) << watched.out;
+  EXPECT_NE(fourpop("status " + job).out.find("CANCELLED"), std::string::npos);
+}
+
+TEST_F(ClientDaemon, RefusalsMapToExitCodes) {
+  const auto no_token = fourpop("list", /*with_token=*/false);
+  EXPECT_EQ(no_token.code, 4) << no_token.err;
+  const auto wrong = fourpop("--token wrong list", /*with_token=*/false);
+  EXPECT_EQ(wrong.code, 4) << wrong.err;
+  const auto invalid = fourpop("submit " + kTiny + " --target-phi 0.9");
+  EXPECT_EQ(invalid.code, 2) << invalid.err;
+  EXPECT_NE(invalid.err.find("target.filling_factor"), std::string::npos) << invalid.err;
+}
+
+}  // namespace
