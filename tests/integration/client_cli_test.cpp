@@ -1,0 +1,175 @@
+// The `fourpop` binary as a process: help for every command, the exit code and message when
+// the server is down, an invalid spec for `run`, and a real tiny local run in both formats.
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "fourpop/v1/collision.pb.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Process {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Runs `fourpop ARGS` through the shell (stdin closed) with a wall-clock limit.
+Process fourpop(const std::string& args, int limit_s = 60) {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() /
+                       ("fourpop_client_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+  fs::create_directories(dir);
+  const std::string command = "timeout " + std::to_string(limit_s) + " " FOURPOP_BIN_DIR "/fourpop " +
+                              args + " </dev/null >" + (dir / "out").string() + " 2>" +
+                              (dir / "err").string();
+  const int status = std::system(command.c_str());
+  Process result;
+  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(dir / "out");
+  result.err = slurp(dir / "err");
+  fs::remove_all(dir);
+  return result;
+}
+
+// A loopback port nobody listens on: bound and released again.
+int unused_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  address.sin_port = 0;
+  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  socklen_t length = sizeof address;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  const int port = ntohs(address.sin_port);
+  close(fd);
+  return port;
+}
+
+// 1.5 cm projectile on a 3 cm target at Δx = 5 mm (about 500 particles), 2 ms: seconds of work.
+const std::string kTinyRun =
+    "run --target-radius 0.03 --projectile-radius 0.015 --velocity 1 --spacing 0.005 "
+    "--end-time 0.002 --threads 1";
+
+TEST(ClientCli, HelpForEveryCommandExitsZero) {
+  const auto top = fourpop("--help");
+  EXPECT_EQ(top.code, 0) << top.err;
+  for (const char* command : {"submit", "sweep", "status", "watch", "cancel", "list", "show",
+                              "query", "export", "health", "run", "render"}) {
+    EXPECT_NE(top.out.find(command), std::string::npos) << command;
+    const auto help = fourpop(std::string(command) + " --help");
+    EXPECT_EQ(help.code, 0) << command << ": " << help.err;
+    EXPECT_NE(help.out.find(command), std::string::npos) << command;
+  }
+}
+
+TEST(ClientCli, UsageErrorsExitTwo) {
+  EXPECT_EQ(fourpop("").code, 2);
+  EXPECT_EQ(fourpop("no-such-command").code, 2);
+  EXPECT_EQ(fourpop("show").code, 2);  // JOB missing
+  EXPECT_EQ(fourpop("query --filter velocity_mps").code, 2);
+}
+
+TEST(ClientCli, ServerDownExitsFiveNamingTheAddress) {
+  const std::string address = "127.0.0.1:" + std::to_string(unused_port());
+  for (const char* command : {"health", "list", "status some-job", "show some-job",
+                              "query", "watch some-job"}) {
+    const auto result = fourpop("--server " + address + " --timeout 5 " + command);
+    EXPECT_EQ(result.code, 5) << command << ": " << result.err;
+    EXPECT_NE(result.err.find("cannot reach fourpopd at " + address + ": "), std::string::npos)
+        << command << ": " << result.err;
+    EXPECT_TRUE(result.out.empty()) << result.out;
+  }
+  // $FOURPOP_SERVER is the default address.
+  const auto env = std::system(("FOURPOP_SERVER=" + address + " timeout 30 " FOURPOP_BIN_DIR
+                                "/fourpop health >/dev/null 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(env), 5);
+}
+
+TEST(ClientCli, InvalidRunSpecExitsTwoNamingFieldAndRange) {
+  const std::string bodies = "run --target-radius 0.03 --projectile-radius 0.015 --end-time 0.002 ";
+  const auto result = fourpop(bodies + "--spacing 0.005 --velocity -3");
+  EXPECT_EQ(result.code, 2) << result.err;
+  EXPECT_NE(result.err.find("velocity_mps"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("1000"), std::string::npos) << result.err;  // the allowed range
+  const auto spacing = fourpop(bodies + "--velocity 1 --spacing 0.02");
+  EXPECT_EQ(spacing.code, 2);
+  EXPECT_NE(spacing.err.find("lattice_spacing_m"), std::string::npos) << spacing.err;
+  const auto bad_file = fourpop("run --spec /nonexistent/spec.json");
+  EXPECT_EQ(bad_file.code, 2);
+}
+
+TEST(ClientCli, TinyLocalRunPrintsTheOutcomeInBothFormats) {
+  const auto json = fourpop("--format json " + kTinyRun, 120);
+  ASSERT_EQ(json.code, 0) << json.err;
+  for (const char* field :
+       {"\"largest\"", "\"second\"", "\"power_law\"", "\"sub_resolution\"", "\"mass_kg\"",
+        "\"particles\"", "\"fragments\"", "\"filling_factor_mean\"", "\"filling_factor_min\"",
+        "\"filling_factor_max\"", "\"translational_energy_j\"", "\"rotational_energy_j\"",
+        "\"vibrational_energy_j\"", "\"speed_mps\"", "\"radius_m\"", "\"projectile_fraction\"",
+        "\"power_law_fit\"", "\"kappa\"", "\"mu_pw\"", "\"classification\"", "\"broad\"",
+        "\"guttler\"", "\"energy\"", "\"initial_j\"", "\"final_j\"", "\"dissipated_j\"",
+        "\"removed_mass_kg\"", "\"mass_transfer\"", "\"initial\"", "\"diagnostics\"",
+        "\"provenance\"", "\"code_version\""})
+    EXPECT_NE(json.out.find(field), std::string::npos) << field;
+  // It is protobuf JSON of fourpop.v1.Outcome: it parses back, and the run is the one asked for.
+  fourpop::v1::Outcome outcome;
+  google::protobuf::util::JsonParseOptions options;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json.out, &outcome, options).ok());
+  EXPECT_EQ(outcome.spec().velocity_mps(), 1.0);
+  EXPECT_EQ(outcome.spec().lattice_spacing_m(), 0.005);
+  EXPECT_GT(outcome.initial().target_particles(), outcome.initial().projectile_particles());
+  EXPECT_GT(outcome.diagnostics().steps(), 0u);
+  const double total = outcome.largest().mass_kg() + outcome.second().mass_kg() +
+                       outcome.power_law().mass_kg() + outcome.sub_resolution().mass_kg() +
+                       outcome.removed_mass_kg();
+  // Mass is only ever regrouped, never made: the populations hold the bodies' mass to round-off.
+  EXPECT_NEAR(total, outcome.initial().target_mass_kg() + outcome.initial().projectile_mass_kg(),
+              1e-12 * total);
+  EXPECT_NE(outcome.classification().broad(), fourpop::v1::BROAD_CLASS_UNSPECIFIED);
+
+  const fs::path snapshots = fs::temp_directory_path() / ("fourpop_client_snapshots_" + std::to_string(getpid()));
+  fs::remove_all(snapshots);
+  const auto table = fourpop(kTinyRun + " --snapshots " + snapshots.string() + " --snapshot-count 2", 120);
+  ASSERT_EQ(table.code, 0) << table.err;
+  for (const char* text : {"largest", "second", "power_law", "sub_resolution", "classification",
+                           "broad:", "Güttler:", "power-law fit", "energy budget", "mass transfer",
+                           "diagnostics"})
+    EXPECT_NE(table.out.find(text), std::string::npos) << text << "\n" << table.out;
+  // Not a terminal: progress comes as whole lines, never a redrawn bar.
+  EXPECT_EQ(table.err.find('\r'), std::string::npos) << table.err;
+
+  // The last snapshot renders to a PNG.
+  fs::path last;
+  for (const auto& entry : fs::directory_iterator(snapshots))
+    if (entry.path().extension() == ".h5" && entry.path() > last) last = entry.path();
+  ASSERT_FALSE(last.empty()) << "no snapshot written";
+  const fs::path png = snapshots / "cut.png";
+  const auto render = fourpop("render " + last.string() + " --output " + png.string() +
+                              " --width 400 --height 300 --phi-range 0.3:0.5");
+  EXPECT_EQ(render.code, 0) << render.err;
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+  EXPECT_EQ(fourpop("render " + last.string() + " --output " + png.string() + " --phi-range 0.6:0.1").code, 2);
+  fs::remove_all(snapshots);
+}
+
+}  // namespace
