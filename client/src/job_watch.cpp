@@ -87,8 +87,8 @@ v1::Job follow_job(Connection& connection, const Context& context, const std::st
       throw CommandError(ExitCode::unavailable,
                          "lost connection to fourpopd at " + connection.server() +
                              " while watching job " + job_id + ": " + status.error_message() +
-                             " (the job continues on the server; `fourpop watch " + job_id +
-                             "` resumes)");
+                             " (the job stays in the catalogue; `fourpop watch " + job_id +
+                             "` resumes once the daemon is back)");
     connection.check(status, "watching job " + job_id);
   }
   // The stream ended before the job did (the daemon is shutting down): report the last state.
