@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 libspdlog-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev libpng-dev
-  yamllint shellcheck
+  yamllint python3-yaml shellcheck openssl systemd
 )
 
 missing=()

@@ -48,6 +48,7 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_threads()) out.threads = n.threads();
   if (n.has_min_time_step_s()) out.min_time_step_s = n.min_time_step_s();
   if (n.has_max_relative_change()) out.max_relative_change = n.max_relative_change();
+  if (n.has_max_stress_change()) out.max_stress_change = n.max_stress_change();
   return out;
 }
 
@@ -65,6 +66,7 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_threads(n.threads);
   out->set_min_time_step_s(n.min_time_step_s);
   out->set_max_relative_change(n.max_relative_change);
+  out->set_max_stress_change(n.max_stress_change);
 }
 
 void to_proto(const Population& p, v1::Population* out) {
@@ -223,6 +225,11 @@ v1::Outcome to_proto(const Outcome& o) {
   d->set_min_time_step_s(o.diagnostics.min_time_step_s);
   d->set_particle_steps_per_s(o.diagnostics.particle_steps_per_s);
   d->set_threads(o.diagnostics.threads);
+  d->set_neighbour_time_s(o.diagnostics.neighbour_time_s);
+  d->set_force_time_s(o.diagnostics.force_time_s);
+  d->set_material_time_s(o.diagnostics.material_time_s);
+  d->set_integration_time_s(o.diagnostics.integration_time_s);
+  d->set_mean_neighbours(o.diagnostics.mean_neighbours);
 
   auto* p = out.mutable_provenance();
   p->set_code_version(o.provenance.code_version);
