@@ -3,10 +3,6 @@
 # that `fourpop run` shares with the daemon.
 file(GLOB_RECURSE FOURPOP_CLIENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM FOURPOP_CLIENT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
-if(NOT FOURPOP_CLIENT_SOURCES)  # while the library is being written: keep configure working
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/no_sources_yet.cpp "")
-  set(FOURPOP_CLIENT_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/no_sources_yet.cpp)
-endif()
 add_library(fourpop_client STATIC ${FOURPOP_CLIENT_SOURCES})
 add_library(fourpop::client ALIAS fourpop_client)
 target_include_directories(fourpop_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

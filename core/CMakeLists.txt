@@ -1,9 +1,9 @@
 # fourpop::core: physics and analysis. No gRPC, protobuf or SQLite dependency (DESIGN.md §1).
 file(GLOB_RECURSE FOURPOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES})
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(fourpop::core ALIAS fourpop_core)
 target_include_directories(fourpop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(fourpop_core PUBLIC FOURPOP_CODE_VERSION="${FOURPOP_CODE_VERSION}")
 target_link_libraries(fourpop_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE fourpop_warnings PNG::PNG ${HDF5_C_LIBRARIES})

@@ -1,10 +1,6 @@
 # fourpop::server: job model, queue, workers, catalogue (plain C++) and the thin gRPC adapter.
 file(GLOB_RECURSE FOURPOP_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM FOURPOP_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
-if(NOT FOURPOP_SERVER_SOURCES)  # while the library is being written: keep configure working
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/no_sources_yet.cpp "")
-  set(FOURPOP_SERVER_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/no_sources_yet.cpp)
-endif()
 add_library(fourpop_server STATIC ${FOURPOP_SERVER_SOURCES})
 add_library(fourpop::server ALIAS fourpop_server)
 target_include_directories(fourpop_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

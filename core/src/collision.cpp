@@ -6,6 +6,7 @@
 
 #include "fourpop/analysis/collision_analysis.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/version.hpp"
 
 namespace fourpop {
 namespace {
@@ -35,7 +36,7 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
   outcome.spec = spec;
 
   Provenance& provenance = outcome.provenance;
-  provenance.code_version = FOURPOP_CODE_VERSION;
+  provenance.code_version = code_version();
   provenance.material_preset = spec.material.preset;
   provenance.material = material_to_map(result.material);
   provenance.numerics = spec.numerics;

@@ -4,6 +4,7 @@
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
 // start, 2 for a usage error.
+#include "fourpop/version.hpp"
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -83,7 +84,7 @@ int run(const DaemonFlags& flags) {
   server::ApiServer server(jobs, api);
   server.start();  // refuses non-loopback without a token before any job runs
   jobs.start();
-  spdlog::info("fourpopd {} ready", FOURPOP_CODE_VERSION);
+  spdlog::info("fourpopd {} ready", fourpop::code_version());
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);

@@ -1,5 +1,6 @@
 // The SQLite catalogue on real files: schema, migrations, CHECK constraints, dedup, queue order,
 // the query whitelist, pagination and the integrity check.
+#include "fourpop/version.hpp"
 #include <gtest/gtest.h>
 
 #include <google/protobuf/util/json_util.h>
@@ -209,7 +210,7 @@ TEST(ServerCatalogue, SuccessStoresOutcomeFragmentsAndProvenanceTogether) {
   EXPECT_EQ(fragments.column_int(0), 2);
   auto provenance = raw.prepare("SELECT code_version FROM provenance WHERE job_id = 'j1'");
   ASSERT_TRUE(provenance.step());
-  EXPECT_EQ(provenance.column_text(0), FOURPOP_CODE_VERSION);
+  EXPECT_EQ(provenance.column_text(0), code_version());
   // a second outcome for the same job is refused: the job is no longer RUNNING
   EXPECT_THROW(catalogue.record_success("j1", stand_in_message(tiny_spec(3.0))), server::FailedPrecondition);
   EXPECT_TRUE(catalogue.check_integrity().ok());

@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the daemon's tests: temporary catalogue files, tiny specs, stand-in outcomes.
+#include "fourpop/version.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -80,7 +81,7 @@ inline Outcome stand_in_outcome(const CollisionSpec& spec) {
   outcome.diagnostics.steps = 100;
   outcome.diagnostics.simulated_time_s = spec.end_time_s;
   outcome.final_particles = 560;
-  outcome.provenance.code_version = FOURPOP_CODE_VERSION;
+  outcome.provenance.code_version = code_version();
   outcome.provenance.material_preset = spec.material.preset;
   outcome.provenance.numerics = spec.numerics;
   outcome.provenance.choices["stand_in"] = "test";
