@@ -133,5 +133,15 @@ TEST(RubberRings, ReboundIntactWithTensileCorrection) {
   EXPECT_GT(r.velocity_b, 0.0);
 }
 
+// The control that makes the test above mean something: the same collision without the
+// correction suffers the tensile instability (measured: each ring breaks into 3 pieces), so an
+// intact rebound is the correction's doing, not the set-up's. This is what decides the default
+// numerics.tensile_correction = true (docs/numerics.md).
+TEST(RubberRings, WithoutTheCorrectionTheRingsBreakUp) {
+  const RingOutcome r = collide_rings(false);
+  EXPECT_TRUE(r.touched);
+  EXPECT_GT(r.components_a + r.components_b, 2);
+}
+
 }  // namespace
 }  // namespace fourpop
