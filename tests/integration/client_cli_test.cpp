@@ -13,23 +13,15 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "client_process_support.hpp"
 #include "fourpop/v1/collision.pb.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Process {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using fourpop::testing::Process;
+using fourpop::testing::slurp;
+using fourpop::testing::unused_port;
 
 // Runs `fourpop ARGS` through the shell (stdin closed) with a wall-clock limit.
 Process fourpop(const std::string& args, int limit_s = 60) {
@@ -47,21 +39,6 @@ Process fourpop(const std::string& args, int limit_s = 60) {
   result.err = slurp(dir / "err");
   fs::remove_all(dir);
   return result;
-}
-
-// A loopback port nobody listens on: bound and released again.
-int unused_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  address.sin_port = 0;
-  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  socklen_t length = sizeof address;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-  const int port = ntohs(address.sin_port);
-  close(fd);
-  return port;
 }
 
 // 1.5 cm projectile on a 3 cm target at Δx = 5 mm (about 500 particles), 2 ms: seconds of work.

@@ -17,36 +17,15 @@
 #include <thread>
 #include <vector>
 
+#include "client_process_support.hpp"
 #include "fourpop/v1/collision.pb.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Process {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-int unused_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  socklen_t length = sizeof address;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-  const int port = ntohs(address.sin_port);
-  close(fd);
-  return port;
-}
+using fourpop::testing::Process;
+using fourpop::testing::slurp;
+using fourpop::testing::unused_port;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
