@@ -23,6 +23,12 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+double largest_smoothing_length(const ParticleSet& p) {
+  double max_h = 0;
+  for (double h : p.smoothing_length) max_h = std::max(max_h, h);
+  return max_h;
+}
+
 }  // namespace
 
 int resolve_threads(std::uint32_t requested) {
@@ -57,10 +63,8 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
 void KickDriftKick::evaluate_rates(SphRates& out) {
   auto start = Clock::now();
   const std::size_t n = p_.size();
-  double max_h = 0;
-  for (double h : p_.smoothing_length) max_h = std::max(max_h, h);
   if (n > 0) {
-    cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
+    cells_.build(p_.x, p_.y, p_.z, support_factor_ * largest_smoothing_length(p_));
     cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_);
   } else {
     list_.offsets.assign(1, 0);
@@ -84,20 +88,22 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
 
 void KickDriftKick::resort() {
   const auto start = Clock::now();
-  double max_h = 0;
-  for (double h : p_.smoothing_length) max_h = std::max(max_h, h);
+  const double max_h = largest_smoothing_length(p_);
   if (p_.size() == 0 || !(max_h > 0)) return;
   cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
   const auto order_span = cells_.spatial_order();
-  std::vector<std::uint32_t> order(order_span.begin(), order_span.end());
-  p_.permute(order);
-  if (rates_.ax.size() == order.size()) rates_.permute(order);
-  if (!options_.prescribed.empty()) {
-    std::vector<std::uint8_t> sorted(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = options_.prescribed[order[k]];
-    options_.prescribed.swap(sorted);
-  }
+  reorder(std::vector<std::uint32_t>(order_span.begin(), order_span.end()));
   times_.neighbours_s += seconds_since(start);
+}
+
+void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
+  p_.permute(order);
+  if (!rates_.ax.empty()) rates_.permute(order);  // none before the first evaluation
+  if (!options_.prescribed.empty()) {
+    std::vector<std::uint8_t> kept(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) kept[k] = options_.prescribed[order[k]];
+    options_.prescribed.swap(kept);
+  }
 }
 
 void KickDriftKick::save_start() {
@@ -216,33 +222,33 @@ void KickDriftKick::check_finite(const char* stage) const {
   struct Field {
     const char* name;
     const std::vector<double>* values;
+    bool positive;  // must also be > 0 (density)
   };
-  const Field fields[] = {{"x", &p_.x},           {"y", &p_.y},        {"z", &p_.z},
-                          {"vx", &p_.vx},         {"vy", &p_.vy},      {"vz", &p_.vz},
-                          {"density", &p_.density}, {"pressure", &p_.pressure},
-                          {"sxx", &p_.sxx},       {"syy", &p_.syy},    {"sxy", &p_.sxy},
-                          {"sxz", &p_.sxz},       {"syz", &p_.syz}};
+  const Field fields[] = {
+      {"x", &p_.x, false},           {"y", &p_.y, false},     {"z", &p_.z, false},
+      {"vx", &p_.vx, false},         {"vy", &p_.vy, false},   {"vz", &p_.vz, false},
+      {"density", &p_.density, true}, {"pressure", &p_.pressure, false},
+      {"sxx", &p_.sxx, false},       {"syy", &p_.syy, false}, {"sxy", &p_.sxy, false},
+      {"sxz", &p_.sxz, false},       {"syz", &p_.syz, false}};
   for (const Field& f : fields) {
     const std::vector<double>& v = *f.values;
+    auto invalid = [&](std::size_t i) {
+      return !std::isfinite(v[i]) || (f.positive && !(v[i] > 0));
+    };
     bool bad = false;
 #pragma omp parallel for reduction(|| : bad) schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) bad = bad || !std::isfinite(v[i]);
+    for (std::size_t i = 0; i < n; ++i) bad = bad || invalid(i);
     if (!bad) continue;
+    // Rare path: find the first offending particle, serially, to name it.
     for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(v[i]) || (f.values == &p_.density && !(v[i] > 0))) {
+      if (invalid(i)) {
         std::ostringstream m;
-        m << "non-finite " << f.name << " (" << v[i] << ") of particle index " << i << " (id "
-          << p_.id[i] << ") at t = " << time_ << " s, " << stage << ", step " << steps_;
+        m << (std::isfinite(v[i]) ? "non-positive " : "non-finite ") << f.name << " (" << v[i]
+          << ") of particle index " << i << " (id " << p_.id[i] << ") at t = " << time_ << " s, "
+          << stage << ", step " << steps_;
         throw SimulationError(m.str());
       }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(p_.density[i] > 0)) {
-      std::ostringstream m;
-      m << "non-positive density (" << p_.density[i] << ") of particle index " << i << " (id "
-        << p_.id[i] << ") at t = " << time_ << " s, " << stage << ", step " << steps_;
-      throw SimulationError(m.str());
-    }
 }
 
 void KickDriftKick::collapse(const TimeStepLimit& limit, double dt) const {
@@ -271,13 +277,7 @@ ParticleSet KickDriftKick::remove_beyond(const Vec3& centre, double radius) {
   ParticleSet removed;
   if (gone.empty()) return removed;
   for (std::uint32_t i : gone) removed.push_back_from(p_, i);
-  p_.permute(keep);
-  rates_.permute(keep);
-  if (!options_.prescribed.empty()) {
-    std::vector<std::uint8_t> kept(keep.size());
-    for (std::size_t k = 0; k < keep.size(); ++k) kept[k] = options_.prescribed[keep[k]];
-    options_.prescribed.swap(kept);
-  }
+  reorder(keep);
   return removed;
 }
 

@@ -85,6 +85,8 @@ class KickDriftKick {
   void save_start();
   void restore_start();
   void check_finite(const char* stage) const;
+  // Reorders the particles, their current rates and the prescribed flags together.
+  void reorder(const std::vector<std::uint32_t>& order);
   [[noreturn]] void collapse(const TimeStepLimit& limit, double dt) const;
 
   ParticleSet& p_;
