@@ -10,6 +10,7 @@ namespace fourpop {
 namespace {
 
 const MaterialParameters kSio2 = material_preset(kDefaultMaterialPreset);
+const CompactionLimit kDenseEnd = compaction_limit(kSio2);
 
 // The table of MODEL.md §3 quotes 4 significant figures (3 where it prints 3), so the relative
 // tolerance is half a unit in the last quoted digit.
@@ -74,7 +75,7 @@ TEST(SironoPorosity, InfiniteStrengthAtAndAboveMaximumWithoutNaNDownstream) {
     EXPECT_TRUE(std::isinf(shear_strength(phi, kSio2)));
     // Downstream: the EOS stays finite (elastic on its branch) and the von Mises factor
     // min(Y²/3J2, 1) is 1, not NaN.
-    const PorosityUpdate u = update_porosity(phi, branch_history(0.55, kSio2), kSio2);
+    const PorosityUpdate u = update_porosity(phi, branch_history(0.55, kSio2), kSio2, kDenseEnd);
     EXPECT_TRUE(std::isfinite(u.pressure));
     EXPECT_EQ(u.regime, PorosityRegime::elastic);
     const double y = shear_strength(phi, kSio2);
@@ -91,7 +92,7 @@ TEST(SironoPorosity, InfiniteStrengthAtAndAboveMaximumWithoutNaNDownstream) {
 struct Path {
   PorosityHistory history = initial_porosity_history(0.35, kSio2);
   PorosityUpdate go(double phi) {
-    const PorosityUpdate u = update_porosity(phi, history, kSio2);
+    const PorosityUpdate u = update_porosity(phi, history, kSio2, kDenseEnd);
     history = u.history;
     EXPECT_LT(history.critical_tension, history.reference_filling_factor);
     EXPECT_GT(history.critical_compression, history.reference_filling_factor);
@@ -143,6 +144,78 @@ TEST(SironoPorosity, LoadUnloadReloadInTension) {
   EXPECT_NEAR(path.go(shifted).pressure, 0.0, 1e-9);
   EXPECT_EQ(path.go(0.3005).regime, PorosityRegime::elastic);
   EXPECT_EQ(path.go(0.299).regime, PorosityRegime::plastic_expansion);
+}
+
+// MODEL.md §3, the dense end: φ_t is where Σ becomes stiffer than the branch through it.
+TEST(SironoPorosity, CompactionEndsWhereSigmaOutgrowsTheElasticBranch) {
+  const double phi_t = kDenseEnd.filling_factor;
+  EXPECT_GT(phi_t, 0.55);
+  EXPECT_LT(phi_t, 0.575);
+  const double x = kDenseEnd.branch.reference_filling_factor;
+  EXPECT_NEAR(kDenseEnd.pressure, compressive_strength(phi_t, kSio2), 1e-12 * kDenseEnd.pressure);
+  EXPECT_NEAR(elastic_pressure(phi_t, x, kSio2), kDenseEnd.pressure, 1e-9 * kDenseEnd.pressure);
+  // Tangency: the bisection is converged to 1e-13 in φ; Σ'' ~ 1e9 Pa there, so the slopes agree
+  // to 1e-6 relative.
+  EXPECT_NEAR(compressive_strength_slope(phi_t, kSio2), bulk_modulus(x, kSio2) / x,
+              1e-6 * bulk_modulus(x, kSio2) / x);
+  EXPECT_TRUE(std::isinf(kDenseEnd.branch.critical_compression));
+  // Close to φ_max no branch passes through (φ, Σ(φ)): the reset reports it.
+  EXPECT_TRUE(std::isnan(reference_filling_factor_through(0.579, compressive_strength(0.579, kSio2),
+                                                         kSio2)));
+}
+
+// MODEL.md §3: loading 0.35 → 0.75 and back, in small and large increments: p monotone in
+// loading, continuous, finite, elastic unloading from above φ_max; the history as §3 says.
+TEST(SironoPorosity, LoadThroughTheDenseEndAndUnloadInSmallAndLargeIncrements) {
+  const double phi_t = kDenseEnd.filling_factor;
+  const double densest = kDenseEnd.branch.reference_filling_factor;
+  // The steepest slope on the path is the densest branch's K(φ0′)/φ0′ (Σ' < it below φ_t).
+  const double max_slope = bulk_modulus(densest, kSio2) / densest;
+  for (double increment : {0.0005, 0.01, 0.05, 0.2}) {
+    Path path;
+    double previous_phi = 0.35, previous_p = 0.0, previous_reference = 0.35;
+    for (double phi = 0.35 + increment; phi <= 0.75 + 1e-12; phi += increment) {
+      const PorosityUpdate u = path.go(phi);
+      ASSERT_TRUE(std::isfinite(u.pressure)) << phi;
+      EXPECT_GE(u.pressure, previous_p) << "increment " << increment << ", φ " << phi;
+      if (increment < 0.001) {  // continuity: no jump larger than the steepest slope allows
+        EXPECT_LE(u.pressure - previous_p, 1.001 * max_slope * (phi - previous_phi)) << phi;
+      }
+      EXPECT_GE(path.history.reference_filling_factor, previous_reference) << phi;
+      if (phi > phi_t) {
+        EXPECT_DOUBLE_EQ(path.history.reference_filling_factor, densest) << phi;
+        EXPECT_NEAR(u.pressure, elastic_pressure(phi, densest, kSio2), 1e-9 * u.pressure);
+      } else if (phi > 0.3508) {
+        EXPECT_NEAR(u.pressure, compressive_strength(phi, kSio2), 1e-12 * u.pressure) << phi;
+      }
+      previous_phi = phi, previous_p = u.pressure;
+      previous_reference = path.history.reference_filling_factor;
+    }
+    // At 0.75 every increment lands on the same state: the densest branch.
+    EXPECT_DOUBLE_EQ(path.history.reference_filling_factor, densest) << increment;
+    EXPECT_NEAR(previous_p, elastic_pressure(0.75, densest, kSio2), 1e-9 * previous_p);
+    // Unload elastically, through φ_max, down to the zero-pressure point of the densest branch.
+    for (double phi = 0.75 - increment; phi >= densest - 1e-12; phi -= increment) {
+      const PorosityUpdate u = path.go(phi);
+      EXPECT_EQ(u.regime, PorosityRegime::elastic) << phi;
+      EXPECT_LE(u.pressure, previous_p) << phi;
+      EXPECT_NEAR(u.pressure, elastic_pressure(phi, densest, kSio2), 1e-9 * kDenseEnd.pressure);
+      previous_p = u.pressure;
+    }
+    EXPECT_DOUBLE_EQ(path.history.reference_filling_factor, densest);
+    EXPECT_NEAR(path.go(densest).pressure, 0.0, 1e-9);
+  }
+}
+
+// One large increment lands where many small ones along the same path do (below φ_t too).
+TEST(SironoPorosity, OneLargeIncrementEqualsManySmallOnes) {
+  Path fine, coarse;
+  for (double phi = 0.351; phi <= 0.45 + 1e-12; phi += 0.001) fine.go(phi);
+  const PorosityUpdate u = coarse.go(0.45);
+  EXPECT_EQ(u.regime, PorosityRegime::plastic_compaction);
+  EXPECT_NEAR(coarse.history.reference_filling_factor, fine.history.reference_filling_factor,
+              1e-12);
+  EXPECT_NEAR(u.pressure, compressive_strength(0.45, kSio2), 1e-12 * u.pressure);
 }
 
 TEST(SironoPorosity, ImplicitResetDiffersFromExplicitByUnderOnePercent) {

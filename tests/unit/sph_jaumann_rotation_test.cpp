@@ -79,9 +79,30 @@ TEST(Jaumann, HookeanPartIsTracelessDeviatoricStrainRate) {
 TEST(VonMises, FactorUsesHalfSSAsJ2) {
   const Deviator s{100, -100, 0, 0, 0};  // S:S = 2·100², J2 = 10⁴
   EXPECT_DOUBLE_EQ(second_invariant(s), 1e4);
-  EXPECT_DOUBLE_EQ(von_mises_factor(1e4, 150.0), std::min(150.0 * 150.0 / 3e4, 1.0));
+  // sqrt(3 J2) = 173.2 > Y = 150: the radial return scales S onto the yield surface,
+  // the paper's squared factor by the square of that.
+  EXPECT_DOUBLE_EQ(von_mises_factor(1e4, 150.0), std::sqrt(150.0 * 150.0 / 3e4));
+  EXPECT_DOUBLE_EQ(von_mises_factor(1e4, 150.0, false), 150.0 * 150.0 / 3e4);
   EXPECT_DOUBLE_EQ(von_mises_factor(1e4, 1000.0), 1.0);
   EXPECT_DOUBLE_EQ(von_mises_factor(1e4, std::numeric_limits<double>::infinity()), 1.0);
+}
+
+// MODEL.md §3: an increment that carries sqrt(3 J2) to 2Y ends on the yield surface with the
+// radial return, at Y/2 with the squared factor (which is why that one needs tiny steps).
+TEST(VonMises, RadialReturnLandsOnTheYieldSurfaceAtAnyOvershoot) {
+  const double y = 735.0;  // Y(0.35), Pa
+  for (double overshoot : {1.001, 1.5, 2.0, 10.0}) {
+    const double scale = overshoot * y / std::sqrt(3.0);  // sqrt(3 J2) = overshoot · Y
+    Deviator s{scale, -scale, 0, 0, 0};
+    s.xx /= std::sqrt(3.0 * second_invariant(s)) / (overshoot * y);
+    s.yy = -s.xx;
+    const double j2 = second_invariant(s);
+    ASSERT_NEAR(std::sqrt(3.0 * j2), overshoot * y, 1e-9 * y);
+    const double radial = von_mises_factor(j2, y) * std::sqrt(3.0 * j2);
+    const double squared = von_mises_factor(j2, y, false) * std::sqrt(3.0 * j2);
+    EXPECT_NEAR(radial, y, 1e-12 * y) << overshoot;
+    EXPECT_NEAR(squared, y / overshoot, 1e-12 * y) << overshoot;
+  }
 }
 
 // The SPH velocity gradient of a rigidly rotating lattice ball, at interior particles, is the

@@ -43,7 +43,7 @@ int resolve_threads(std::uint32_t requested) {
 KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                              const Numerics& numerics, StepperOptions options)
     : p_(particles),
-      material_(material),
+      material_(material, numerics.von_mises_rule),
       numerics_(numerics),
       sph_(SphOptions::from(numerics)),
       options_(std::move(options)),
@@ -56,8 +56,10 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   if (options_.boundary_update) options_.boundary_update(p_);
   evaluate_rates(rates_);
   check_finite("initial state");
-  limit_ = time_step_limit(p_, rates_, material_, numerics_, options_.prescribed, team());
+  limit_ = time_step_limit(p_, rates_, material_.parameters, material_.compaction, numerics_,
+                           options_.prescribed, team());
   proposed_dt_ = limit_.dt_s;
+  proposed_by_ = limit_.limiter;
 }
 
 void KickDriftKick::evaluate_rates(SphRates& out) {
@@ -76,7 +78,7 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
   continuity_and_velocity_gradient(p_, list_, sph_, options_.prescribed, team(), work_, out);
   times_.forces_s += seconds_since(start);
   start = Clock::now();
-  stress_rates_and_stress_terms(p_, material_, sph_, options_.prescribed, team(), work_, out);
+  stress_rates_and_stress_terms(p_, material_.parameters, sph_, options_.prescribed, team(), work_, out);
   times_.material_s += seconds_since(start);
   start = Clock::now();
   momentum_equation(p_, list_, sph_, options_.prescribed, team(), work_, out);
@@ -129,6 +131,7 @@ double KickDriftKick::step(double max_dt) {
   save_start();
   times_.integration_s += seconds_since(start);
   double dt = std::min(proposed_dt_, max_dt);
+  TimeStepLimiter set_by = proposed_dt_ <= max_dt ? proposed_by_ : TimeStepLimiter::end;
   for (;;) {
     if (dt < numerics_.min_time_step_s && dt < max_dt) collapse(limit_, dt);
     start = Clock::now();
@@ -164,8 +167,9 @@ double KickDriftKick::step(double max_dt) {
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
     start = Clock::now();
-    const TimeStepLimit trial_limit =
-        time_step_limit(p_, trial_, material_, numerics_, fixed, team());
+    const TimeStepLimit trial_limit = time_step_limit(p_, trial_, material_.parameters,
+                                                      material_.compaction, numerics_, fixed,
+                                                      team());
     times_.integration_s += seconds_since(start);
     if (!(trial_limit.dt_s > 0)) {
       check_finite("predicted state");
@@ -178,6 +182,7 @@ double KickDriftKick::step(double max_dt) {
       ++rejected_;
       limit_ = trial_limit;
       dt = trial_limit.dt_s;
+      set_by = trial_limit.limiter;
       times_.integration_s += seconds_since(start);
       continue;
     }
@@ -211,7 +216,11 @@ double KickDriftKick::step(double max_dt) {
     time_ += dt;
     ++steps_;
     min_dt_ = steps_ == 1 ? dt : std::min(min_dt_, dt);
-    proposed_dt_ = std::min(trial_limit.dt_s, kGrowthFactor * dt);
+    ++steps_by_limiter_[std::size_t(set_by)];
+    courant_sum_ += trial_limit.courant_dt_s;
+    const bool growth_capped = kGrowthFactor * dt < trial_limit.dt_s;
+    proposed_dt_ = growth_capped ? kGrowthFactor * dt : trial_limit.dt_s;
+    proposed_by_ = growth_capped ? TimeStepLimiter::growth : trial_limit.limiter;
     times_.integration_s += seconds_since(start);
     return dt;
   }

@@ -1,5 +1,6 @@
 #include "fourpop/integrate/time_step_limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -15,16 +16,29 @@ const char* limiter_name(TimeStepLimiter limiter) {
     case TimeStepLimiter::force: return "force";
     case TimeStepLimiter::density_change: return "density_change";
     case TimeStepLimiter::stress_change: return "stress_change";
+    case TimeStepLimiter::growth: return "growth";
+    case TimeStepLimiter::end: return "end";
   }
   return "unknown";
 }
 
+double courant_signal_speed(double c_l, double phi, double critical_compression,
+                            const MaterialParameters& m, const CompactionLimit& compaction) {
+  // On Σ the accepted state sits at its own φc+ (the branch was reset through it).
+  const bool compacting = phi >= critical_compression * (1 - 1e-9) &&
+                          phi <= compaction.filling_factor;
+  if (!compacting) return c_l;
+  const double plastic = std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
+  return std::max(c_l, plastic);
+}
+
 TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
-                              const MaterialParameters& material, const Numerics& numerics,
-                              std::span<const std::uint8_t> prescribed, int threads) {
+                              const MaterialParameters& material, const CompactionLimit& compaction,
+                              const Numerics& numerics, std::span<const std::uint8_t> prescribed,
+                              int threads) {
   const std::size_t n = p.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> dt(n, kInf);
+  std::vector<double> dt(n, kInf), courant_dt(n, kInf);
   std::vector<std::uint8_t> which(n, 0);
   const double courant = numerics.courant_factor;
   const double delta = numerics.max_relative_change;
@@ -34,8 +48,11 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) continue;
     const double h = p.smoothing_length[i];
-    const double c = rates.sound_speed[i];
+    const double c = courant_signal_speed(rates.sound_speed[i],
+                                          p.density[i] / material.matrix_density_kgpm3,
+                                          p.critical_compression[i], material, compaction);
     double best = courant * h / (c + 0.6 * (alpha * c + beta * rates.max_viscous_mu[i]));
+    courant_dt[i] = best;
     std::uint8_t limiter = 0;
     const double a = std::sqrt(rates.ax[i] * rates.ax[i] + rates.ay[i] * rates.ay[i] +
                                rates.az[i] * rates.az[i]);
@@ -51,7 +68,7 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
     const Deviator ds{rates.sxx_rate[i], rates.syy_rate[i], rates.sxy_rate[i], rates.sxz_rate[i],
                       rates.syz_rate[i]};
     const double rate = std::sqrt(3.0 * second_invariant(ds));
-    if (rate > 0) {
+    if (delta_stress > 0 && rate > 0) {
       const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
       const double strength =
           shear_strength(p.density[i] / material.matrix_density_kgpm3, material);
@@ -64,9 +81,12 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
     dt[i] = std::isnan(best) ? 0.0 : best;
     which[i] = limiter;
   }
-  TimeStepLimit limit{kInf, 0, TimeStepLimiter::courant};
-  for (std::size_t i = 0; i < n; ++i)
-    if (dt[i] < limit.dt_s) limit = {dt[i], i, TimeStepLimiter(which[i])};
+  TimeStepLimit limit{kInf, 0, TimeStepLimiter::courant, kInf};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (dt[i] < limit.dt_s) limit.dt_s = dt[i], limit.particle = i,
+                            limit.limiter = TimeStepLimiter(which[i]);
+    limit.courant_dt_s = std::min(limit.courant_dt_s, courant_dt[i]);
+  }
   return limit;
 }
 

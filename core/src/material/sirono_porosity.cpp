@@ -163,8 +163,33 @@ double reference_filling_factor_through(double phi, double pressure, const Mater
   // Compression: the branch family peaks at x = φ(γ−1)/γ, the stiffest branch through φ.
   const double limit = pressure > 0 ? (gamma > 1 ? phi * (gamma - 1) / gamma : 0.0) : 1.0;
   auto [lo, hi] = bracket_first_crossing(residual, phi, first_step, limit);
-  if (!std::isfinite(lo)) return pressure > 0 ? limit : guess;
+  if (!std::isfinite(lo)) return std::nan("");
   return safeguarded_newton(residual, lo, hi, guess);
+}
+
+// MODEL.md §3, the dense end: φ_t solves dΣ/dφ = K(φ0′)/φ0′ on Σ. Below φ_t Σ is the softer of
+// the two (the trial branch overshoots it: compaction), above it Σ is the stiffer (the trial
+// stays below it: elastic). Where no branch passes through (φ, Σ(φ)) the point is beyond φ_t.
+CompactionLimit compaction_limit(const MaterialParameters& m) {
+  auto beyond = [&](double phi) {
+    const double x = reference_filling_factor_through(phi, compressive_strength(phi, m), m);
+    if (!std::isfinite(x)) return true;
+    return compressive_strength_slope(phi, m) > bulk_modulus(x, m) / x;
+  };
+  double lo = m.filling_factor_min + m.compressive_extension_width;
+  double hi = std::nextafter(m.filling_factor_max, 0.0);
+  for (int i = 0; i < 200 && hi - lo > 1e-13; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (beyond(mid) ? hi : lo) = mid;
+  }
+  CompactionLimit limit;
+  limit.filling_factor = lo;
+  limit.pressure = compressive_strength(lo, m);
+  limit.branch =
+      branch_history(reference_filling_factor_through(lo, limit.pressure, m), m);
+  // Tangent to the convex Σ, the branch lies below Σ everywhere: it never meets it again.
+  limit.branch.critical_compression = std::numeric_limits<double>::infinity();
+  return limit;
 }
 
 // MODEL.md §3, initial state: φ0′ = φ, p = 0.
@@ -172,20 +197,37 @@ PorosityHistory initial_porosity_history(double phi, const MaterialParameters& m
   return branch_history(phi, m);
 }
 
-// MODEL.md §3, p(φ) with plastic history (Geretshauser et al. 2011, Eq. 7).
+// MODEL.md §3, p(φ) with plastic history (Geretshauser et al. 2011, Eq. 7), with the dense end
+// of MODEL.md §3: compaction ends at φ_t (CompactionLimit).
 PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
-                               const MaterialParameters& m) {
-  if (phi > history.critical_compression && phi < m.filling_factor_max) {
-    const double pressure = compressive_strength(phi, m);
-    const PorosityHistory reset =
-        branch_history(reference_filling_factor_through(phi, pressure, m), m);
-    return {pressure, reset, PorosityRegime::plastic_compaction};
-  }
-  if (phi < history.critical_tension) {
+                               const MaterialParameters& m, const CompactionLimit& limit) {
+  if (phi > history.critical_compression) {
+    if (phi <= limit.filling_factor) {
+      const double pressure = compressive_strength(phi, m);
+      const double reference = reference_filling_factor_through(phi, pressure, m);
+      if (std::isfinite(reference)) {
+        // Below φ_t the new branch is stiffer than Σ at φ, so it meets Σ at φ itself: φc+ = φ
+        // exactly (a search could miss the narrow window above Σ next to φ_t).
+        PorosityHistory reset = branch_history(reference, m);
+        reset.critical_compression = phi;
+        return {pressure, reset, PorosityRegime::plastic_compaction};
+      }
+    } else if (history.critical_compression < limit.filling_factor) {
+      // The path runs along Σ to φ_t and on along the densest branch.
+      return {elastic_pressure(phi, limit.branch.reference_filling_factor, m), limit.branch,
+              PorosityRegime::plastic_compaction};
+    }
+    // A branch that meets Σ only beyond φ_t (reached through tension resets): Σ is stiffer than
+    // it there, so the trial pressure stays below Σ: elastic.
+  } else if (phi < history.critical_tension) {
     const double pressure = tensile_strength(phi, m);
-    const PorosityHistory reset =
-        branch_history(reference_filling_factor_through(phi, pressure, m), m);
-    return {pressure, reset, PorosityRegime::plastic_expansion};
+    const double reference = reference_filling_factor_through(phi, pressure, m);
+    if (std::isfinite(reference)) {
+      // Below φ the branch falls while T rises: it meets T at φ itself, φc− = φ exactly.
+      PorosityHistory reset = branch_history(reference, m);
+      reset.critical_tension = phi;
+      return {pressure, reset, PorosityRegime::plastic_expansion};
+    }
   }
   return {elastic_pressure(phi, history.reference_filling_factor, m), history,
           PorosityRegime::elastic};

@@ -35,8 +35,8 @@ constexpr std::array<ParameterDeclaration, 23> kSpecParameters{{
     {"numerics.threads", "1", 0.0, 1024.0, true, true, "threads (0 = all cores)"},
     {"numerics.min_time_step_s", "s", 0.0, 1.0, false, true, "time-step floor"},
     {"numerics.max_relative_change", "1", 0.0, 1.0, false, true, "per-step |Δρ|/ρ limit"},
-    {"numerics.max_stress_change", "1", 0.0, 1.0, false, true,
-     "per-step |ΔS| limit relative to (sqrt(3 J2) + Y)"},
+    {"numerics.max_stress_change", "1", 0.0, 1.0, true, true,
+     "per-step |ΔS| limit relative to (sqrt(3 J2) + Y), 0 = off"},
     {"snapshots.count", "1", 0.0, 10000.0, true, true, "snapshots"},
 }};
 
@@ -149,6 +149,21 @@ KernelType kernel_from_name(const std::string& name) {
   if (name == "wendland_c2") return KernelType::wendland_c2;
   throw SpecError("numerics.kernel",
                   "unknown kernel '" + name + "' (allowed: cubic_spline, wendland_c2)");
+}
+
+const char* von_mises_rule_name(VonMisesRule rule) {
+  switch (rule) {
+    case VonMisesRule::radial_return: return "radial_return";
+    case VonMisesRule::squared_factor: return "squared_factor";
+  }
+  return "unknown";
+}
+
+VonMisesRule von_mises_rule_from_name(const std::string& name) {
+  if (name == "radial_return") return VonMisesRule::radial_return;
+  if (name == "squared_factor") return VonMisesRule::squared_factor;
+  throw SpecError("numerics.von_mises_rule",
+                  "unknown rule '" + name + "' (allowed: radial_return, squared_factor)");
 }
 
 }  // namespace fourpop

@@ -12,8 +12,6 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
           SphRates& rates) {
   const std::size_t n = p.size();
   const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
-  // f_ij = W(r)/W(Δp) = w(q)/w(q_Δp) at the pair's h̄: independent of h̄ itself.
-  const double inv_shape_dp = 1.0 / K::shape(1.0 / options.smoothing_length_factor);
   const double exponent = options.tensile_exponent;
   const bool exponent_four = exponent == 4.0;
   const double* x = p.x.data();
@@ -27,6 +25,14 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
   const double* h = p.smoothing_length.data();
   double* gf = w.gradient_factor.data();
   double* tw = w.tensile_weight.data();
+  // MODEL.md §4: the artificial stress compares W(r) with W(Δp) at the particles' current
+  // spacing Δp = (m/ρ)^(1/3), not the initial Δx: with h fixed, compacted pairs sit closer than
+  // Δx, and a weight scaled to Δx grows several-fold and pushes compacted dust apart.
+  double* spacing = w.spacing.data();
+  if (tensile) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) spacing[i] = std::cbrt(m[i] / rho[i]);
+  }
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) continue;
@@ -45,7 +51,8 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
       const double factor = K::norm * inv_h2 * inv_h2 * inv_h * K::shape_slope_over_q(q);
       gf[k] = factor;
       if (tensile) {
-        const double ratio = K::shape(q) * inv_shape_dp;
+        // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing.
+        const double ratio = K::shape(q) / K::shape(0.5 * (spacing[i] + spacing[j]) * inv_h);
         const double r2 = ratio * ratio;
         tw[k] = exponent_four ? r2 * r2 : std::pow(ratio, exponent);
       }
@@ -85,7 +92,10 @@ void continuity_and_velocity_gradient(const ParticleSet& particles, const Neighb
   const std::size_t n = particles.size();
   const std::size_t pairs = list.interactions();
   work.gradient_factor.resize(pairs);
-  if (options.tensile_correction) work.tensile_weight.resize(pairs);
+  if (options.tensile_correction) {
+    work.tensile_weight.resize(pairs);
+    work.spacing.resize(n);
+  }
   for (auto* v : {&work.gxx, &work.gxy, &work.gxz, &work.gyx, &work.gyy, &work.gyz, &work.gzx,
                   &work.gzy, &work.gzz})
     v->assign(n, 0.0);

@@ -7,6 +7,7 @@
 
 #include "fourpop/error.hpp"
 #include "fourpop/integrate/kick_drift_kick.hpp"
+#include "fourpop/integrate/time_step_limits.hpp"
 #include "fourpop/io/snapshot.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
 #include "fourpop/sph/conserved_quantities.hpp"
@@ -46,20 +47,34 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
                                    number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h"},
       {"tensile_correction",
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
-                                  ", n = " + number(n.tensile_exponent) + ", W(Δp) at Δp = dx"
+                                  ", n = " + number(n.tensile_exponent) +
+                                  ", W(Δp) at the pair-mean current spacing Δp = (m/ρ)^(1/3)"
                             : "off"},
       {"stress_rate", "Hooke + Jaumann, dS/dt = 2μ(ε̇ − tr ε̇/3) + ΩS − SΩ, Ω = ½(∇v − ∇vᵀ)"},
       {"moduli", "K(φ) and μ(φ) at the particle's current φ = ρ/ρ_s for stress rate and c_l"},
-      {"von_mises", "S → f S, f = min(Y²/(3 J2), 1), J2 = ½ S:S, after every stress update"},
-      {"porosity_eos", "update_porosity at φ = ρ/ρ_s; history committed on accepted steps only"},
-      {"phi_above_max", "Σ = ∞ for φ >= φ_max: the branch stays elastic, Y = ∞ (no shear limit)"},
+      {"von_mises",
+       n.von_mises_rule == VonMisesRule::radial_return
+           ? "radial return S → f S, f = min(Y/sqrt(3 J2), 1), J2 = ½ S:S, after every stress "
+             "update"
+           : "squared factor S → f S, f = min(Y²/(3 J2), 1), J2 = ½ S:S, after every stress "
+             "update"},
+      {"porosity_eos", "update_porosity at φ = ρ/ρ_s; history committed on accepted steps only; "
+                       "one update lands where small increments along the same path would"},
+      {"dense_end",
+       "compaction follows Σ up to φ_t where dΣ/dφ = K(φ0′)/φ0′ of the branch through it; beyond, "
+       "elastic on that densest branch (across φ_max, unloading elastic); where the implicit φ0′ "
+       "reset has no root the current branch is kept"},
+      {"phi_above_max", "Σ = ∞ and Y = ∞ for φ >= φ_max (no shear limit); p elastic on its branch"},
       {"integrator",
        "kick-drift-kick, one rate evaluation per step at the predicted state, second order"},
       {"time_step",
-       "min of C h/(c_l + 0.6(α c_l + β μ_max)), C sqrt(h/|a|), δ ρ/|dρ/dt|, "
-       "δ_S (sqrt(3 J2(S)) + Y)/sqrt(3 J2(dS/dt)); C = " +
-           number(n.courant_factor) + ", δ = " + number(n.max_relative_change) +
-           ", δ_S = " + number(n.max_stress_change)},
+       "min of C h/(c_s + 0.6(α c_s + β μ_max)) with c_s = c_l, or max(c_l, sqrt(dΣ/dρ)) on the "
+       "compaction branch, C sqrt(h/|a|), δ ρ/|dρ/dt|" +
+           std::string(n.max_stress_change > 0
+                           ? ", δ_S (sqrt(3 J2(S)) + Y)/sqrt(3 J2(dS/dt)), δ_S = " +
+                                 number(n.max_stress_change)
+                           : "; no stress-change limit (δ_S = 0)") +
+           "; C = " + number(n.courant_factor) + ", δ = " + number(n.max_relative_change)},
       {"step_rejection", "reject and retry when the end-of-step limit < dt/" +
                              number(KickDriftKick::kRejectionRatio) + "; growth <= " +
                              number(KickDriftKick::kGrowthFactor) + " per step"},
@@ -188,6 +203,11 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   d.material_time_s = t.material_s;
   d.integration_time_s = t.integration_s;
   d.mean_neighbours = d.steps ? neighbour_sum / double(d.steps) : 0;
+  d.mean_time_step_s = d.steps ? d.simulated_time_s / double(d.steps) : 0;
+  d.mean_courant_time_step_s = d.steps ? stepper.courant_limit_sum() / double(d.steps) : 0;
+  for (std::size_t k = 0; k < kTimeStepLimiters; ++k)
+    if (const std::uint64_t count = stepper.steps_by_limiter()[k])
+      d.steps_by_limiter[limiter_name(TimeStepLimiter(k))] = count;
   return result;
 }
 

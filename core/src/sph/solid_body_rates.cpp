@@ -16,7 +16,6 @@ SphOptions SphOptions::from(const Numerics& n) {
   o.tensile_correction = n.tensile_correction;
   o.tensile_epsilon = n.tensile_epsilon;
   o.tensile_exponent = n.tensile_exponent;
-  o.smoothing_length_factor = n.smoothing_length_factor;
   return o;
 }
 

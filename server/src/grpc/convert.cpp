@@ -49,6 +49,7 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_min_time_step_s()) out.min_time_step_s = n.min_time_step_s();
   if (n.has_max_relative_change()) out.max_relative_change = n.max_relative_change();
   if (n.has_max_stress_change()) out.max_stress_change = n.max_stress_change();
+  if (n.has_von_mises_rule()) out.von_mises_rule = von_mises_rule_from_name(n.von_mises_rule());
   return out;
 }
 
@@ -67,6 +68,7 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_min_time_step_s(n.min_time_step_s);
   out->set_max_relative_change(n.max_relative_change);
   out->set_max_stress_change(n.max_stress_change);
+  out->set_von_mises_rule(von_mises_rule_name(n.von_mises_rule));
 }
 
 void to_proto(const Population& p, v1::Population* out) {
@@ -230,6 +232,10 @@ v1::Outcome to_proto(const Outcome& o) {
   d->set_material_time_s(o.diagnostics.material_time_s);
   d->set_integration_time_s(o.diagnostics.integration_time_s);
   d->set_mean_neighbours(o.diagnostics.mean_neighbours);
+  d->set_mean_time_step_s(o.diagnostics.mean_time_step_s);
+  d->set_mean_courant_time_step_s(o.diagnostics.mean_courant_time_step_s);
+  for (const auto& [limiter, steps] : o.diagnostics.steps_by_limiter)
+    (*d->mutable_steps_by_limiter())[limiter] = steps;
 
   auto* p = out.mutable_provenance();
   p->set_code_version(o.provenance.code_version);

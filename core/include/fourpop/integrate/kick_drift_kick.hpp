@@ -10,6 +10,7 @@
 // Tests drive it directly: particles flagged `prescribed` are not integrated (they drift with
 // their own velocity and keep ρ, S, p) and `boundary_update` may overwrite their state before
 // each rate evaluation (pistons, periodic images).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "fourpop/integrate/time_step_limits.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
@@ -68,6 +70,12 @@ class KickDriftKick {
   double min_step_taken() const noexcept { return min_dt_; }
   double proposed_time_step() const noexcept { return proposed_dt_; }
   const TimeStepLimit& last_limit() const noexcept { return limit_; }
+  // Accepted steps by what set them (index = TimeStepLimiter), and the sum over accepted steps of
+  // the Courant limit alone of the step's end state (s).
+  const std::array<std::uint64_t, kTimeStepLimiters>& steps_by_limiter() const noexcept {
+    return steps_by_limiter_;
+  }
+  double courant_limit_sum() const noexcept { return courant_sum_; }
   const PhaseTimes& phase_times() const noexcept { return times_; }
   int threads() const noexcept { return threads_; }
   // Threads used for the current particle count.
@@ -90,7 +98,7 @@ class KickDriftKick {
   [[noreturn]] void collapse(const TimeStepLimit& limit, double dt) const;
 
   ParticleSet& p_;
-  MaterialParameters material_;
+  MaterialUpdate material_;
   Numerics numerics_;
   SphOptions sph_;
   StepperOptions options_;
@@ -111,6 +119,9 @@ class KickDriftKick {
   std::uint64_t steps_ = 0;
   std::uint64_t rejected_ = 0;
   TimeStepLimit limit_;
+  TimeStepLimiter proposed_by_ = TimeStepLimiter::courant;
+  std::array<std::uint64_t, kTimeStepLimiters> steps_by_limiter_{};
+  double courant_sum_ = 0;
   PhaseTimes times_;
 };
 

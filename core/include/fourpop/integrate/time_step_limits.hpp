@@ -5,13 +5,17 @@
 #include <span>
 
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 
 namespace fourpop {
 
-enum class TimeStepLimiter { courant, force, density_change, stress_change };
+// What set an accepted step: one of the four per-particle limits, the growth cap on the proposed
+// step (kick_drift_kick.hpp), or the caller's max_dt (end time, snapshot).
+enum class TimeStepLimiter { courant, force, density_change, stress_change, growth, end };
+inline constexpr std::size_t kTimeStepLimiters = 6;
 
 const char* limiter_name(TimeStepLimiter limiter);
 
@@ -19,18 +23,30 @@ struct TimeStepLimit {
   double dt_s = 0;
   std::size_t particle = 0;  // index of the particle that sets the limit
   TimeStepLimiter limiter = TimeStepLimiter::courant;
+  double courant_dt_s = 0;  // the Courant limit alone (minimum over particles), s
 };
 
 // Per particle the smallest of
-//   Courant   C h / (c_l + 0.6 (α c_l + β max_j μ_ij))       (Monaghan 1992, viscous signal terms)
+//   Courant   C h / (c_s + 0.6 (α c_s + β max_j μ_ij))       (Monaghan 1992, viscous signal terms)
+//             c_s = c_l, or on the compaction branch max(c_l, sqrt(dΣ/dρ)) (MODEL.md §4)
 //   force     C sqrt(h / |a|)
 //   density   δ ρ / |dρ/dt|
-//   stress    δ_S (sqrt(3 J2(S)) + Y(φ)) / sqrt(3 J2(dS/dt)) (von Mises measure, floor = strength)
+//   stress    δ_S (sqrt(3 J2(S)) + Y(φ)) / sqrt(3 J2(dS/dt)) (von Mises measure, floor = strength;
+//             only when δ_S > 0, off by default)
 // with C = numerics.courant_factor, δ = numerics.max_relative_change and
 // δ_S = numerics.max_stress_change; the minimum over the
 // particles not flagged in `prescribed`.
 TimeStepLimit time_step_limit(const ParticleSet& particles, const SphRates& rates,
-                              const MaterialParameters& material, const Numerics& numerics,
-                              std::span<const std::uint8_t> prescribed, int threads);
+                              const MaterialParameters& material, const CompactionLimit& compaction,
+                              const Numerics& numerics, std::span<const std::uint8_t> prescribed,
+                              int threads);
+
+// The signal speed of the Courant limit (MODEL.md §4): c_l, or for a particle on the compaction
+// branch (φ at its φc+, below φ_t) the plastic wave speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s) where that
+// is larger. Σ' is bounded there: below φ_t it is less than the slope K(φ0′)/φ0′ of the branch
+// through the point (CompactionLimit), which is what makes the tangent usable.
+double courant_signal_speed(double longitudinal_speed, double filling_factor,
+                            double critical_compression, const MaterialParameters& material,
+                            const CompactionLimit& compaction);
 
 }  // namespace fourpop

@@ -42,9 +42,27 @@ double elastic_pressure(double filling_factor, double reference_filling_factor,
 PorosityHistory branch_history(double reference_filling_factor, const MaterialParameters& m);
 
 // The φ0′ whose branch passes through (φ, p), solving K(φ0′)(φ/φ0′ − 1) = p (the implicit form,
-// MODEL.md §3). Compression (p > 0) gives φ0′ < φ, tension (p < 0) φ0′ > φ.
+// MODEL.md §3). Compression (p > 0) gives φ0′ < φ, tension (p < 0) φ0′ > φ. NaN where no branch
+// of the family passes through (φ, p): in compression the branches through φ reach at most
+// K(x)/(γ − 1) at x = φ(γ − 1)/γ, and Σ exceeds that close to φ_max.
 double reference_filling_factor_through(double filling_factor, double pressure,
                                         const MaterialParameters& m);
+
+// The dense end of compaction (MODEL.md §3, "the dense end"). Σ diverges at φ_max while every
+// elastic branch has a finite slope K(φ0′)/φ0′. Beyond the filling factor φ_t at which Σ becomes
+// stiffer than the branch through (φ_t, Σ(φ_t)) (dΣ/dφ = K(φ0′)/φ0′), an increment of load
+// from a state on Σ gives an elastic trial pressure below Σ: compaction stops there. That branch
+// is the densest one compaction can reach; loading beyond φ_t continues elastically on it, across
+// φ_max, so p stays continuous, non-decreasing and finite (≈ 0.56 and 20 kPa for the SiO2 dust).
+struct CompactionLimit {
+  double filling_factor;   // φ_t, 1
+  double pressure;         // Σ(φ_t), Pa
+  PorosityHistory branch;  // the branch through (φ_t, Σ(φ_t)); its φc+ is +∞
+};
+
+// φ_t and its branch, found by bisection on dΣ/dφ − K(φ0′)/φ0′ (once per run: it costs a few
+// hundred root solves).
+CompactionLimit compaction_limit(const MaterialParameters& m);
 
 // Initial state of a body at filling factor φ: φ0′ = φ, p = 0 (MODEL.md §3).
 PorosityHistory initial_porosity_history(double filling_factor, const MaterialParameters& m);
@@ -59,8 +77,13 @@ struct PorosityUpdate {
 
 // MODEL.md §3, the porosity EOS with history: pressure at φ and the (possibly reset) history.
 // Pure: the caller decides whether to commit the returned history (only on accepted steps).
-// For φ >= φ_max no compressive yield exists (Σ = ∞): the current branch stays elastic.
+// The result of one update equals that of many small ones along a monotone path (a large
+// increment lands where small ones would):
+// - φ > φc+: compaction along Σ up to min(φ, φ_t); past φ_t, elastic on the densest branch.
+// - φ < φc−: expansion along T, φ0′ reset through (φ, T(φ)).
+// - otherwise elastic on the current branch. Where the reset has no root, the current branch
+//   (which passes through the state the particle is in) is kept: the update is elastic.
 PorosityUpdate update_porosity(double filling_factor, const PorosityHistory& history,
-                               const MaterialParameters& m);
+                               const MaterialParameters& m, const CompactionLimit& limit);
 
 }  // namespace fourpop

@@ -26,6 +26,11 @@ struct MaterialSpec {
 
 enum class KernelType { cubic_spline, wendland_c2 };
 
+// The von Mises limit on S (MODEL.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on the
+// yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
+// only as dt → 0 and over-corrects at finite steps. Kept for comparison.
+enum class VonMisesRule { radial_return, squared_factor };
+
 // Numerical choices (MODEL.md §4), with their defaults. `smoothing_length_factor` is h/Δx where
 // h is the smoothing length, HALF the kernel support (support radius = 2h).
 struct Numerics {
@@ -42,10 +47,11 @@ struct Numerics {
   std::uint32_t threads = 0;             // 0 = all cores
   double min_time_step_s = 1e-10;        // s
   double max_relative_change = 0.02;     // per-step limit on |Δρ|/ρ, 1
-  // Per-step limit on the von Mises measure of ΔS relative to (sqrt(3 J2) + Y(φ)), 1. Separate
-  // from the density limit because the elastic stress change per Courant step is ~3Y per m/s of
-  // impact speed (docs/numerics.md): 0.02 would cut the step 100-fold at 1 m/s.
-  double max_stress_change = 0.1;
+  // Per-step limit on the von Mises measure of ΔS relative to (sqrt(3 J2) + Y(φ)), 1; 0 = off,
+  // the default: with the radial return it is not needed for stability, and the step-size
+  // convergence study (docs/numerics.md) shows it is not needed for accuracy.
+  double max_stress_change = 0.0;
+  VonMisesRule von_mises_rule = VonMisesRule::radial_return;
 };
 
 struct SnapshotOptions {
@@ -83,5 +89,8 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles = kMax
 
 const char* kernel_name(KernelType kernel);
 KernelType kernel_from_name(const std::string& name);  // throws SpecError("numerics.kernel")
+const char* von_mises_rule_name(VonMisesRule rule);
+// Throws SpecError("numerics.von_mises_rule") naming the allowed values.
+VonMisesRule von_mises_rule_from_name(const std::string& name);
 
 }  // namespace fourpop

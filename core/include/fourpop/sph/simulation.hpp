@@ -40,6 +40,10 @@ struct SimulationDiagnostics {
   double material_time_s = 0;     // EOS with history, von Mises, stress rates
   double integration_time_s = 0;  // kicks, drifts, time-step limits, state checks
   double mean_neighbours = 0;     // neighbour-list entries per particle, averaged over steps
+  // What holds the run back (docs/numerics.md, time integration).
+  double mean_time_step_s = 0;          // simulated time / accepted steps
+  double mean_courant_time_step_s = 0;  // mean of the Courant limit alone over accepted steps
+  std::map<std::string, std::uint64_t> steps_by_limiter;  // limiter_name -> accepted steps
 };
 
 // What the analysis needs to know of the bodies before the collision.

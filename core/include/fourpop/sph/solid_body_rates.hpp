@@ -20,8 +20,6 @@ struct SphOptions {
   bool tensile_correction = true;
   double tensile_epsilon = 0.25;
   double tensile_exponent = 4.0;
-  // h/Δx: the artificial stress compares W(r) with W(Δp), Δp = h / smoothing_length_factor.
-  double smoothing_length_factor = 1.2;
   static SphOptions from(const Numerics& numerics);
 };
 
@@ -41,6 +39,8 @@ struct SphRates {
 struct SphWorkspace {
   // Per neighbour-list entry: (dW/dr)/r at r_ij, h̄_ij, and the artificial-stress weight f_ij^n.
   std::vector<double> gradient_factor, tensile_weight;
+  // Per particle: current spacing (m/ρ)^(1/3), the artificial stress's reference Δp.
+  std::vector<double> spacing;
   // Per particle: ∂v_a/∂x_b.
   std::vector<double> gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz;
   // Per particle: σ/ρ² and the artificial stress R (symmetric, 6 components each).
