@@ -207,10 +207,20 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
-    update_pressure_and_yield(p_, material_, fixed, true, team());
+    const StepStart step_start{rho0_, p0_};
+    update_pressure_and_yield(p_, material_, fixed, true, team(), &step_start,
+                              &channels_.material);
     times_.material_s += seconds_since(start);
     start = Clock::now();
     check_finite("accepted step");
+    auto trapezoid = [&](const std::vector<double>& at_start, const std::vector<double>& at_end) {
+      double sum = 0;
+      for (std::size_t i = 0; i < n; ++i) sum += at_start[i] + at_end[i];
+      return half_dt * sum;
+    };
+    channels_.stress_work_j += trapezoid(r.stress_power, t.stress_power);
+    channels_.artificial_stress_work_j += trapezoid(r.tensile_power, t.tensile_power);
+    channels_.viscous_work_j += trapezoid(r.viscous_power, t.viscous_power);
     std::swap(rates_, trial_);
     limit_ = trial_limit;
     time_ += dt;

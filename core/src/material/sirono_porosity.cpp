@@ -114,6 +114,14 @@ double elastic_pressure(double phi, double reference, const MaterialParameters& 
   return bulk_modulus(reference, m) * (phi / reference - 1.0);
 }
 
+// ∫ p_el(φ) dV per unit mass with V = 1/(ρ_s φ): K(φ0′)/ρ_s ∫ (1/(φ0′ x) − 1/x²) dx.
+double elastic_energy_per_mass(double phi, double reference, const MaterialParameters& m) {
+  const double strain = (phi - reference) / reference;
+  // log1p and the grouped 1/φ − 1/φ0′ keep the O(strain²) result accurate.
+  const double bracket = (std::log1p(strain) - strain / (1.0 + strain)) / reference;
+  return bulk_modulus(reference, m) / m.matrix_density_kgpm3 * bracket;
+}
+
 // MODEL.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′, φc− solves p_el(φ) = T(φ) below it. Both
 // are recomputed together for every branch.
 PorosityHistory branch_history(double reference, const MaterialParameters& m) {

@@ -32,6 +32,7 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
     if (!prescribed.empty() && prescribed[i]) {
       rates.ax[i] = rates.ay[i] = rates.az[i] = 0;
       rates.max_viscous_mu[i] = 0;
+      rates.viscous_power[i] = rates.tensile_power[i] = rates.stress_power[i] = 0;
       continue;
     }
     const double xi = x[i], yi = y[i], zi = z[i];
@@ -44,6 +45,9 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
     const double rzzi = tensile ? rzz[i] : 0, rxyi = tensile ? rxy[i] : 0;
     const double rxzi = tensile ? rxz[i] : 0, ryzi = tensile ? ryz[i] : 0;
     double ax = 0, ay = 0, az = 0, max_mu = 0;
+    // The viscous and artificial-stress parts of a_i, for their power m_i v_i·a_i (docs/physics.md,
+    // energy channels); summed over i they equal the pair-symmetric ½ Σ_ij m_i m_j v_ij·(…)∇W.
+    double vx_visc = 0, vy_visc = 0, vz_visc = 0, vx_tens = 0, vy_tens = 0, vz_tens = 0;
     const std::uint64_t begin = list.offsets[i], end = list.offsets[i + 1];
     for (std::uint64_t k = begin; k < end; ++k) {
       const std::uint32_t j = list.neighbours[k];
@@ -57,29 +61,37 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
           monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, 0.5 * (hi + h[j]),
                              0.5 * (ci + c[j]), 0.5 * (rhoi + rho[j]), alpha, beta, mu);
       max_mu = std::max(max_mu, -mu);
-      double txx = axxi + axx[j], tyy = ayyi + ayy[j], tzz = azzi + azz[j];
-      double txy = axyi + axy[j], txz = axzi + axz[j], tyz = ayzi + ayz[j];
+      const double txx = axxi + axx[j], tyy = ayyi + ayy[j], tzz = azzi + azz[j];
+      const double txy = axyi + axy[j], txz = axzi + axz[j], tyz = ayzi + ayz[j];
+      const double s = m[j] * gf[k];
       if (tensile) {
         const double f = tw[k];
-        txx += f * (rxxi + rxx[j]);
-        tyy += f * (ryyi + ryy[j]);
-        tzz += f * (rzzi + rzz[j]);
-        txy += f * (rxyi + rxy[j]);
-        txz += f * (rxzi + rxz[j]);
-        tyz += f * (ryzi + ryz[j]);
+        const double qxx = f * (rxxi + rxx[j]), qyy = f * (ryyi + ryy[j]);
+        const double qzz = f * (rzzi + rzz[j]), qxy = f * (rxyi + rxy[j]);
+        const double qxz = f * (rxzi + rxz[j]), qyz = f * (ryzi + ryz[j]);
+        vx_tens += s * (qxx * dx + qxy * dy + qxz * dz);
+        vy_tens += s * (qxy * dx + qyy * dy + qyz * dz);
+        vz_tens += s * (qxz * dx + qyz * dy + qzz * dz);
       }
-      txx -= viscosity;
-      tyy -= viscosity;
-      tzz -= viscosity;
-      const double s = m[j] * gf[k];
+      vx_visc -= s * viscosity * dx;
+      vy_visc -= s * viscosity * dy;
+      vz_visc -= s * viscosity * dz;
       ax += s * (txx * dx + txy * dy + txz * dz);
       ay += s * (txy * dx + tyy * dy + tyz * dz);
       az += s * (txz * dx + tyz * dy + tzz * dz);
     }
+    ax += vx_tens + vx_visc;
+    ay += vy_tens + vy_visc;
+    az += vz_tens + vz_visc;
     rates.ax[i] = ax;
     rates.ay[i] = ay;
     rates.az[i] = az;
     rates.max_viscous_mu[i] = max_mu;
+    const double mi = m[i];
+    rates.viscous_power[i] = mi * (vxi * vx_visc + vyi * vy_visc + vzi * vz_visc);
+    rates.tensile_power[i] = mi * (vxi * vx_tens + vyi * vy_tens + vzi * vz_tens);
+    rates.stress_power[i] = mi * (vxi * ax + vyi * ay + vzi * az) - rates.viscous_power[i] -
+                            rates.tensile_power[i];
   }
 }
 

@@ -9,12 +9,16 @@ namespace fourpop {
 
 void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
-                               int threads) {
+                               int threads, const StepStart* start,
+                               MaterialDissipation* dissipation) {
   const std::size_t n = p.size();
   const MaterialParameters& material = model.parameters;
   const double matrix_density = material.matrix_density_kgpm3;
   const bool radial_return = model.von_mises_rule == VonMisesRule::radial_return;
-#pragma omp parallel for schedule(static) num_threads(threads)
+  const bool account = commit_history && start && dissipation;
+  double compaction = 0, expansion = 0, elastic = 0, von_mises = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) \
+    reduction(+ : compaction, expansion, elastic, von_mises)
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) continue;
     const double rho = p.density[i];
@@ -25,6 +29,20 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
     const PorosityHistory history{p.reference_filling_factor[i], p.critical_compression[i],
                                   p.critical_tension[i]};
     const PorosityUpdate update = update_porosity(phi, history, material, model.compaction);
+    if (account) {
+      const double mass = p.mass[i], rho0 = start->density[i];
+      const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
+      const double stored_change =
+          mass * (elastic_energy_per_mass(phi, update.history.reference_filling_factor, material) -
+                  elastic_energy_per_mass(rho0 / matrix_density,
+                                          history.reference_filling_factor, material));
+      const double lost = work - stored_change;
+      switch (update.regime) {
+        case PorosityRegime::plastic_compaction: compaction += lost; break;
+        case PorosityRegime::plastic_expansion: expansion += lost; break;
+        case PorosityRegime::elastic: elastic += lost; break;
+      }
+    }
     p.pressure[i] = update.pressure;
     if (commit_history) {
       p.reference_filling_factor[i] = update.history.reference_filling_factor;
@@ -36,6 +54,9 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
     const double f =
         von_mises_factor(second_invariant(s), shear_strength(phi, material), radial_return);
     if (f < 1.0) {
+      if (account)
+        von_mises += p.mass[i] / rho * (1 - f * f) * second_invariant(s) /
+                     (2 * shear_modulus(phi, material));
       p.sxx[i] *= f;
       p.syy[i] *= f;
       p.sxy[i] *= f;
@@ -43,6 +64,18 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
       p.syz[i] *= f;
     }
   }
+  if (account) *dissipation += {compaction, expansion, elastic, von_mises};
+}
+
+double stored_elastic_energy(const ParticleSet& p, const MaterialParameters& material) {
+  double stored = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double phi = p.density[i] / material.matrix_density_kgpm3;
+    const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
+    stored += p.mass[i] * elastic_energy_per_mass(phi, p.reference_filling_factor[i], material) +
+              p.mass[i] / p.density[i] * second_invariant(s) / (2 * shear_modulus(phi, material));
+  }
+  return stored;
 }
 
 }  // namespace fourpop

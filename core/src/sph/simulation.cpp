@@ -11,6 +11,7 @@
 #include "fourpop/io/snapshot.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
 #include "fourpop/sph/conserved_quantities.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 namespace {
@@ -23,6 +24,25 @@ Vec3 plus(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2]
 
 void append(ParticleSet& to, const ParticleSet& from) {
   for (std::size_t i = 0; i < from.size(); ++i) to.push_back_from(from, i);
+}
+
+// e = −(V_p − V_t)·u₀/v0 from the mass-weighted body velocities (removed particles included).
+double restitution(const ParticleSet& kept, const ParticleSet& removed, const Vec3& approach,
+                   double v0) {
+  double mass[2] = {0, 0};
+  Vec3 momentum[2] = {{0, 0, 0}, {0, 0, 0}};
+  for (const ParticleSet* set : {&kept, &removed})
+    for (std::size_t i = 0; i < set->size(); ++i) {
+      const int b = set->body[i] == std::uint8_t(BodyId::projectile) ? 1 : 0;
+      mass[b] += set->mass[i];
+      momentum[b][0] += set->mass[i] * set->vx[i];
+      momentum[b][1] += set->mass[i] * set->vy[i];
+      momentum[b][2] += set->mass[i] * set->vz[i];
+    }
+  double relative = 0;
+  for (int a = 0; a < 3; ++a)
+    relative += (momentum[1][a] / mass[1] - momentum[0][a] / mass[0]) * approach[a];
+  return -relative / v0;
 }
 
 std::string number(double v) {
@@ -117,6 +137,16 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   const double end = spec.end_time_s;
 
   KickDriftKick stepper(result.particles, material, spec.numerics);
+  const double stored0 = stored_elastic_energy(result.initial, material);
+  // The initial approach direction of V_p − V_t, for the restitution.
+  Vec3 approach{0, 0, 0};
+  {
+    const double e0 = restitution(result.initial, {}, {1, 0, 0}, 1.0);  // = −(V_p − V_t)·x̂
+    approach = {e0 > 0 ? -1.0 : 1.0, 0, 0};  // MODEL.md §5: the collision axis is x
+  }
+  // About 200 restitution samples over the run.
+  const double restitution_interval = end / 200;
+  double next_restitution = 0;
 
   // Snapshots k = 0 .. count−1 at t_k = end·k/(count−1) (one snapshot: at the end).
   const std::uint32_t snapshots = spec.snapshots.count;
@@ -172,6 +202,12 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
     ParticleSet gone = stepper.remove_beyond(centre, spec.numerics.removal_radius_m);
     if (gone.size()) append(result.removed, gone);
     write_due_snapshots(false);
+    if (stepper.time() >= next_restitution) {
+      result.diagnostics.restitution_history.emplace_back(
+          stepper.time(),
+          restitution(result.particles, result.removed, approach, spec.velocity_mps));
+      next_restitution = stepper.time() + restitution_interval;
+    }
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_report).count() >= 0.5) report(now);
   }
@@ -203,6 +239,25 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   d.material_time_s = t.material_s;
   d.integration_time_s = t.integration_s;
   d.mean_neighbours = d.steps ? neighbour_sum / double(d.steps) : 0;
+  const EnergyChannels& channels = stepper.energy_channels();
+  d.viscous_dissipation_j = -channels.viscous_work_j;
+  d.compaction_dissipation_j = channels.material.compaction_j;
+  d.expansion_dissipation_j = channels.material.expansion_j;
+  d.von_mises_dissipation_j = channels.material.von_mises_j;
+  d.elastic_residual_j = channels.material.elastic_residual_j;
+  d.artificial_stress_work_j = channels.artificial_stress_work_j;
+  d.stored_elastic_energy_j =
+      stored_elastic_energy(result.particles, material) + stored_elastic_energy(result.removed, material);
+  const double material_channels = d.stored_elastic_energy_j - stored0 +
+                                   d.compaction_dissipation_j + d.expansion_dissipation_j +
+                                   d.von_mises_dissipation_j + d.elastic_residual_j;
+  d.stress_work_residual_j = -channels.stress_work_j - material_channels;
+  const double kinetic0 = kinetic_energy(result.initial);
+  const double kinetic1 = kinetic_energy(result.particles) + kinetic_energy(result.removed);
+  d.energy_budget_error_j = kinetic0 - kinetic1 -
+                            (d.viscous_dissipation_j - d.artificial_stress_work_j -
+                             channels.stress_work_j);
+  d.restitution = restitution(result.particles, result.removed, approach, spec.velocity_mps);
   d.mean_time_step_s = d.steps ? d.simulated_time_s / double(d.steps) : 0;
   d.mean_courant_time_step_s = d.steps ? stepper.courant_limit_sum() / double(d.steps) : 0;
   for (std::size_t k = 0; k < kTimeStepLimiters; ++k)

@@ -23,7 +23,8 @@ namespace {
 template <class F>
 void for_each_rate_array(SphRates& r, F&& f) {
   for (auto* v : {&r.ax, &r.ay, &r.az, &r.density_rate, &r.sxx_rate, &r.syy_rate, &r.sxy_rate,
-                  &r.sxz_rate, &r.syz_rate, &r.max_viscous_mu, &r.sound_speed})
+                  &r.sxz_rate, &r.syz_rate, &r.max_viscous_mu, &r.sound_speed, &r.stress_power,
+                  &r.tensile_power, &r.viscous_power})
     f(*v);
 }
 }  // namespace

@@ -236,6 +236,21 @@ v1::Outcome to_proto(const Outcome& o) {
   d->set_mean_courant_time_step_s(o.diagnostics.mean_courant_time_step_s);
   for (const auto& [limiter, steps] : o.diagnostics.steps_by_limiter)
     (*d->mutable_steps_by_limiter())[limiter] = steps;
+  d->set_viscous_dissipation_j(o.diagnostics.viscous_dissipation_j);
+  d->set_compaction_dissipation_j(o.diagnostics.compaction_dissipation_j);
+  d->set_expansion_dissipation_j(o.diagnostics.expansion_dissipation_j);
+  d->set_von_mises_dissipation_j(o.diagnostics.von_mises_dissipation_j);
+  d->set_elastic_residual_j(o.diagnostics.elastic_residual_j);
+  d->set_artificial_stress_work_j(o.diagnostics.artificial_stress_work_j);
+  d->set_stored_elastic_energy_j(o.diagnostics.stored_elastic_energy_j);
+  d->set_stress_work_residual_j(o.diagnostics.stress_work_residual_j);
+  d->set_energy_budget_error_j(o.diagnostics.energy_budget_error_j);
+  d->set_restitution(o.diagnostics.restitution);
+  for (const auto& [time, restitution] : o.diagnostics.restitution_history) {
+    auto* sample = d->add_restitution_history();
+    sample->set_time_s(time);
+    sample->set_restitution(restitution);
+  }
 
   auto* p = out.mutable_provenance();
   p->set_code_version(o.provenance.code_version);

@@ -37,6 +37,16 @@ struct PhaseTimes {
   double total_s() const { return neighbours_s + forces_s + material_s + integration_s; }
 };
 
+// Energy moved by each term of the equations, summed over accepted steps, J (docs/physics.md).
+// The works are ∫ Σ_i m_i v_i·a_i dt of each part of the momentum equation (trapezoid over each
+// step): what it gave to (> 0) or took from (< 0) the kinetic energy.
+struct EnergyChannels {
+  double stress_work_j = 0;             // σ/ρ² terms
+  double artificial_stress_work_j = 0;  // Monaghan (2000) artificial stress
+  double viscous_work_j = 0;            // artificial viscosity (≤ 0)
+  MaterialDissipation material;         // what the committed EOS and von Mises updates removed
+};
+
 struct StepperOptions {
   // Accepted steps between spatial (Morton) re-sorts of the particle set; 0 = never (tests that
   // address particles by index).
@@ -76,6 +86,7 @@ class KickDriftKick {
     return steps_by_limiter_;
   }
   double courant_limit_sum() const noexcept { return courant_sum_; }
+  const EnergyChannels& energy_channels() const noexcept { return channels_; }
   const PhaseTimes& phase_times() const noexcept { return times_; }
   int threads() const noexcept { return threads_; }
   // Threads used for the current particle count.
@@ -122,6 +133,7 @@ class KickDriftKick {
   TimeStepLimiter proposed_by_ = TimeStepLimiter::courant;
   std::array<std::uint64_t, kTimeStepLimiters> steps_by_limiter_{};
   double courant_sum_ = 0;
+  EnergyChannels channels_;
   PhaseTimes times_;
 };
 

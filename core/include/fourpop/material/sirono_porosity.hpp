@@ -38,6 +38,11 @@ struct PorosityHistory {
 double elastic_pressure(double filling_factor, double reference_filling_factor,
                         const MaterialParameters& m);
 
+// Elastic energy stored per unit mass on the branch through φ0′ at φ (J/kg): the pressure work
+// ∫ p_el dV along the branch from φ0′, = K(φ0′)/ρ_s [ln(φ/φ0′)/φ0′ + 1/φ − 1/φ0′] ≥ 0.
+double elastic_energy_per_mass(double filling_factor, double reference_filling_factor,
+                               const MaterialParameters& m);
+
 // φc± of the branch through φ0′ (both recomputed together, MODEL.md §3).
 PorosityHistory branch_history(double reference_filling_factor, const MaterialParameters& m);
 

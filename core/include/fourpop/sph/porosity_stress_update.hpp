@@ -21,11 +21,38 @@ struct MaterialUpdate {
       : parameters(m), compaction(compaction_limit(m)), von_mises_rule(rule) {}
 };
 
+// Energy the committed material updates took out of the elastic store, J (docs/physics.md,
+// energy channels). Per particle and step, the pressure work ½(p₀ + p₁)(V₀ − V₁) minus the change
+// of the stored volumetric energy (elastic_energy_per_mass on the start and end branches) is
+// booked by the regime of the update; the von Mises limit removes V (1 − f²) J2 / (2μ).
+struct MaterialDissipation {
+  double compaction_j = 0;          // on updates along Σ: plastic compaction
+  double expansion_j = 0;           // on updates along T: plastic expansion in tension
+  double elastic_residual_j = 0;    // on elastic updates: time-integration error of the branch
+  double von_mises_j = 0;           // shear energy removed by the von Mises limit
+  MaterialDissipation& operator+=(const MaterialDissipation& o) {
+    compaction_j += o.compaction_j, expansion_j += o.expansion_j;
+    elastic_residual_j += o.elastic_residual_j, von_mises_j += o.von_mises_j;
+    return *this;
+  }
+};
+
+// The state at the start of the step, for the pressure work of a committed update.
+struct StepStart {
+  std::span<const double> density, pressure;
+};
+
+// Elastic energy stored in the particles, J: volumetric (elastic_energy_per_mass on each
+// particle's branch) plus shear V S:S/(4μ) = V J2/(2μ).
+double stored_elastic_energy(const ParticleSet& particles, const MaterialParameters& material);
+
 // Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±)
 // is written back only when `commit_history` is true: trial stages of a step pass false, so a
 // rejected or predicted state never changes it (MODEL.md §3).
+// With `start` and `dissipation` on a committing update, the energy it dissipated is added.
 void update_pressure_and_yield(ParticleSet& particles, const MaterialUpdate& material,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
-                               int threads);
+                               int threads, const StepStart* start = nullptr,
+                               MaterialDissipation* dissipation = nullptr);
 
 }  // namespace fourpop

@@ -4,6 +4,8 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 #include <stop_token>
 
 #include "fourpop/material/material_parameters.hpp"
@@ -44,6 +46,26 @@ struct SimulationDiagnostics {
   double mean_time_step_s = 0;          // simulated time / accepted steps
   double mean_courant_time_step_s = 0;  // mean of the Courant limit alone over accepted steps
   std::map<std::string, std::uint64_t> steps_by_limiter;  // limiter_name -> accepted steps
+  // Where the energy went (docs/physics.md, energy channels), J. The budget
+  //   kinetic₀ = kinetic_end + viscous + stored_end − stored₀ + compaction + expansion
+  //              + von_mises + elastic_residual + stress_work_residual − artificial_stress_work
+  //              + budget_error
+  // closes by definition; budget_error is the time-integration error of the kinetic energy
+  // (kinetic₀ − kinetic_end against the works of the momentum terms) and stress_work_residual
+  // the part of the stress forces' work that the particles' own material updates do not see.
+  double viscous_dissipation_j = 0;     // removed by the artificial viscosity
+  double compaction_dissipation_j = 0;  // plastic compaction (updates on Σ)
+  double expansion_dissipation_j = 0;   // plastic expansion in tension (updates on T)
+  double von_mises_dissipation_j = 0;   // shear energy removed by the von Mises limit
+  double elastic_residual_j = 0;        // volumetric work not stored on elastic updates
+  double artificial_stress_work_j = 0;  // work of the artificial stress on the kinetic energy
+  double stored_elastic_energy_j = 0;   // at the end (volumetric + shear)
+  double stress_work_residual_j = 0;
+  double energy_budget_error_j = 0;
+  // Head-on restitution from the body ids: e = −(V_p − V_t)·u₀ / v0, u₀ the initial direction of
+  // V_p − V_t; −1 at the start, > 0 once the bodies' centres of mass recede.
+  double restitution = 0;  // at the end
+  std::vector<std::pair<double, double>> restitution_history;  // (t in s, e), in time order
 };
 
 // What the analysis needs to know of the bodies before the collision.

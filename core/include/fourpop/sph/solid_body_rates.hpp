@@ -30,6 +30,9 @@ struct SphRates {
   std::vector<double> sxx_rate, syy_rate, sxy_rate, sxz_rate, syz_rate;  // dS/dt, Pa/s
   std::vector<double> max_viscous_mu;  // max over approaching neighbours of |μ_ij|, m/s
   std::vector<double> sound_speed;     // c_l = sqrt((K + 4μ/3)/ρ), m/s
+  // Power m_i v_i·a_i of each part of the momentum equation, W: summed over the particles, the
+  // rate of change of kinetic energy due to the stress (σ/ρ²), artificial-stress and viscous terms.
+  std::vector<double> stress_power, tensile_power, viscous_power;
   void resize(std::size_t n);
   // Same meaning as ParticleSet::permute.
   void permute(const std::vector<std::uint32_t>& order);
