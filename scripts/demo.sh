@@ -47,13 +47,14 @@ for _ in $(seq 1 100); do
 done
 fourpop health >&2
 
-# A 2 cm projectile onto a 4 cm target at 1 m/s, Δx = 4 mm (4692 SPH particles), 2 ms of
-# contact (~170 steps): a few seconds on two cores.
+# A 1.2 cm projectile onto a 2 cm target at 1 m/s, Δx = 4 mm, end time left to the code: the run
+# goes on until the four populations have settled (MODEL.md §8, docs/numerics.md "Settling"),
+# a few thousand steps of a few hundred particles, well under a minute on two cores.
 cat >"$work/collision.json" <<'EOF'
-{"target": {"radius_m": 0.04, "filling_factor": 0.35},
- "projectile": {"radius_m": 0.02, "filling_factor": 0.35},
+{"target": {"radius_m": 0.02, "filling_factor": 0.35},
+ "projectile": {"radius_m": 0.012, "filling_factor": 0.35},
  "velocity_mps": 1.0, "impact_parameter_m": 0.0,
- "lattice_spacing_m": 0.004, "end_time_s": 0.002}
+ "lattice_spacing_m": 0.004}
 EOF
 
 echo "demo: fourpop submit --wait --spec collision.json" >&2

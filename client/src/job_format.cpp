@@ -25,7 +25,9 @@ std::string progress_cell(const v1::Job& job) {
   if (job.state() == v1::SUCCEEDED) return "100%";
   if (job.state() != v1::RUNNING) return "";
   std::string cell = percent(fraction_of(job.progress()));
-  return cell.substr(cell.find_first_not_of(' '));
+  cell = cell.substr(cell.find_first_not_of(' '));
+  if (!job.progress().settling().empty()) cell += " " + job.progress().settling();
+  return cell;
 }
 
 }  // namespace
@@ -99,7 +101,7 @@ std::vector<std::string> job_csv_row(const v1::Job& job) {
           exact(s.velocity_mps()),
           exact(s.impact_parameter_m()),
           exact(s.lattice_spacing_m()),
-          exact(s.end_time_s()),
+          s.has_end_time_s() ? exact(s.end_time_s()) : "",  // "" = automatic cap
           exact(job.progress().simulated_time_s()),
           exact(fraction_of(job.progress())),
           job.created_at(),
@@ -151,7 +153,9 @@ std::string progress_bar(const v1::Progress& p, std::size_t bar_width) {
   bar += "] " + percent(fraction) + "  t " + readable(p.simulated_time_s()) + "/" +
          readable(p.end_time_s()) + " s  step " + std::to_string(p.step()) + "  " +
          std::to_string(p.particles()) + " particles";
-  if (fraction > 0 && fraction < 1) bar += "  ETA " + format_duration(p.eta_s());
+  if (!p.settling().empty()) bar += "  " + p.settling();
+  // The ETA is to the cap: a run that settles first ends sooner.
+  if (fraction > 0 && fraction < 1) bar += "  ETA ≤ " + format_duration(p.eta_s());
   return bar;
 }
 
@@ -163,6 +167,7 @@ std::string progress_line(const v1::Job& job) {
     line += " " + pct.substr(pct.find_first_not_of(' ')) + " t=" + readable(p.simulated_time_s()) +
             "/" + readable(p.end_time_s()) + " s step=" + std::to_string(p.step()) +
             " particles=" + std::to_string(p.particles()) + " eta=" + format_duration(p.eta_s());
+    if (!p.settling().empty()) line += " settling=\"" + p.settling() + "\"";
   }
   if (!job.error().empty()) line += ": " + job.error();
   return line;

@@ -52,7 +52,8 @@ std::string describe_spec(const v1::CollisionSpec& s) {
        << readable(s.projectile().filling_factor()) << "; v0 = " << readable(s.velocity_mps())
        << " m/s, b = " << readable(s.impact_parameter_m())
        << " m, Δx = " << readable(s.lattice_spacing_m())
-       << " m, end time " << readable(s.end_time_s()) << " s";
+       << " m, end time "
+       << (s.has_end_time_s() ? readable(s.end_time_s()) + " s" : std::string("auto"));
   return line.str();
 }
 
@@ -80,6 +81,14 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << ",\n              erosion mass fraction " << readable(c.erosion_mass_fraction())
       << ", accretion fraction " << readable(c.accretion_fraction()) << '\n';
   if (!c.reason().empty()) out << "  reason:  " << c.reason() << '\n';
+
+  out << "\nsettling\n  settled: ";
+  if (o.settled())
+    out << "yes, at " << readable(o.settled_time_s()) << " s";
+  else
+    out << "no (" << v1::NotSettledReason_Name(o.not_settled_reason()) << ")";
+  out << "; stopped: " << v1::StopReason_Name(o.stop_reason()) << ", cap "
+      << readable(o.end_time_cap_s()) << " s\n";
 
   const auto& fit = o.power_law_fit();
   out << "\npower-law fit  m_cum(m_f) = (m_f/μ_pw)^κ\n";
@@ -155,7 +164,8 @@ std::vector<std::string> outcome_csv_header() {
         "removed_mass_kg", "projectile_mass_in_largest_kg", "target_mass_in_second_kg",
         "target_mass_kg", "projectile_mass_kg", "target_particles", "projectile_particles",
         "steps", "simulated_time_s", "wall_time_s", "final_particles",
-        "linear_momentum_error", "angular_momentum_error", "code_version", "created_at"})
+        "linear_momentum_error", "angular_momentum_error", "code_version", "created_at",
+        "settled", "settled_time_s", "stop_reason", "not_settled_reason", "end_time_cap_s"})
     header.push_back(column);
   return header;
 }
@@ -170,7 +180,7 @@ std::vector<std::string> outcome_csv_row(const v1::Outcome& o) {
                                exact(s.velocity_mps()),
                                exact(s.impact_parameter_m()),
                                exact(s.lattice_spacing_m()),
-                               exact(s.end_time_s()),
+                               s.has_end_time_s() ? exact(s.end_time_s()) : "",  // "" = auto
                                s.material().preset()};
   for (const auto& [name, population] : populations(o))
     for (auto& cell : population_cells(population, exact)) row.push_back(std::move(cell));
@@ -192,7 +202,9 @@ std::vector<std::string> outcome_csv_row(const v1::Outcome& o) {
            count(i.projectile_particles()), count(d.steps()), exact(d.simulated_time_s()),
            exact(d.wall_time_s()), count(d.particles()), exact(d.linear_momentum_error()),
            exact(d.angular_momentum_error()), o.provenance().code_version(),
-           o.provenance().created_at()})
+           o.provenance().created_at(), o.settled() ? "true" : "false",
+           exact(o.settled_time_s()), v1::StopReason_Name(o.stop_reason()),
+           v1::NotSettledReason_Name(o.not_settled_reason()), exact(o.end_time_cap_s())})
     row.push_back(std::move(cell));
   return row;
 }

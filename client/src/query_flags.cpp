@@ -43,8 +43,8 @@ v1::RangeFilter parse_filter(const std::string& text) {
   const auto usage = [&] {
     return CommandError(ExitCode::usage,
                         "--filter '" + text +
-                            "' is not FIELD=MIN:MAX, FIELD=MIN:, FIELD=:MAX or FIELD=VALUE "
-                            "(e.g. velocity_mps=1:10)");
+                            "' is not FIELD=MIN:MAX, FIELD=MIN:, FIELD=:MAX, FIELD=VALUE or FIELD=true|false "
+                            "(e.g. velocity_mps=1:10, settled=true)");
   };
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0) throw usage();
@@ -54,6 +54,12 @@ v1::RangeFilter parse_filter(const std::string& text) {
   const auto colon = range.find(':');
   double value = 0;
   if (colon == std::string::npos) {
+    // Flags (settled) are stored as 1/0: FIELD=true|false is FIELD=1|0.
+    if (range == "true" || range == "false") {
+      filter.set_min(range == "true" ? 1 : 0);
+      filter.set_max(range == "true" ? 1 : 0);
+      return filter;
+    }
     if (!parse_bound(range, value)) throw usage();
     filter.set_min(value);
     filter.set_max(value);
@@ -88,7 +94,7 @@ void add_query_flags(CLI::App& command, QueryFlags& flags) {
   command.add_option("--filter", flags.filters,
                      "FIELD=MIN:MAX inclusive range on a catalogue column, open ends allowed "
                      "(e.g. velocity_mps=1:10, largest_mass_kg=0.5:); repeatable");
-  command.add_option("--class", flags.broad, "broad class: STICKING, BOUNCING, FRAGMENTATION (repeatable)")
+  command.add_option("--class", flags.broad, "broad class: STICKING, BOUNCING, FRAGMENTATION, UNRESOLVED (repeatable)")
       ->delimiter(',');
   command.add_option("--guttler", flags.guttler,
                      "Güttler type: S1_S3, S4, B1, B2, F1, F2, F3, STICKING_FRAGMENTATION_TRANSITION, "

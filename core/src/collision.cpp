@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <sstream>
 #include <utility>
 
 #include "fourpop/analysis/collision_analysis.hpp"
@@ -42,6 +43,16 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
   provenance.numerics = spec.numerics;
   provenance.choices = numerics_choices(spec.numerics);
   provenance.choices.merge(analysis_choices(options));  // disjoint names: "analysis.*", "classification.*"
+  const SettlingCriteria& c = result.settling.criteria;
+  std::ostringstream resolved;
+  resolved.precision(6);
+  resolved << "check interval " << c.check_interval_s << " s, window " << c.window_s
+           << " s, minimum time " << c.minimum_time_s << " s, speed tolerance "
+           << c.speed_tolerance_mps << " m/s, mass tolerance " << c.mass_tolerance
+           << ", resolution " << c.resolution_particles << " particles, linking length "
+           << c.linking_length_m << " m; cap " << result.settling.end_time_cap_s << " s ("
+           << (result.settling.automatic_cap ? "automatic" : "spec end_time_s") << ")";
+  provenance.choices["settling.resolved"] = resolved.str();
   provenance.created_at = utc_now_rfc3339();
   return outcome;
 }

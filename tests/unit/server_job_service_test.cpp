@@ -33,7 +33,7 @@ class ScriptedRunner {
         while (held_) {
           if (stop.stop_requested()) throw Cancelled();
           changed_.wait_for(lock, 5ms);
-          progress(SimulationProgress{0.001, spec.end_time_s, 10, 560, 1.0});
+          progress(SimulationProgress{0.001, spec.end_time_s.value_or(0.0), 10, 560, 1.0, "contact"});
         }
       }
       if (stop.stop_requested()) throw Cancelled();

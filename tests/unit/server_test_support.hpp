@@ -79,7 +79,7 @@ inline Outcome stand_in_outcome(const CollisionSpec& spec) {
   outcome.classification.reason = "stand-in";
   outcome.energy.initial_j = 0.5 * 0.01 * spec.velocity_mps * spec.velocity_mps;
   outcome.diagnostics.steps = 100;
-  outcome.diagnostics.simulated_time_s = spec.end_time_s;
+  outcome.diagnostics.simulated_time_s = spec.end_time_s.value_or(0.0);
   outcome.final_particles = 560;
   outcome.provenance.code_version = code_version();
   outcome.provenance.material_preset = spec.material.preset;

@@ -10,9 +10,9 @@ namespace {
 
 void print_entries_table(std::ostream& out, const std::vector<v1::CatalogueEntry>& entries) {
   TextTable table({"job", "state", "v0 m/s", "r_t m", "φ_t", "r_p m", "φ_p", "b m", "broad",
-                   "Güttler", "m1 kg", "m2 kg", "m_pw kg", "m_sr kg", "κ"},
-                  {false, false, true, true, true, true, true, true, false, false, true, true,
-                   true, true, true});
+                   "Güttler", "settled", "stop", "m1 kg", "m2 kg", "m_pw kg", "m_sr kg", "κ"},
+                  {false, false, true, true, true, true, true, true, false, false, false, false,
+                   true, true, true, true, true});
   for (const auto& entry : entries) {
     const auto& s = entry.job().spec();
     std::vector<std::string> row{entry.job().id(), v1::JobState_Name(entry.job().state()),
@@ -25,7 +25,8 @@ void print_entries_table(std::ostream& out, const std::vector<v1::CatalogueEntry
       const auto& o = entry.outcome();
       for (auto& cell : std::vector<std::string>{
                v1::BroadClass_Name(o.classification().broad()),
-               v1::GuttlerType_Name(o.classification().guttler()), readable(o.largest().mass_kg()),
+               v1::GuttlerType_Name(o.classification().guttler()), o.settled() ? "yes" : "no",
+               v1::StopReason_Name(o.stop_reason()), readable(o.largest().mass_kg()),
                readable(o.second().mass_kg()), readable(o.power_law().mass_kg()),
                readable(o.sub_resolution().mass_kg()),
                o.power_law_fit().valid() ? readable(o.power_law_fit().kappa()) : "-"})

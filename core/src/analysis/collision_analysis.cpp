@@ -96,6 +96,9 @@ std::map<std::string, std::string> analysis_choices(const AnalysisOptions& o) {
            number(t.erosion_mass_fraction) + ", accretion_fraction " +
            number(t.accretion_fraction)},
       {"classification.removed_particles", "removed particles count as debris"},
+      {"classification.unresolved",
+       "a run stopped by its cap before it settled has broad class UNRESOLVED, Guttler type "
+       "unspecified; the reason says why it was not settled and what the populations read as"},
       {"classification.f3_broad_class",
        "F3 has m1 > m_t, so its broad class is STICKING (MODEL.md §8 defines broad classes by m1 "
        "vs m_t)"},
@@ -178,6 +181,25 @@ Outcome analyse_collision(const SimulationResult& result, const AnalysisOptions&
   in.target_filling_factor = before.filling_factor[0];
   in.projectile_filling_factor = before.filling_factor[1];
   o.classification = classify_outcome(in, options.tolerances);
+
+  // MODEL.md §8: a run whose cap came before it settled has no class yet. Its populations stand;
+  // the class they would read as is kept in the reason only. (A result that did not come from
+  // the run loop, stop reason unspecified, is classified as it stands.)
+  const SettlingResult& settling = result.settling;
+  o.settled = settling.settled;
+  o.settled_time_s = settling.settled ? settling.settled_time_s : 0;
+  o.stop_reason = settling.stop_reason;
+  o.not_settled_reason = settling.settled ? NotSettledReason::none : settling.not_settled_reason;
+  o.end_time_cap_s = settling.end_time_cap_s;
+  if (settling.stop_reason == StopReason::cap_reached && !settling.settled) {
+    o.classification.reason = settling.description + "; at the cap the populations read as " +
+                              broad_class_name(o.classification.broad) + " (" +
+                              guttler_type_name(o.classification.guttler) +
+                              "): " + o.classification.reason;
+    o.classification.broad = BroadClass::unresolved;
+    o.classification.guttler = GuttlerType::unspecified;
+    o.classification.transition = false;
+  }
 
   check_outcome_invariants(o, initial_mass.value());
   return o;

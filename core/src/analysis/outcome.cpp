@@ -9,6 +9,7 @@ const char* broad_class_name(BroadClass c) {
     case BroadClass::sticking: return "STICKING";
     case BroadClass::bouncing: return "BOUNCING";
     case BroadClass::fragmentation: return "FRAGMENTATION";
+    case BroadClass::unresolved: return "UNRESOLVED";
   }
   return "BROAD_CLASS_UNSPECIFIED";
 }

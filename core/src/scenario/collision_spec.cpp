@@ -13,7 +13,7 @@ namespace {
 
 // Spec fields in spec-path form. Ranges are what the model and the code can honour, not what
 // is cheap: the particle-count limit below bounds the cost.
-constexpr std::array<ParameterDeclaration, 23> kSpecParameters{{
+constexpr std::array<ParameterDeclaration, 27> kSpecParameters{{
     {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
     {"target.filling_factor", "1", 0.0, 0.58, false, false, "target filling factor (< φ_max)"},
     {"target.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "target spin, per component"},
@@ -37,6 +37,14 @@ constexpr std::array<ParameterDeclaration, 23> kSpecParameters{{
     {"numerics.max_relative_change", "1", 0.0, 1.0, false, true, "per-step |Δρ|/ρ limit"},
     {"numerics.max_stress_change", "1", 0.0, 1.0, false, true,
      "per-step |ΔS| limit relative to (sqrt(3 J2) + Y)"},
+    {"numerics.settling_window_crossings", "1", 0.0, 1000.0, false, true,
+     "settling window in sound crossing times"},
+    {"numerics.settling_checks_per_window", "1", 1.0, 1000.0, true, true,
+     "settling checks per window"},
+    {"numerics.settling_mass_tolerance", "1", 0.0, 1.0, true, true,
+     "settling: population mass change / total mass"},
+    {"numerics.settling_speed_tolerance", "1", 0.0, 1.0, true, true,
+     "settling: speed at rest / impact speed"},
     {"snapshots.count", "1", 0.0, 10000.0, true, true, "snapshots"},
 }};
 
@@ -79,7 +87,7 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
     throw SpecError("impact_parameter_m", m.str());
   }
   check("lattice_spacing_m", spec.lattice_spacing_m);
-  check("end_time_s", spec.end_time_s);
+  if (spec.end_time_s) check("end_time_s", *spec.end_time_s);  // unset: the automatic cap
 
   // A body needs a few particles across its radius to be a body at all.
   const double smallest_radius = std::min(spec.target.radius_m, spec.projectile.radius_m);
@@ -117,6 +125,10 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   check("numerics.min_time_step_s", n.min_time_step_s);
   check("numerics.max_relative_change", n.max_relative_change);
   check("numerics.max_stress_change", n.max_stress_change);
+  check("numerics.settling_window_crossings", n.settling_window_crossings);
+  check("numerics.settling_checks_per_window", n.settling_checks_per_window);
+  check("numerics.settling_mass_tolerance", n.settling_mass_tolerance);
+  check("numerics.settling_speed_tolerance", n.settling_speed_tolerance);
   check("snapshots.count", spec.snapshots.count);
   if (spec.snapshots.count > 0 && spec.snapshots.directory.empty())
     throw SpecError("snapshots.directory", "must be set when snapshots.count > 0");

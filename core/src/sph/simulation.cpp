@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "fourpop/analysis/collision_analysis.hpp"
 #include "fourpop/error.hpp"
 #include "fourpop/integrate/kick_drift_kick.hpp"
 #include "fourpop/io/snapshot.hpp"
@@ -32,6 +33,16 @@ std::string number(double v) {
 }
 
 }  // namespace
+
+const char* stop_reason_name(StopReason r) {
+  switch (r) {
+    case StopReason::settled: return "STOP_SETTLED";
+    case StopReason::cap_reached: return "STOP_CAP_REACHED";
+    case StopReason::cancelled: return "STOP_CANCELLED";
+    case StopReason::unspecified: break;
+  }
+  return "STOP_REASON_UNSPECIFIED";
+}
 
 std::map<std::string, std::string> numerics_choices(const Numerics& n) {
   return {
@@ -72,6 +83,21 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
       {"setup", "cubic lattices; target lattice offset (dx/2, 0, 0), projectile (dx/2, dx/2, "
                 "dx/2) from the centres; outermost layers dx apart on the line of centres"},
       {"threads", std::to_string(resolve_threads(n.threads))},
+      {"settling",
+       "friends-of-friends check every window/" + std::to_string(n.settling_checks_per_window) +
+           " of simulated time; window = " + number(n.settling_window_crossings) +
+           " longitudinal sound crossings of the larger body's diameter at its initial phi; "
+           "settled when every check over the window is calm (body-wise speed across each "
+           "contact and closing speed of separate fragments on a meeting course <= " +
+           number(n.settling_speed_tolerance) +
+           " v0, among fragments and body parts of >= max(4, 1% of the smaller body) "
+           "particles) and each population's mass stays within " +
+           number(n.settling_mass_tolerance) +
+           " of the total mass of the last check (largest/second present alike; power-law and "
+           "sub-resolution counts within max(2, 5%)); no verdict before one window"},
+      {"end_time",
+       "a cap: the run ends at the first settled check or at end_time_s; unset end_time_s = "
+       "4 (r_t + r_p)/v0 + 20 sound crossings of the larger body, clamped to [1e-4, 100] s"},
   };
 }
 
@@ -99,7 +125,19 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   const Vec3 momentum0 = linear_momentum(result.initial);
   const Vec3 angular0 = angular_momentum(result.initial, centre);
   const double mass = total_mass(result.initial);
-  const double end = spec.end_time_s;
+  const double end = end_time_cap_s(spec, material);
+  SettlingResult& settling = result.settling;
+  settling.end_time_cap_s = end;
+  settling.automatic_cap = !spec.end_time_s.has_value();
+  settling.criteria = settling_criteria(
+      spec, material,
+      std::min(result.bodies.target_particles, result.bodies.projectile_particles),
+      linking_length(result.initial, spec.numerics));
+  SettlingDetector detector(settling.criteria);
+  const double check_interval = settling.criteria.check_interval_s;
+  double next_check = check_interval;
+  std::string settling_text = "contact";
+  double settling_wall = 0;
 
   KickDriftKick stepper(result.particles, material, spec.numerics);
 
@@ -136,6 +174,7 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
     p.step = stepper.steps();
     p.particles = result.particles.size();
     p.eta_s = recent_rate > 0 ? (end - stepper.time()) / recent_rate : 0;
+    p.settling = settling_text;
     progress(p);
     last_report = now;
     last_report_time = stepper.time();
@@ -157,8 +196,48 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
     ParticleSet gone = stepper.remove_beyond(centre, spec.numerics.removal_radius_m);
     if (gone.size()) append(result.removed, gone);
     write_due_snapshots(false);
+    if (stepper.time() >= next_check * (1 - 1e-12)) {
+      const auto check_start = Clock::now();
+      const SettlingVerdict& verdict =
+          detector.add(settling_check(result.particles, stepper.time(), settling.criteria));
+      settling_wall += std::chrono::duration<double>(Clock::now() - check_start).count();
+      while (next_check <= stepper.time() * (1 + 1e-12)) next_check += check_interval;
+      settling_text = settling_progress_text(verdict, settling.criteria);
+      if (verdict.settled()) {
+        settling.settled = true;
+        settling.settled_time_s = verdict.time_s;
+        break;
+      }
+    }
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_report).count() >= 0.5) report(now);
+  }
+  settling.stop_reason = settling.settled ? StopReason::settled : StopReason::cap_reached;
+  if (!settling.settled) {
+    // The cap came first: judge the final state too, unless a check has just done so.
+    if (detector.history().empty() || detector.history().back().time_s < stepper.time()) {
+      const auto check_start = Clock::now();
+      detector.add(settling_check(result.particles, stepper.time(), settling.criteria));
+      settling_wall += std::chrono::duration<double>(Clock::now() - check_start).count();
+    }
+    const SettlingVerdict& verdict = detector.verdict();
+    // A final check may find the window complete exactly at the cap: that is settled too.
+    if (verdict.settled()) {
+      settling.settled = true;
+      settling.settled_time_s = verdict.time_s;
+      settling.stop_reason = StopReason::settled;
+    } else {
+      settling.not_settled_reason = verdict.reason;
+      settling.description = not_settled_description(verdict, detector.history().back(),
+                                                     settling.criteria);
+    }
+    settling_text = settling_progress_text(verdict, settling.criteria);
+  }
+  if (settling.settled) {
+    std::ostringstream text;
+    text << "settled at " << settling.settled_time_s * 1e3 << " ms: calm and unchanged over the "
+         << settling.criteria.window_s * 1e3 << " ms window";
+    settling.description = text.str();
   }
   write_due_snapshots(true);
   const double loop_wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
@@ -188,6 +267,10 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   d.material_time_s = t.material_s;
   d.integration_time_s = t.integration_s;
   d.mean_neighbours = d.steps ? neighbour_sum / double(d.steps) : 0;
+  d.settling_checks = detector.history().size();
+  d.settling_time_s = settling_wall;
+  d.settling_check_interval_s = check_interval;
+  d.settling_window_s = settling.criteria.window_s;
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "catalogue/schema.hpp"
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/v1/service.pb.h"
 #include "grpc/convert.hpp"
 
@@ -24,8 +25,8 @@ constexpr std::uint32_t kMaxPageSize = 1000;
 constexpr const char* kJobColumns =
     "j.id, j.state, j.priority, j.sweep_id, j.created_at, j.started_at, j.finished_at, j.error, "
     "j.attempts, j.progress_simulated_time_s, j.progress_end_time_s, j.progress_step, "
-    "j.progress_particles, j.progress_eta_s, j.code_version, s.spec_json";
-constexpr int kJobColumnCount = 16;
+    "j.progress_particles, j.progress_eta_s, j.code_version, s.spec_json, j.progress_settling";
+constexpr int kJobColumnCount = 17;
 
 Job read_job(const Statement& row, int first = 0) {
   Job job;
@@ -45,6 +46,7 @@ Job read_job(const Statement& row, int first = 0) {
   job.progress.eta_s = row.column_double(first + 13);
   job.code_version = row.column_text(first + 14);
   job.spec = api::from_proto(api::spec_from_json(row.column_text(first + 15)));
+  job.progress.settling = row.column_text(first + 16);
   return job;
 }
 
@@ -74,6 +76,9 @@ const std::map<std::string, std::string, std::less<>>& filter_columns() {
         {"final_particles", "o.final_particles"},
         {"wall_time_s", "o.wall_time_s"},
         {"steps", "o.steps"},
+        {"settled", "o.settled"},  // 1 settled, 0 not (the CLI reads settled=true|false)
+        {"settled_time_s", "o.settled_time_s"},
+        {"end_time_cap_s", "o.end_time_cap_s"},
         // the paper's names for the population masses
         {"m1", "o.largest_mass_kg"},
         {"m2", "o.second_mass_kg"},
@@ -102,6 +107,8 @@ const std::map<std::string, std::string, std::less<>>& sort_columns() {
     (*map)["broad"] = "o.broad_class";
     (*map)["guttler"] = "o.guttler_type";
     (*map)["class"] = "o.broad_class";
+    (*map)["stop_reason"] = "o.stop_reason";
+    (*map)["not_settled_reason"] = "o.not_settled_reason";
     return map;
   }();
   return *columns;
@@ -303,7 +310,8 @@ std::vector<Submitted> Catalogue::submit(const std::vector<NewJob>& jobs,
       insert_spec.bind(1, job.canonical_spec).bind(2, job.spec_json).bind(3, s.target.radius_m)
           .bind(4, s.target.filling_factor).bind(5, s.projectile.radius_m)
           .bind(6, s.projectile.filling_factor).bind(7, s.velocity_mps)
-          .bind(8, s.impact_parameter_m).bind(9, s.lattice_spacing_m).bind(10, s.end_time_s)
+          .bind(8, s.impact_parameter_m).bind(9, s.lattice_spacing_m)
+          .bind(10, s.end_time_s ? *s.end_time_s : end_time_cap_s(s))  // auto: the resolved cap
           .bind(11, s.material.preset);
       insert_spec.run();
       find_spec.reset();
@@ -380,9 +388,10 @@ void Catalogue::record_progress(const std::string& job_id, const JobProgress& pr
   WriteTransaction transaction(*writer_);
   auto update = writer_->prepare(
       "UPDATE jobs SET progress_simulated_time_s = ?, progress_end_time_s = ?, progress_step = ?, "
-      "progress_particles = ?, progress_eta_s = ? WHERE id = ? AND state = 'RUNNING'");
+      "progress_particles = ?, progress_eta_s = ?, progress_settling = ? WHERE id = ? AND state = 'RUNNING'");
   update.bind(1, std::max(0.0, progress.simulated_time_s)).bind(2, std::max(0.0, progress.end_time_s))
-      .bind(3, progress.step).bind(4, progress.particles).bind(5, progress.eta_s).bind(6, job_id);
+      .bind(3, progress.step).bind(4, progress.particles).bind(5, progress.eta_s)
+      .bind(6, progress.settling).bind(7, job_id);
   update.run();
   transaction.commit();
 }
@@ -458,6 +467,11 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
   columns.emplace_back("min_time_step_s", d.min_time_step_s());
   columns.emplace_back("particle_steps_per_s", d.particle_steps_per_s());
   columns.emplace_back("threads", static_cast<std::int64_t>(d.threads()));
+  columns.emplace_back("settled", static_cast<std::int64_t>(stored.settled()));
+  columns.emplace_back("settled_time_s", stored.settled_time_s());
+  columns.emplace_back("stop_reason", v1::StopReason_Name(stored.stop_reason()));
+  columns.emplace_back("not_settled_reason", v1::NotSettledReason_Name(stored.not_settled_reason()));
+  columns.emplace_back("end_time_cap_s", stored.end_time_cap_s());
   columns.emplace_back("outcome_json", outcome_json);
   columns.emplace_back("created_at", now);
   insert_row(*writer_, "outcomes", columns);

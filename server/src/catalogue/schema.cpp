@@ -231,6 +231,158 @@ INSERT INTO sweep_jobs (sweep_id, job_id, position)
   SELECT sweep_id, id, row_number() OVER (PARTITION BY sweep_id ORDER BY seq) - 1
   FROM jobs WHERE sweep_id IS NOT NULL;
 )sql",
+R"sql(-- Version 3: settled outcomes (MODEL.md §8). An outcome records whether it settled, when, why
+-- the run stopped and, when the cap came first, why it had not settled; broad_class gains
+-- UNRESOLVED. SQLite cannot alter a CHECK, so outcomes is rebuilt; fragments and provenance
+-- reference it and are rebuilt with it (foreign keys stay on: children are created against the
+-- new table, the old ones dropped before the old parent, then the new tables renamed).
+-- Outcomes of version 2 ran to their end time unchecked: stop reason STOP_CAP_REACHED, not settled,
+-- no reason (their broad class is kept as it was recorded).
+ALTER TABLE jobs ADD COLUMN progress_settling TEXT NOT NULL DEFAULT '';
+CREATE TABLE outcomes_v3 (
+  job_id TEXT PRIMARY KEY REFERENCES jobs(id),
+  largest_mass_kg REAL NOT NULL CHECK (largest_mass_kg >= 0),
+  largest_particles INTEGER NOT NULL CHECK (largest_particles >= 0),
+  largest_fragments INTEGER NOT NULL CHECK (largest_fragments >= 0),
+  largest_filling_factor_mean REAL CHECK (largest_filling_factor_mean BETWEEN 0 AND 1),
+  largest_filling_factor_min REAL CHECK (largest_filling_factor_min BETWEEN 0 AND 1),
+  largest_filling_factor_max REAL CHECK (largest_filling_factor_max BETWEEN 0 AND 1),
+  largest_translational_energy_j REAL CHECK (largest_translational_energy_j >= 0),
+  largest_rotational_energy_j REAL CHECK (largest_rotational_energy_j >= 0),
+  largest_vibrational_energy_j REAL,
+  largest_speed_mps REAL CHECK (largest_speed_mps >= 0),
+  largest_radius_m REAL CHECK (largest_radius_m >= 0),
+  largest_projectile_fraction REAL CHECK (largest_projectile_fraction BETWEEN 0 AND 1),
+  second_mass_kg REAL NOT NULL CHECK (second_mass_kg >= 0),
+  second_particles INTEGER NOT NULL CHECK (second_particles >= 0),
+  second_fragments INTEGER NOT NULL CHECK (second_fragments >= 0),
+  second_filling_factor_mean REAL CHECK (second_filling_factor_mean BETWEEN 0 AND 1),
+  second_filling_factor_min REAL CHECK (second_filling_factor_min BETWEEN 0 AND 1),
+  second_filling_factor_max REAL CHECK (second_filling_factor_max BETWEEN 0 AND 1),
+  second_translational_energy_j REAL CHECK (second_translational_energy_j >= 0),
+  second_rotational_energy_j REAL CHECK (second_rotational_energy_j >= 0),
+  second_vibrational_energy_j REAL,
+  second_speed_mps REAL CHECK (second_speed_mps >= 0),
+  second_radius_m REAL CHECK (second_radius_m >= 0),
+  second_projectile_fraction REAL CHECK (second_projectile_fraction BETWEEN 0 AND 1),
+  power_law_mass_kg REAL NOT NULL CHECK (power_law_mass_kg >= 0),
+  power_law_particles INTEGER NOT NULL CHECK (power_law_particles >= 0),
+  power_law_fragments INTEGER NOT NULL CHECK (power_law_fragments >= 0),
+  power_law_filling_factor_mean REAL CHECK (power_law_filling_factor_mean BETWEEN 0 AND 1),
+  power_law_filling_factor_min REAL CHECK (power_law_filling_factor_min BETWEEN 0 AND 1),
+  power_law_filling_factor_max REAL CHECK (power_law_filling_factor_max BETWEEN 0 AND 1),
+  power_law_translational_energy_j REAL CHECK (power_law_translational_energy_j >= 0),
+  power_law_rotational_energy_j REAL CHECK (power_law_rotational_energy_j >= 0),
+  power_law_vibrational_energy_j REAL,
+  power_law_speed_mps REAL CHECK (power_law_speed_mps >= 0),
+  power_law_radius_m REAL CHECK (power_law_radius_m >= 0),
+  power_law_projectile_fraction REAL CHECK (power_law_projectile_fraction BETWEEN 0 AND 1),
+  sub_resolution_mass_kg REAL NOT NULL CHECK (sub_resolution_mass_kg >= 0),
+  sub_resolution_particles INTEGER NOT NULL CHECK (sub_resolution_particles >= 0),
+  sub_resolution_fragments INTEGER NOT NULL CHECK (sub_resolution_fragments >= 0),
+  sub_resolution_filling_factor_mean REAL CHECK (sub_resolution_filling_factor_mean BETWEEN 0 AND 1),
+  sub_resolution_filling_factor_min REAL CHECK (sub_resolution_filling_factor_min BETWEEN 0 AND 1),
+  sub_resolution_filling_factor_max REAL CHECK (sub_resolution_filling_factor_max BETWEEN 0 AND 1),
+  sub_resolution_translational_energy_j REAL CHECK (sub_resolution_translational_energy_j >= 0),
+  sub_resolution_rotational_energy_j REAL CHECK (sub_resolution_rotational_energy_j >= 0),
+  sub_resolution_vibrational_energy_j REAL,
+  sub_resolution_speed_mps REAL CHECK (sub_resolution_speed_mps >= 0),
+  sub_resolution_radius_m REAL CHECK (sub_resolution_radius_m >= 0),
+  sub_resolution_projectile_fraction REAL CHECK (sub_resolution_projectile_fraction BETWEEN 0 AND 1),
+  kappa REAL,
+  mu_pw REAL,
+  fit_min_mass_kg REAL,
+  fit_max_mass_kg REAL,
+  fit_points INTEGER NOT NULL CHECK (fit_points >= 0),
+  r_squared REAL,
+  fit_valid INTEGER NOT NULL CHECK (fit_valid IN (0, 1)),
+  broad_class TEXT NOT NULL CHECK (broad_class IN ('BROAD_CLASS_UNSPECIFIED', 'STICKING', 'BOUNCING', 'FRAGMENTATION', 'UNRESOLVED')),
+  guttler_type TEXT NOT NULL CHECK (guttler_type IN ('GUTTLER_TYPE_UNSPECIFIED', 'S1_S3', 'S4', 'B1', 'B2', 'F1', 'F2', 'F3',
+                                                     'STICKING_FRAGMENTATION_TRANSITION', 'BOUNCING_FRAGMENTATION_TRANSITION')),
+  transition INTEGER NOT NULL CHECK (transition IN (0, 1)),
+  classification_reason TEXT NOT NULL,
+  energy_initial_j REAL,
+  energy_final_j REAL,
+  energy_dissipated_j REAL,
+  energy_lab_initial_j REAL,
+  energy_lab_final_j REAL,
+  energy_lab_dissipated_j REAL,
+  energy_removed_j REAL,
+  removed_mass_kg REAL NOT NULL CHECK (removed_mass_kg >= 0),
+  projectile_mass_in_largest_kg REAL CHECK (projectile_mass_in_largest_kg >= 0),
+  target_mass_in_second_kg REAL CHECK (target_mass_in_second_kg >= 0),
+  target_mass_kg REAL NOT NULL CHECK (target_mass_kg >= 0),
+  projectile_mass_kg REAL NOT NULL CHECK (projectile_mass_kg >= 0),
+  target_particles INTEGER NOT NULL CHECK (target_particles >= 0),
+  projectile_particles INTEGER NOT NULL CHECK (projectile_particles >= 0),
+  steps INTEGER NOT NULL CHECK (steps >= 0),
+  rejected_steps INTEGER NOT NULL CHECK (rejected_steps >= 0),
+  simulated_time_s REAL CHECK (simulated_time_s >= 0),
+  wall_time_s REAL CHECK (wall_time_s >= 0),
+  final_particles INTEGER NOT NULL CHECK (final_particles >= 0),
+  removed_particles INTEGER NOT NULL CHECK (removed_particles >= 0),
+  linear_momentum_error REAL,
+  angular_momentum_error REAL,
+  min_time_step_s REAL,
+  particle_steps_per_s REAL,
+  threads INTEGER NOT NULL CHECK (threads >= 0),
+  outcome_json TEXT NOT NULL CHECK (json_valid(outcome_json)),
+  created_at TEXT NOT NULL,
+  settled INTEGER NOT NULL DEFAULT 0 CHECK (settled IN (0, 1)),
+  settled_time_s REAL CHECK (settled_time_s >= 0),
+  stop_reason TEXT NOT NULL DEFAULT 'STOP_REASON_UNSPECIFIED'
+    CHECK (stop_reason IN ('STOP_REASON_UNSPECIFIED', 'STOP_SETTLED', 'STOP_CAP_REACHED', 'STOP_CANCELLED')),
+  not_settled_reason TEXT NOT NULL DEFAULT 'NOT_SETTLED_REASON_UNSPECIFIED'
+    CHECK (not_settled_reason IN ('NOT_SETTLED_REASON_UNSPECIFIED', 'IN_CONTACT_RECEDING',
+                                  'IN_CONTACT_COMPACTING', 'FRAGMENTS_APPROACHING',
+                                  'PARTITION_CHANGING', 'WINDOW_INCOMPLETE')),
+  end_time_cap_s REAL CHECK (end_time_cap_s >= 0),
+  -- settled exactly when it stopped because it settled
+  CHECK (settled = (stop_reason = 'STOP_SETTLED') OR stop_reason = 'STOP_REASON_UNSPECIFIED')
+) STRICT;
+CREATE TABLE fragments_v3 (
+  job_id TEXT NOT NULL REFERENCES outcomes_v3(job_id),
+  rank INTEGER NOT NULL CHECK (rank >= 0),
+  mass_kg REAL NOT NULL CHECK (mass_kg > 0),
+  particles INTEGER NOT NULL CHECK (particles >= 2),
+  filling_factor_mean REAL CHECK (filling_factor_mean BETWEEN 0 AND 1),
+  velocity_x_mps REAL,
+  velocity_y_mps REAL,
+  velocity_z_mps REAL,
+  translational_energy_j REAL,
+  rotational_energy_j REAL,
+  vibrational_energy_j REAL,
+  projectile_fraction REAL CHECK (projectile_fraction BETWEEN 0 AND 1),
+  PRIMARY KEY (job_id, rank)
+) STRICT, WITHOUT ROWID;
+CREATE TABLE provenance_v3 (
+  job_id TEXT PRIMARY KEY REFERENCES outcomes_v3(job_id),
+  code_version TEXT NOT NULL,
+  material_preset TEXT NOT NULL,
+  material_json TEXT NOT NULL CHECK (json_valid(material_json)),
+  numerics_json TEXT NOT NULL CHECK (json_valid(numerics_json)),
+  choices_json TEXT NOT NULL CHECK (json_valid(choices_json)),
+  canonical_spec TEXT NOT NULL CHECK (json_valid(canonical_spec)),
+  created_at TEXT NOT NULL
+) STRICT;
+INSERT INTO outcomes_v3 SELECT *, 0, NULL, 'STOP_CAP_REACHED', 'NOT_SETTLED_REASON_UNSPECIFIED', NULL FROM outcomes;
+INSERT INTO fragments_v3 SELECT * FROM fragments;
+INSERT INTO provenance_v3 SELECT * FROM provenance;
+DROP TABLE fragments;
+DROP TABLE provenance;
+DROP TABLE outcomes;
+ALTER TABLE outcomes_v3 RENAME TO outcomes;
+ALTER TABLE fragments_v3 RENAME TO fragments;
+ALTER TABLE provenance_v3 RENAME TO provenance;
+CREATE INDEX outcomes_largest_mass_kg ON outcomes(largest_mass_kg);
+CREATE INDEX outcomes_second_mass_kg ON outcomes(second_mass_kg);
+CREATE INDEX outcomes_power_law_mass_kg ON outcomes(power_law_mass_kg);
+CREATE INDEX outcomes_sub_resolution_mass_kg ON outcomes(sub_resolution_mass_kg);
+CREATE INDEX outcomes_kappa ON outcomes(kappa);
+CREATE INDEX outcomes_class ON outcomes(broad_class, guttler_type);
+CREATE INDEX fragments_mass ON fragments(mass_kg);
+CREATE INDEX outcomes_settled ON outcomes(settled, stop_reason);
+)sql",
 }};
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 namespace fourpop::catalogue {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 int schema_version(Connection& connection);
 

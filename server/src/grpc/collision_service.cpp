@@ -1,5 +1,7 @@
 #include "grpc/collision_service.hpp"
 
+#include "fourpop/analysis/settling.hpp"
+
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
@@ -108,7 +110,7 @@ v1::Job to_proto(const Job& job) {
   out.set_attempts(job.attempts);
   auto* progress = out.mutable_progress();
   progress->set_simulated_time_s(job.progress.simulated_time_s);
-  const double end_time = job.progress.end_time_s > 0 ? job.progress.end_time_s : job.spec.end_time_s;
+  const double end_time = job.progress.end_time_s > 0 ? job.progress.end_time_s : end_time_cap_s(job.spec);
   progress->set_end_time_s(end_time);
   progress->set_step(job.progress.step);
   progress->set_particles(job.progress.particles);
@@ -116,6 +118,7 @@ v1::Job to_proto(const Job& job) {
   double fraction = end_time > 0 ? job.progress.simulated_time_s / end_time : 0.0;
   if (job.state == JobState::succeeded) fraction = 1.0;
   progress->set_fraction(std::clamp(fraction, 0.0, 1.0));
+  progress->set_settling(job.state == JobState::succeeded ? "" : job.progress.settling);
   return out;
 }
 

@@ -49,6 +49,13 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_min_time_step_s()) out.min_time_step_s = n.min_time_step_s();
   if (n.has_max_relative_change()) out.max_relative_change = n.max_relative_change();
   if (n.has_max_stress_change()) out.max_stress_change = n.max_stress_change();
+  if (n.has_settling_window_crossings())
+    out.settling_window_crossings = n.settling_window_crossings();
+  if (n.has_settling_checks_per_window())
+    out.settling_checks_per_window = n.settling_checks_per_window();
+  if (n.has_settling_mass_tolerance()) out.settling_mass_tolerance = n.settling_mass_tolerance();
+  if (n.has_settling_speed_tolerance())
+    out.settling_speed_tolerance = n.settling_speed_tolerance();
   return out;
 }
 
@@ -67,6 +74,10 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_min_time_step_s(n.min_time_step_s);
   out->set_max_relative_change(n.max_relative_change);
   out->set_max_stress_change(n.max_stress_change);
+  out->set_settling_window_crossings(n.settling_window_crossings);
+  out->set_settling_checks_per_window(n.settling_checks_per_window);
+  out->set_settling_mass_tolerance(n.settling_mass_tolerance);
+  out->set_settling_speed_tolerance(n.settling_speed_tolerance);
 }
 
 void to_proto(const Population& p, v1::Population* out) {
@@ -89,6 +100,7 @@ v1::BroadClass to_proto(BroadClass c) {
     case BroadClass::sticking: return v1::STICKING;
     case BroadClass::bouncing: return v1::BOUNCING;
     case BroadClass::fragmentation: return v1::FRAGMENTATION;
+    case BroadClass::unresolved: return v1::UNRESOLVED;
     case BroadClass::unspecified: break;
   }
   return v1::BROAD_CLASS_UNSPECIFIED;
@@ -129,7 +141,8 @@ CollisionSpec from_proto(const v1::CollisionSpec& message) {
   // proto3 cannot tell an unset double from 0; a spacing of 0 is meaningless, so 0 means "the
   // default" (MODEL.md §5: 2.6 mm, the paper's resolution).
   if (message.lattice_spacing_m() != 0) spec.lattice_spacing_m = message.lattice_spacing_m();
-  spec.end_time_s = message.end_time_s();
+  // Unset: the automatic cap (analysis/settling.hpp, default_end_time_cap_s).
+  if (message.has_end_time_s()) spec.end_time_s = message.end_time_s();
   if (!message.material().preset().empty()) spec.material.preset = message.material().preset();
   for (const auto& [name, value] : message.material().overrides())
     spec.material.overrides[name] = value;
@@ -146,7 +159,7 @@ v1::CollisionSpec to_proto(const CollisionSpec& spec) {
   out.set_velocity_mps(spec.velocity_mps);
   out.set_impact_parameter_m(spec.impact_parameter_m);
   out.set_lattice_spacing_m(spec.lattice_spacing_m);
-  out.set_end_time_s(spec.end_time_s);
+  if (spec.end_time_s) out.set_end_time_s(*spec.end_time_s);
   out.mutable_material()->set_preset(spec.material.preset);
   for (const auto& [name, value] : spec.material.overrides)
     (*out.mutable_material()->mutable_overrides())[name] = value;
@@ -230,6 +243,23 @@ v1::Outcome to_proto(const Outcome& o) {
   d->set_material_time_s(o.diagnostics.material_time_s);
   d->set_integration_time_s(o.diagnostics.integration_time_s);
   d->set_mean_neighbours(o.diagnostics.mean_neighbours);
+  d->set_settling_checks(o.diagnostics.settling_checks);
+  d->set_settling_time_s(o.diagnostics.settling_time_s);
+  d->set_settling_check_interval_s(o.diagnostics.settling_check_interval_s);
+  d->set_settling_window_s(o.diagnostics.settling_window_s);
+
+  out.set_settled(o.settled);
+  out.set_settled_time_s(o.settled_time_s);
+  switch (o.stop_reason) {
+    case StopReason::settled: out.set_stop_reason(v1::STOP_SETTLED); break;
+    case StopReason::cap_reached: out.set_stop_reason(v1::STOP_CAP_REACHED); break;
+    case StopReason::cancelled: out.set_stop_reason(v1::STOP_CANCELLED); break;
+    case StopReason::unspecified: out.set_stop_reason(v1::STOP_REASON_UNSPECIFIED); break;
+  }
+  v1::NotSettledReason reason = v1::NOT_SETTLED_REASON_UNSPECIFIED;
+  v1::NotSettledReason_Parse(not_settled_reason_name(o.not_settled_reason), &reason);
+  out.set_not_settled_reason(reason);
+  out.set_end_time_cap_s(o.end_time_cap_s);
 
   auto* p = out.mutable_provenance();
   p->set_code_version(o.provenance.code_version);

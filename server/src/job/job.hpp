@@ -27,6 +27,7 @@ struct JobProgress {
   std::uint64_t step = 0;
   std::uint64_t particles = 0;
   double eta_s = 0;  // s; NaN when unknown
+  std::string settling;  // settling state of the last check ("contact", "settling 12/20 ms", ...)
 };
 
 struct Job {

@@ -288,7 +288,7 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     if (now - last_write < options_.progress_interval) return;
     last_write = now;
     try {
-      catalogue_.record_progress(id, JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s});
+      catalogue_.record_progress(id, JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s, p.settling});
       notify_change();
     } catch (const std::exception& error) {
       // Progress is advisory: a failed write must not fail the run.

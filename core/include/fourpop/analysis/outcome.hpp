@@ -44,7 +44,8 @@ struct FillingFactorHistogram {
   std::vector<double> mass_kg;
 };
 
-enum class BroadClass { unspecified, sticking, bouncing, fragmentation };
+// unresolved: the run reached its cap before it settled (MODEL.md §8); populations still hold.
+enum class BroadClass { unspecified, sticking, bouncing, fragmentation, unresolved };
 enum class GuttlerType {
   unspecified, s1_s3, s4, b1, b2, f1, f2, f3,
   sticking_fragmentation_transition, bouncing_fragmentation_transition
@@ -110,6 +111,12 @@ struct Outcome {
   std::uint64_t final_particles = 0;
   Provenance provenance;
   std::vector<FragmentRecord> fragments;  // fragments of >= 2 particles, by mass, descending
+  // Settling (MODEL.md §8): whether the populations had settled when the run stopped.
+  bool settled = false;
+  double settled_time_s = 0;  // s; 0 when not settled
+  StopReason stop_reason = StopReason::unspecified;
+  NotSettledReason not_settled_reason = NotSettledReason::none;
+  double end_time_cap_s = 0;  // the cap the run had, s
 };
 
 const char* broad_class_name(BroadClass c);     // "STICKING", ... as in the proto enum

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -46,6 +47,14 @@ struct Numerics {
   // from the density limit because the elastic stress change per Courant step is ~3Y per m/s of
   // impact speed (docs/numerics.md): 0.02 would cut the step 100-fold at 1 m/s.
   double max_stress_change = 0.1;
+  // Settling detection (docs/numerics.md, "Settling"): the window is this many longitudinal sound
+  // crossings of the larger body's diameter, checked this many times per window; the populations
+  // may move by this fraction of the total mass, and body-wise or closing speeds up to this
+  // fraction of the impact speed count as at rest.
+  double settling_window_crossings = 2.0;      // 1
+  std::uint32_t settling_checks_per_window = 10;  // count
+  double settling_mass_tolerance = 0.01;       // 1
+  double settling_speed_tolerance = 0.01;      // fraction of velocity_mps, 1
 };
 
 struct SnapshotOptions {
@@ -59,7 +68,9 @@ struct CollisionSpec {
   double velocity_mps = 0.0;        // m/s
   double impact_parameter_m = 0.0;  // m
   double lattice_spacing_m = 0.0026;
-  double end_time_s = 0.0;          // s
+  // Maximum simulated time, s: the run ends at its first settled check, or here. Unset = auto,
+  // default_end_time_cap_s (analysis/settling.hpp), which scales with geometry and speed.
+  std::optional<double> end_time_s;
   MaterialSpec material;
   Numerics numerics;
   SnapshotOptions snapshots;

@@ -6,6 +6,7 @@
 #include <string>
 #include <stop_token>
 
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
@@ -17,7 +18,8 @@ struct SimulationProgress {
   double end_time_s = 0;
   std::uint64_t step = 0;
   std::uint64_t particles = 0;
-  double eta_s = 0;  // wall time left, estimated from the recent rate
+  double eta_s = 0;  // wall time left to the cap, estimated from the recent rate
+  std::string settling;  // settling state of the last check: "contact", "settling 12/20 ms", ...
 };
 
 // Called at least once a second of wall time, from the simulating thread.
@@ -40,6 +42,26 @@ struct SimulationDiagnostics {
   double material_time_s = 0;     // EOS with history, von Mises, stress rates
   double integration_time_s = 0;  // kicks, drifts, time-step limits, state checks
   double mean_neighbours = 0;     // neighbour-list entries per particle, averaged over steps
+  // Settling detection (analysis/settling.hpp).
+  std::uint64_t settling_checks = 0;
+  double settling_time_s = 0;          // wall time spent in settling checks, s
+  double settling_check_interval_s = 0;  // simulated time between checks, s
+  double settling_window_s = 0;          // s
+};
+
+enum class StopReason : std::uint8_t { unspecified, settled, cap_reached, cancelled };
+const char* stop_reason_name(StopReason r);  // "STOP_SETTLED", ... (proto enum names)
+
+// How the run ended and why it was or was not settled.
+struct SettlingResult {
+  bool settled = false;
+  double settled_time_s = 0;  // simulated time of the first settled check, s (0 when not)
+  StopReason stop_reason = StopReason::unspecified;
+  NotSettledReason not_settled_reason = NotSettledReason::none;
+  std::string description;  // the last verdict in words
+  double end_time_cap_s = 0;  // the cap the run had (spec value or automatic), s
+  bool automatic_cap = false;
+  SettlingCriteria criteria;
 };
 
 // What the analysis needs to know of the bodies before the collision.
@@ -57,10 +79,12 @@ struct SimulationResult {
   InitialBodies bodies;
   MaterialParameters material;  // resolved preset + overrides
   SimulationDiagnostics diagnostics;
+  SettlingResult settling;
 };
 
 // Validates the spec (throws SpecError before allocating), sets up the bodies (MODEL.md §5) and
-// integrates to spec.end_time_s. Throws Cancelled when `stop` is requested (within a second) and
+// integrates until the first settled check after the minimum time (MODEL.md §8) or the cap
+// (spec.end_time_s, or default_end_time_cap_s when unset). Throws Cancelled when `stop` is requested (within a second) and
 // SimulationError when the step collapses or the state turns non-finite.
 SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
                           std::stop_token stop);
