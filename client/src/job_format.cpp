@@ -155,7 +155,7 @@ std::string progress_bar(const v1::Progress& p, std::size_t bar_width) {
          std::to_string(p.particles()) + " particles";
   if (!p.settling().empty()) bar += "  " + p.settling();
   // The ETA is to the cap: a run that settles first ends sooner.
-  if (fraction > 0 && fraction < 1) bar += "  ETA ≤ " + format_duration(p.eta_s());
+  if (fraction > 0 && fraction < 1) bar += "  ETA " + format_duration(p.eta_s());
   return bar;
 }
 

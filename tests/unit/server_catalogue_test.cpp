@@ -76,9 +76,9 @@ TEST(ServerCatalogue, MigratesVersionOneSweepsIntoSweepRecords) {
         "INSERT INTO events (job_id, at, to_state, reason) VALUES ('a', 't', 'QUEUED', 's'), "
         "('b', 't', 'QUEUED', 's'), ('c', 't', 'QUEUED', 's');");
   }
-  Catalogue catalogue(path);  // migrates 1 -> 2
+  Catalogue catalogue(path);  // migrates 1 -> current
   Connection raw(path, false, 1000);
-  EXPECT_EQ(schema_version(raw), 2);
+  EXPECT_EQ(schema_version(raw), kSchemaVersion);
   auto points = raw.prepare("SELECT points FROM sweeps WHERE id = 'sw'");
   ASSERT_TRUE(points.step());
   EXPECT_EQ(points.column_int(0), 2);
@@ -87,6 +87,77 @@ TEST(ServerCatalogue, MigratesVersionOneSweepsIntoSweepRecords) {
   EXPECT_EQ(listed.jobs[0].id, "a");
   EXPECT_EQ(listed.jobs[1].id, "b");
   EXPECT_TRUE(catalogue.check_integrity().ok());
+}
+
+TEST(ServerCatalogue, MigratesVersionTwoOutcomesIntoSettledColumns) {
+  // A version-2 catalogue with one finished job, its outcome, a fragment and provenance. The
+  // migration rebuilds outcomes (a CHECK changes), fragments and provenance with foreign keys on.
+  TempDir dir;
+  const std::string path = dir.file("v2.db");
+  {
+    Connection raw(path, true, 1000);
+    migrate(raw, 2);
+    const auto spec = tiny_spec(2.0);
+    auto insert_spec = raw.prepare(
+        "INSERT INTO specs (canonical_spec, spec_json, target_radius_m, target_filling_factor, "
+        "projectile_radius_m, projectile_filling_factor, velocity_mps, impact_parameter_m, "
+        "lattice_spacing_m, end_time_s, material_preset) VALUES (?, ?, 0.03, 0.35, 0.015, 0.35, 2, 0, 0.005, 0.002, 'p')");
+    insert_spec.bind(1, api::canonical_spec_json(spec)).bind(2, api::to_json(api::to_proto(spec), false));
+    insert_spec.run();
+    raw.execute(
+        "INSERT INTO jobs (id, spec_id, code_version, state, created_at, started_at, finished_at, attempts) "
+        "VALUES ('old', 1, 'v', 'SUCCEEDED', 't0', 't1', 't2', 1);"
+        "INSERT INTO events (job_id, at, to_state, reason) VALUES ('old', 't0', 'QUEUED', 's'), ('old', 't2', 'SUCCEEDED', 'finished');"
+        "INSERT INTO outcomes (job_id, largest_mass_kg, largest_particles, largest_fragments, "
+        "second_mass_kg, second_particles, second_fragments, power_law_mass_kg, power_law_particles, "
+        "power_law_fragments, sub_resolution_mass_kg, sub_resolution_particles, sub_resolution_fragments, "
+        "fit_points, fit_valid, broad_class, guttler_type, transition, classification_reason, "
+        "removed_mass_kg, target_mass_kg, projectile_mass_kg, target_particles, projectile_particles, "
+        "steps, rejected_steps, final_particles, removed_particles, threads, outcome_json, created_at) "
+        "VALUES ('old', 1, 10, 1, 0.5, 5, 1, 0, 0, 0, 0, 0, 0, 0, 0, 'BOUNCING', 'B1', 0, 'r', 0, 1, "
+        "0.5, 10, 5, 100, 0, 15, 0, 1, '{}', 't2');"
+        "INSERT INTO fragments (job_id, rank, mass_kg, particles) VALUES ('old', 0, 1, 10), ('old', 1, 0.5, 5);"
+        "INSERT INTO provenance (job_id, code_version, material_preset, material_json, numerics_json, "
+        "choices_json, canonical_spec, created_at) VALUES ('old', 'v', 'p', '{}', '{}', '{}', '{}', 't2');");
+  }
+  Catalogue catalogue(path);  // migrates 2 -> 3
+  {
+    Connection raw(path, false, 1000);
+    EXPECT_EQ(schema_version(raw), 3);
+    auto row = raw.prepare(
+        "SELECT settled, stop_reason, not_settled_reason, broad_class, largest_particles, "
+        "(SELECT count(*) FROM fragments WHERE job_id = 'old'), "
+        "(SELECT count(*) FROM provenance WHERE job_id = 'old') FROM outcomes WHERE job_id = 'old'");
+    ASSERT_TRUE(row.step());
+    EXPECT_EQ(row.column_int(0), 0);  // ran to its end time unchecked: not known to be settled
+    EXPECT_EQ(row.column_text(1), "STOP_CAP_REACHED");
+    EXPECT_EQ(row.column_text(2), "NOT_SETTLED_REASON_UNSPECIFIED");
+    EXPECT_EQ(row.column_text(3), "BOUNCING");  // kept as recorded
+    EXPECT_EQ(row.column_int(4), 10);
+    EXPECT_EQ(row.column_int(5), 2);
+    EXPECT_EQ(row.column_int(6), 1);
+    auto indexes = raw.prepare(
+        "SELECT count(*) FROM sqlite_schema WHERE type = 'index' AND name IN "
+        "('outcomes_class', 'outcomes_kappa', 'fragments_mass', 'outcomes_settled')");
+    ASSERT_TRUE(indexes.step());
+    EXPECT_EQ(indexes.column_int(0), 4);
+  }
+  const auto report = catalogue.check_integrity();
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems.front());
+  // The rebuilt table takes the new class and the settled columns.
+  catalogue.submit({new_job("new", tiny_spec(3.0))}, "v", 10);
+  ASSERT_TRUE(catalogue.claim_next());
+  v1::Outcome unresolved = stand_in_message(tiny_spec(3.0));
+  unresolved.mutable_classification()->set_broad(v1::UNRESOLVED);
+  unresolved.set_stop_reason(v1::STOP_CAP_REACHED);
+  unresolved.set_not_settled_reason(v1::IN_CONTACT_RECEDING);
+  catalogue.record_success("new", unresolved);
+  Connection raw(path, false, 1000);
+  auto row = raw.prepare("SELECT broad_class, settled, not_settled_reason FROM outcomes WHERE job_id = 'new'");
+  ASSERT_TRUE(row.step());
+  EXPECT_EQ(row.column_text(0), "UNRESOLVED");
+  EXPECT_EQ(row.column_int(1), 0);
+  EXPECT_EQ(row.column_text(2), "IN_CONTACT_RECEDING");
 }
 
 TEST(ServerCatalogue, RefusesADatabaseFromANewerSchema) {
