@@ -60,9 +60,13 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
   // the largest fragment and keeps at least its mass minus a few per cent.
   EXPECT_GE(o.largest.mass_kg, 0.9 * m_t);
   EXPECT_GE(o.largest.filling_factor_mean, 0.35 * (1 - 1e-3));
-  EXPECT_NE(o.classification.broad, BroadClass::unspecified);
-  EXPECT_NE(o.classification.guttler, GuttlerType::unspecified);
-  EXPECT_FALSE(o.classification.reason.empty());
+  // 1.5 ms is far too short for the contact to end (MODEL.md §8): the outcome is UNRESOLVED, with
+  // no Güttler type, and the reason says why and what the populations read as at the cap.
+  EXPECT_FALSE(o.settled);
+  EXPECT_EQ(o.stop_reason, StopReason::cap_reached);
+  EXPECT_EQ(o.classification.broad, BroadClass::unresolved);
+  EXPECT_EQ(o.classification.guttler, GuttlerType::unspecified);
+  EXPECT_NE(o.classification.reason.find("at the cap the populations read as"), std::string::npos);
   EXPECT_LT(o.diagnostics.linear_momentum_error, 1e-10);
 
   // Provenance.

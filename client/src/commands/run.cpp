@@ -35,6 +35,7 @@ class RunProgress {
     progress.set_step(p.step);
     progress.set_particles(p.particles);
     progress.set_eta_s(p.eta_s);
+    progress.set_settling(p.settling);
     if (p.end_time_s > 0) progress.set_fraction(p.simulated_time_s / p.end_time_s);
     if (live_) {
       err_ << '\r' << progress_bar(progress) << "\x1b[K" << std::flush;
