@@ -130,6 +130,16 @@ TEST(ClientFilter, ClosedOpenAndExactRanges) {
   f = parse_filter("impact_parameter_m=-1e-3:2.5e-2");
   EXPECT_EQ(f.min(), -1e-3);
   EXPECT_EQ(f.max(), 2.5e-2);
+
+  // Flags are stored as 1/0: settled=true is the exact value 1.
+  f = parse_filter("settled=true");
+  EXPECT_EQ(f.field(), "settled");
+  ASSERT_TRUE(f.has_min() && f.has_max());
+  EXPECT_EQ(f.min(), 1.0);
+  EXPECT_EQ(f.max(), 1.0);
+  f = parse_filter("settled=false");
+  EXPECT_EQ(f.min(), 0.0);
+  EXPECT_EQ(f.max(), 0.0);
 }
 
 TEST(ClientFilter, MalformedFiltersAreUsageErrors) {

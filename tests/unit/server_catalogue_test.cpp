@@ -3,6 +3,8 @@
 #include "fourpop/version.hpp"
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <google/protobuf/util/json_util.h>
 
 #include <set>
@@ -158,6 +160,43 @@ TEST(ServerCatalogue, MigratesVersionTwoOutcomesIntoSettledColumns) {
   EXPECT_EQ(row.column_text(0), "UNRESOLVED");
   EXPECT_EQ(row.column_int(1), 0);
   EXPECT_EQ(row.column_text(2), "IN_CONTACT_RECEDING");
+}
+
+TEST(ServerCatalogue, SettledIsAFilterableColumn) {
+  TempDir dir;
+  Catalogue catalogue(dir.file("c.db"));
+  for (const auto& [id, velocity, settled] :
+       {std::tuple{"s1", 1.0, true}, std::tuple{"u1", 2.0, false}, std::tuple{"s2", 3.0, true}}) {
+    catalogue.submit({new_job(id, tiny_spec(velocity))}, "v", 10);
+    ASSERT_TRUE(catalogue.claim_next());
+    v1::Outcome o = stand_in_message(tiny_spec(velocity));
+    o.set_settled(settled);
+    o.set_settled_time_s(settled ? 0.05 : 0.0);
+    o.set_stop_reason(settled ? v1::STOP_SETTLED : v1::STOP_CAP_REACHED);
+    if (!settled) {
+      o.set_not_settled_reason(v1::IN_CONTACT_RECEDING);
+      o.mutable_classification()->set_broad(v1::UNRESOLVED);
+    }
+    catalogue.record_success(id, o);
+  }
+  CatalogueQuery settled;
+  settled.ranges = {{"settled", 1.0, 1.0}};
+  const auto page = catalogue.query(settled);
+  ASSERT_EQ(page.total, 2u);
+  EXPECT_EQ(page.entries[0].job.id, "s1");
+  EXPECT_EQ(page.entries[1].job.id, "s2");
+  CatalogueQuery unresolved;
+  unresolved.broad = {"UNRESOLVED"};
+  const auto open = catalogue.query(unresolved);
+  ASSERT_EQ(open.total, 1u);
+  EXPECT_EQ(open.entries[0].job.id, "u1");
+  // A row claiming to be settled with another stop reason is refused by the schema.
+  catalogue.submit({new_job("bad", tiny_spec(4.0))}, "v", 10);
+  ASSERT_TRUE(catalogue.claim_next());
+  v1::Outcome bad = stand_in_message(tiny_spec(4.0));
+  bad.set_settled(true);
+  bad.set_stop_reason(v1::STOP_CAP_REACHED);
+  EXPECT_THROW(catalogue.record_success("bad", bad), DatabaseError);
 }
 
 TEST(ServerCatalogue, RefusesADatabaseFromANewerSchema) {

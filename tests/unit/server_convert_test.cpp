@@ -96,3 +96,51 @@ TEST(ApiContract, OutcomeJsonUsesDesignNames) {
 
 }  // namespace
 }  // namespace fourpop
+
+namespace fourpop {
+namespace {
+
+TEST(ApiContract, AnUnsetEndTimeStaysAutomaticAndSettlingFieldsMap) {
+  // No end_time_s: the automatic cap (MODEL.md §8), not 0; the canonical form keeps it unset.
+  const v1::CollisionSpec message = api::spec_from_json(
+      R"({"target": {"radius_m": 0.02, "filling_factor": 0.35},
+          "projectile": {"radius_m": 0.012, "filling_factor": 0.35}, "velocity_mps": 1,
+          "numerics": {"settling_window_crossings": 3, "settling_speed_tolerance": 0.02}})");
+  EXPECT_FALSE(message.has_end_time_s());
+  const CollisionSpec spec = api::from_proto(message);
+  EXPECT_FALSE(spec.end_time_s.has_value());
+  EXPECT_DOUBLE_EQ(spec.numerics.settling_window_crossings, 3);
+  EXPECT_DOUBLE_EQ(spec.numerics.settling_speed_tolerance, 0.02);
+  EXPECT_EQ(spec.numerics.settling_checks_per_window, Numerics{}.settling_checks_per_window);
+  const v1::CollisionSpec back = api::to_proto(spec);
+  EXPECT_FALSE(back.has_end_time_s());
+  EXPECT_EQ(back.numerics().settling_checks_per_window(), 10u);
+  EXPECT_EQ(api::canonical_spec_json(spec).find("end_time_s"), std::string::npos);
+
+  Outcome o;
+  o.spec = spec;
+  o.settled = false;
+  o.stop_reason = StopReason::cap_reached;
+  o.not_settled_reason = NotSettledReason::partition_changing;
+  o.end_time_cap_s = 0.17;
+  o.classification.broad = BroadClass::unresolved;
+  o.diagnostics.settling_checks = 12;
+  const v1::Outcome out = api::to_proto(o);
+  EXPECT_FALSE(out.settled());
+  EXPECT_EQ(out.stop_reason(), v1::STOP_CAP_REACHED);
+  EXPECT_EQ(out.not_settled_reason(), v1::PARTITION_CHANGING);
+  EXPECT_DOUBLE_EQ(out.end_time_cap_s(), 0.17);
+  EXPECT_EQ(out.classification().broad(), v1::UNRESOLVED);
+  EXPECT_EQ(out.diagnostics().settling_checks(), 12u);
+  o.settled = true;
+  o.settled_time_s = 0.08;
+  o.stop_reason = StopReason::settled;
+  o.not_settled_reason = NotSettledReason::none;
+  const v1::Outcome settled = api::to_proto(o);
+  EXPECT_TRUE(settled.settled());
+  EXPECT_EQ(settled.stop_reason(), v1::STOP_SETTLED);
+  EXPECT_EQ(settled.not_settled_reason(), v1::NOT_SETTLED_REASON_UNSPECIFIED);
+}
+
+}  // namespace
+}  // namespace fourpop
