@@ -163,6 +163,21 @@ KernelType kernel_from_name(const std::string& name) {
                   "unknown kernel '" + name + "' (allowed: cubic_spline, wendland_c2)");
 }
 
+const char* viscosity_switch_name(ViscositySwitch s) {
+  switch (s) {
+    case ViscositySwitch::none: return "none";
+    case ViscositySwitch::balsara: return "balsara";
+  }
+  return "unknown";
+}
+
+ViscositySwitch viscosity_switch_from_name(const std::string& name) {
+  if (name == "none") return ViscositySwitch::none;
+  if (name == "balsara") return ViscositySwitch::balsara;
+  throw SpecError("numerics.viscosity_switch",
+                  "unknown switch '" + name + "' (allowed: none, balsara)");
+}
+
 const char* von_mises_rule_name(VonMisesRule rule) {
   switch (rule) {
     case VonMisesRule::radial_return: return "radial_return";

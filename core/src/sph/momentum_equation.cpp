@@ -23,6 +23,8 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
   const double* c = rates.sound_speed.data();
   const double* gf = w.gradient_factor.data();
   const double* tw = w.tensile_weight.data();
+  const bool balsara = options.balsara_switch;
+  const double* vf = w.viscosity_factor.data();
   const double *axx = w.axx.data(), *ayy = w.ayy.data(), *azz = w.azz.data();
   const double *axy = w.axy.data(), *axz = w.axz.data(), *ayz = w.ayz.data();
   const double *rxx = w.rxx.data(), *ryy = w.ryy.data(), *rzz = w.rzz.data();
@@ -38,6 +40,7 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
     const double xi = x[i], yi = y[i], zi = z[i];
     const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
     const double hi = h[i], ci = c[i], rhoi = rho[i];
+    const double fi = balsara ? vf[i] : 1.0;
     const double axxi = axx[i], ayyi = ayy[i], azzi = azz[i];
     const double axyi = axy[i], axzi = axz[i], ayzi = ayz[i];
     // The artificial-stress arrays exist only when the correction is on.
@@ -57,9 +60,10 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
       double mu;
       // Every pair quantity below is formed symmetrically in i and j (sums, means, and
       // v_ij·r_ij), so the pair force is exactly antisymmetric.
-      const double viscosity =
+      double viscosity =
           monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, 0.5 * (hi + h[j]),
                              0.5 * (ci + c[j]), 0.5 * (rhoi + rho[j]), alpha, beta, mu);
+      if (balsara) viscosity *= 0.5 * (fi + vf[j]);
       max_mu = std::max(max_mu, -mu);
       const double txx = axxi + axx[j], tyy = ayyi + ayy[j], tzz = azzi + azz[j];
       const double txy = axyi + axy[j], txz = axzi + axz[j], tyz = ayzi + ayz[j];

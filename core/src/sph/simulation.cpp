@@ -75,7 +75,11 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
       {"momentum", "antisymmetric σ_i/ρ_i² + σ_j/ρ_j² form"},
       {"artificial_viscosity", "Monaghan 1992, approaching pairs, α = " +
                                    number(n.viscosity_alpha) + ", β = " +
-                                   number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h"},
+                                   number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h" +
+                                   (n.viscosity_switch == ViscositySwitch::balsara
+                                        ? "; Balsara (1995) switch, pair mean of |∇·v|/(|∇·v| + "
+                                          "|∇×v| + 1e-4 c/h)"
+                                        : "; no switch")},
       {"tensile_correction",
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
                                   ", n = " + number(n.tensile_exponent) +

@@ -4,6 +4,7 @@
 
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/sph/artificial_stress.hpp"
+#include "fourpop/sph/artificial_viscosity.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 
 namespace fourpop {
@@ -13,6 +14,7 @@ SphOptions SphOptions::from(const Numerics& n) {
   o.kernel = n.kernel;
   o.viscosity_alpha = n.viscosity_alpha;
   o.viscosity_beta = n.viscosity_beta;
+  o.balsara_switch = n.viscosity_switch == ViscositySwitch::balsara;
   o.tensile_correction = n.tensile_correction;
   o.tensile_epsilon = n.tensile_epsilon;
   o.tensile_exponent = n.tensile_exponent;
@@ -53,6 +55,7 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     for (auto* v : {&w.gxx, &w.gxy, &w.gxz, &w.gyx, &w.gyy, &w.gyz, &w.gzx, &w.gzy, &w.gzz})
       v->assign(n, 0.0);
   rates.resize(n);
+  if (options.balsara_switch) w.viscosity_factor.resize(n);
   const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
   const double matrix_density = material.matrix_density_kgpm3;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -63,6 +66,14 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     const double bulk = bulk_modulus(phi, material);
     const double shear = shear_modulus(phi, material);
     rates.sound_speed[i] = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
+    if (options.balsara_switch) {
+      // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
+      const double curl_x = w.gzy[i] - w.gyz[i], curl_y = w.gxz[i] - w.gzx[i];
+      const double curl_z = w.gyx[i] - w.gxy[i];
+      w.viscosity_factor[i] = balsara_factor(
+          w.gxx[i] + w.gyy[i] + w.gzz[i], std::sqrt(curl_x * curl_x + curl_y * curl_y + curl_z * curl_z),
+          rates.sound_speed[i], p.smoothing_length[i]);
+    }
     const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
     if (prescribed.empty() || !prescribed[i]) {
       VelocityGradient g;

@@ -50,6 +50,8 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_max_relative_change()) out.max_relative_change = n.max_relative_change();
   if (n.has_max_stress_change()) out.max_stress_change = n.max_stress_change();
   if (n.has_von_mises_rule()) out.von_mises_rule = von_mises_rule_from_name(n.von_mises_rule());
+  if (n.has_viscosity_switch())
+    out.viscosity_switch = viscosity_switch_from_name(n.viscosity_switch());
   if (n.has_settling_window_crossings())
     out.settling_window_crossings = n.settling_window_crossings();
   if (n.has_settling_checks_per_window())
@@ -76,6 +78,7 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_max_relative_change(n.max_relative_change);
   out->set_max_stress_change(n.max_stress_change);
   out->set_von_mises_rule(von_mises_rule_name(n.von_mises_rule));
+  out->set_viscosity_switch(viscosity_switch_name(n.viscosity_switch));
   out->set_settling_window_crossings(n.settling_window_crossings);
   out->set_settling_checks_per_window(n.settling_checks_per_window);
   out->set_settling_mass_tolerance(n.settling_mass_tolerance);

@@ -27,6 +27,10 @@ struct MaterialSpec {
 
 enum class KernelType { cubic_spline, wendland_c2 };
 
+// A limiter on the artificial viscosity: none (Monaghan 1992 as it is) or Balsara (1995), which
+// scales Π_ij by the mean of |∇·v|/(|∇·v| + |∇×v| + 10⁻⁴ c/h) and so removes it from shear flow.
+enum class ViscositySwitch { none, balsara };
+
 // The von Mises limit on S (MODEL.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on the
 // yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
 // only as dt → 0 and over-corrects at finite steps. Kept for comparison.
@@ -39,6 +43,7 @@ struct Numerics {
   double smoothing_length_factor = 1.2;  // h/Δx, 1
   double viscosity_alpha = 1.0;          // 1
   double viscosity_beta = 2.0;           // 1
+  ViscositySwitch viscosity_switch = ViscositySwitch::none;
   bool tensile_correction = true;        // Monaghan (2000) artificial stress
   double tensile_epsilon = 0.25;         // 1
   double tensile_exponent = 4.0;         // 1
@@ -100,6 +105,9 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles = kMax
 
 const char* kernel_name(KernelType kernel);
 KernelType kernel_from_name(const std::string& name);  // throws SpecError("numerics.kernel")
+const char* viscosity_switch_name(ViscositySwitch s);
+// Throws SpecError("numerics.viscosity_switch") naming the allowed values.
+ViscositySwitch viscosity_switch_from_name(const std::string& name);
 const char* von_mises_rule_name(VonMisesRule rule);
 // Throws SpecError("numerics.von_mises_rule") naming the allowed values.
 VonMisesRule von_mises_rule_from_name(const std::string& name);

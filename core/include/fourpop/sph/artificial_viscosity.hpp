@@ -17,4 +17,13 @@ inline double monaghan_viscosity(double approach, double r2, double h, double so
   return (-alpha * sound_speed * mu + beta * mu * mu) / density;
 }
 
+// Balsara (1995) switch: f_i = |∇·v| / (|∇·v| + |∇×v| + 10⁻⁴ c_i/h_i) ∈ [0, 1], close to 1 in
+// compression and close to 0 in shear-dominated flow; the pair viscosity is scaled by the mean
+// (f_i + f_j)/2, which keeps Π_ij symmetric.
+inline double balsara_factor(double divergence, double curl_norm, double sound_speed,
+                             double smoothing_length) noexcept {
+  const double d = divergence < 0 ? -divergence : divergence;
+  return d / (d + curl_norm + 1e-4 * sound_speed / smoothing_length);
+}
+
 }  // namespace fourpop

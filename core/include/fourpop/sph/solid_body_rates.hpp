@@ -17,6 +17,7 @@ struct SphOptions {
   KernelType kernel = KernelType::cubic_spline;
   double viscosity_alpha = 1.0;
   double viscosity_beta = 2.0;
+  bool balsara_switch = false;
   bool tensile_correction = true;
   double tensile_epsilon = 0.25;
   double tensile_exponent = 4.0;
@@ -49,6 +50,8 @@ struct SphWorkspace {
   // Per particle: σ/ρ² and the artificial stress R (symmetric, 6 components each).
   std::vector<double> axx, ayy, azz, axy, axz, ayz;
   std::vector<double> rxx, ryy, rzz, rxy, rxz, ryz;
+  // Per particle: the Balsara factor f_i (only with the switch on).
+  std::vector<double> viscosity_factor;
 };
 
 // Loop 1 (MODEL.md §4, continuity and velocity gradient): dρ_i/dt and (∂v/∂x)_i, plus the pair
