@@ -1,5 +1,6 @@
 #include "outcome_format.hpp"
 
+#include <map>
 #include <sstream>
 
 #include "grpc/convert.hpp"
@@ -134,7 +135,22 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << readable(d.particle_steps_per_s()) << " particle-steps/s, smallest step "
       << readable(d.min_time_step_s()) << " s\n"
       << "  conservation: linear momentum " << readable(d.linear_momentum_error())
-      << ", angular momentum " << readable(d.angular_momentum_error()) << " (relative)\n";
+      << ", angular momentum " << readable(d.angular_momentum_error()) << " (relative)\n"
+      << "  mean step " << readable(d.mean_time_step_s()) << " s (Courant limit "
+      << readable(d.mean_courant_time_step_s()) << " s); steps set by";
+  // std::map order: the limiters alphabetically, so the line is the same for the same run.
+  const std::map<std::string, std::uint64_t> limiters(d.steps_by_limiter().begin(),
+                                                       d.steps_by_limiter().end());
+  for (const auto& [limiter, steps] : limiters) out << " " << limiter << " " << steps;
+  out << "\n"
+      << "  energy (J): viscous " << readable(d.viscous_dissipation_j()) << ", shear plastic "
+      << readable(d.von_mises_dissipation_j() + d.stress_work_residual_j()) << ", compaction "
+      << readable(d.compaction_dissipation_j()) << ", expansion "
+      << readable(d.expansion_dissipation_j()) << ", artificial-stress work "
+      << readable(d.artificial_stress_work_j()) << ", stored "
+      << readable(d.stored_elastic_energy_j()) << ", budget error "
+      << readable(d.energy_budget_error_j()) << "\n"
+      << "  restitution at the end " << readable(d.restitution()) << "\n";
 
   const auto& p = o.provenance();
   if (!p.code_version().empty() || !p.created_at().empty()) {
