@@ -9,6 +9,7 @@
 #include "context.hpp"
 #include "exit_codes.hpp"
 #include "fourpop/error.hpp"
+#include "numbers.hpp"
 
 namespace fourpop::client {
 
@@ -38,6 +39,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--ca-cert", c.ca_cert, "PEM roots to trust with --tls (default: system roots)");
   app.add_option("--timeout", c.timeout_s, "deadline of each call, s (watch streams have none)")
       ->default_val(10.0)
+      ->check(decimal_number())
       ->check(CLI::PositiveNumber);
   app.add_option("--format", context.format_name, "output format")
       ->check(CLI::IsMember({"table", "json", "jsonl", "csv"}));

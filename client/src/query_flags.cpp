@@ -4,18 +4,41 @@
 #include <cctype>
 
 #include "exit_codes.hpp"
+#include "numbers.hpp"
 
 namespace fourpop::client {
 namespace {
 
-bool parse_bound(const std::string& text, double& value) {
-  std::size_t used = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return false;
+// A bound is a decimal number, or an infinity that reads as an open end: "-inf" for MIN,
+// "inf"/"+inf" for MAX (issue 14). NaN, hexadecimal and an infinity on the wrong end are refused.
+enum class Bound { value, open, bad };
+
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+Bound parse_bound(const std::string& text, bool is_min, double& value, std::string& why) {
+  const std::string l = lower(text);
+  if (l == "inf" || l == "+inf" || l == "infinity" || l == "+infinity" || l == "-inf" ||
+      l == "-infinity") {
+    const bool negative = l.front() == '-';
+    if (negative == is_min) return Bound::open;
+    why = std::string(is_min ? "+inf" : "-inf") +
+          " matches nothing (an open end is -inf for MIN, inf for MAX, or empty)";
+    return Bound::bad;
   }
-  return used == text.size();
+  if (l.find("nan") != std::string::npos) {
+    why = "NaN is not a bound";
+    return Bound::bad;
+  }
+  const auto parsed = parse_decimal(text, &why);
+  if (!parsed) {
+    why = "'" + shorten_for_message(text) + "' " + why;
+    return Bound::bad;
+  }
+  value = *parsed;
+  return Bound::value;
 }
 
 std::string enum_key(std::string text) {
@@ -40,9 +63,10 @@ Enum parse_enum(const std::string& text, const char* what, const Descriptor* des
 }  // namespace
 
 v1::RangeFilter parse_filter(const std::string& text) {
+  const std::string shown = shorten_for_message(text, 200);
   const auto usage = [&] {
     return CommandError(ExitCode::usage,
-                        "--filter '" + text +
+                        "--filter '" + shown +
                             "' is not FIELD=MIN:MAX, FIELD=MIN:, FIELD=:MAX or FIELD=VALUE "
                             "(e.g. velocity_mps=1:10)");
   };
@@ -50,27 +74,45 @@ v1::RangeFilter parse_filter(const std::string& text) {
   if (equals == std::string::npos || equals == 0) throw usage();
   v1::RangeFilter filter;
   filter.set_field(text.substr(0, equals));
+  const std::string field = shorten_for_message(filter.field());
+  const auto bad_bound = [&](const char* end, const std::string& why) {
+    return CommandError(ExitCode::usage, "--filter " + field + ": " + end + " " + why +
+                                             " (decimal, e.g. velocity_mps=1:10; -inf/inf "
+                                             "or an empty end for an open range)");
+  };
   const std::string range = text.substr(equals + 1);
   const auto colon = range.find(':');
   double value = 0;
+  std::string why;
   if (colon == std::string::npos) {
-    if (!parse_bound(range, value)) throw usage();
+    if (range.empty()) throw usage();
+    const std::string l = lower(range);
+    if (l.find("inf") != std::string::npos || l.find("nan") != std::string::npos)
+      throw bad_bound("VALUE", "'" + shorten_for_message(range) + "' is not a finite number");
+    if (parse_bound(range, true, value, why) != Bound::value) throw bad_bound("VALUE", why);
     filter.set_min(value);
     filter.set_max(value);
     return filter;
   }
   const std::string low = range.substr(0, colon), high = range.substr(colon + 1);
   if (low.empty() && high.empty()) throw usage();
+  if (high.find(':') != std::string::npos) throw usage();
   if (!low.empty()) {
-    if (!parse_bound(low, value)) throw usage();
-    filter.set_min(value);
+    switch (parse_bound(low, true, value, why)) {
+      case Bound::value: filter.set_min(value); break;
+      case Bound::open: break;
+      case Bound::bad: throw bad_bound("MIN", why);
+    }
   }
   if (!high.empty()) {
-    if (!parse_bound(high, value)) throw usage();
-    filter.set_max(value);
+    switch (parse_bound(high, false, value, why)) {
+      case Bound::value: filter.set_max(value); break;
+      case Bound::open: break;
+      case Bound::bad: throw bad_bound("MAX", why);
+    }
   }
   if (filter.has_min() && filter.has_max() && filter.min() > filter.max())
-    throw CommandError(ExitCode::usage, "--filter '" + text + "': MIN is above MAX");
+    throw CommandError(ExitCode::usage, "--filter '" + shown + "': MIN is above MAX");
   return filter;
 }
 

@@ -3,41 +3,65 @@
 #include "connection.hpp"
 #include "exit_codes.hpp"
 #include "grpc/convert.hpp"
+#include "numbers.hpp"
+
+#include <sys/stat.h>
+
+#include <fstream>
+#include <sstream>
 
 namespace fourpop::client {
-namespace {
 
-double parse_number(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
-    throw CommandError(ExitCode::usage, what + ": '" + text + "' is not a number");
-  return value;
+std::string read_spec_file(const std::string& path) {
+  // Checked before reading (issue 14): /dev/zero or a FIFO would otherwise be read forever, and a
+  // huge file would be held in memory whole only to be refused by the parser.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0)
+    throw CommandError(ExitCode::usage, "cannot read spec file '" + path + "'");
+  if (!S_ISREG(info.st_mode))
+    throw CommandError(ExitCode::usage,
+                       "spec file '" + path + "' is not a regular file (a device, FIFO or directory)");
+  const auto too_large = [&](const std::string& size) {
+    return CommandError(ExitCode::usage, "spec file '" + path + "' is " + size +
+                                             "; a spec file may have at most " +
+                                             std::to_string(kMaxSpecFileBytes) + " bytes (1 MiB)");
+  };
+  if (static_cast<std::uint64_t>(info.st_size) > kMaxSpecFileBytes)
+    throw too_large(std::to_string(info.st_size) + " bytes");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandError(ExitCode::usage, "cannot read spec file '" + path + "'");
+  // Read at most one byte beyond the cap: the file may grow between stat and read.
+  std::string content(kMaxSpecFileBytes + 1, '\0');
+  in.read(content.data(), static_cast<std::streamsize>(content.size()));
+  content.resize(static_cast<std::size_t>(in.gcount()));
+  if (content.size() > kMaxSpecFileBytes) throw too_large("larger than that now");
+  return content;
 }
-
-}  // namespace
 
 void add_spec_flags(CLI::App& command, SpecFlags& flags) {
   command.add_option("--spec", flags.spec_file,
                      "spec file: protobuf JSON of fourpop.v1.CollisionSpec (flags override it)")
       ->check(CLI::ExistingFile);
-  command.add_option("--target-radius", flags.target_radius_m, "target radius r_t, m");
-  command.add_option("--projectile-radius", flags.projectile_radius_m, "projectile radius r_p, m");
+  command.add_option("--target-radius", flags.target_radius_m, "target radius r_t, m")
+      ->check(decimal_number());
+  command.add_option("--projectile-radius", flags.projectile_radius_m, "projectile radius r_p, m")
+      ->check(decimal_number());
   command.add_option("--target-phi", flags.target_filling_factor,
-                     "target filling factor φ_t (default 0.35 without --spec)");
+                     "target filling factor φ_t (default 0.35 without --spec)")
+      ->check(decimal_number());
   command.add_option("--projectile-phi", flags.projectile_filling_factor,
-                     "projectile filling factor φ_p (default 0.35 without --spec)");
-  command.add_option("--velocity", flags.velocity_mps, "relative speed v0, m/s");
+                     "projectile filling factor φ_p (default 0.35 without --spec)")
+      ->check(decimal_number());
+  command.add_option("--velocity", flags.velocity_mps, "relative speed v0, m/s")
+      ->check(decimal_number());
   command.add_option("--impact-parameter", flags.impact_parameter_m,
-                     "impact parameter b (offset along y), m");
+                     "impact parameter b (offset along y), m")
+      ->check(decimal_number());
   command.add_option("--spacing", flags.lattice_spacing_m,
-                     "lattice spacing Δx, m (default 0.0026 without --spec)");
-  command.add_option("--end-time", flags.end_time_s, "simulated end time, s");
+                     "lattice spacing Δx, m (default 0.0026 without --spec)")
+      ->check(decimal_number());
+  command.add_option("--end-time", flags.end_time_s, "simulated end time, s")
+      ->check(decimal_number());
   command.add_option("--material", flags.material_preset,
                      "material preset (default sio2-geretshauser2010)");
   command.add_option("--material-override", flags.material_overrides,
@@ -54,7 +78,18 @@ void apply_spec_flags(const SpecFlags& flags, v1::CollisionSpec& spec) {
     spec.mutable_projectile()->set_filling_factor(*flags.projectile_filling_factor);
   if (flags.velocity_mps) spec.set_velocity_mps(*flags.velocity_mps);
   if (flags.impact_parameter_m) spec.set_impact_parameter_m(*flags.impact_parameter_m);
-  if (flags.lattice_spacing_m) spec.set_lattice_spacing_m(*flags.lattice_spacing_m);
+  if (flags.lattice_spacing_m) {
+    // An explicit 0 is not "the default" (issue 14): refuse it here as the daemon would.
+    if (!(*flags.lattice_spacing_m > 0))
+    {
+      std::ostringstream message;
+      message << "--spacing: value " << *flags.lattice_spacing_m
+              << " is not a lattice spacing; give Δx > 0 in m (e.g. 0.0026) or leave the flag "
+                 "out for the default";
+      throw CommandError(ExitCode::usage, message.str());
+    }
+    spec.set_lattice_spacing_m(*flags.lattice_spacing_m);
+  }
   if (flags.end_time_s) spec.set_end_time_s(*flags.end_time_s);
   if (flags.material_preset) spec.mutable_material()->set_preset(*flags.material_preset);
   for (const auto& assignment : flags.material_overrides) {
@@ -64,14 +99,14 @@ void apply_spec_flags(const SpecFlags& flags, v1::CollisionSpec& spec) {
                                               "' is not NAME=VALUE (e.g. bulk_modulus_rbd_pa=4500)");
     const std::string name = assignment.substr(0, equals);
     (*spec.mutable_material()->mutable_overrides())[name] =
-        parse_number(assignment.substr(equals + 1), "--material-override " + name);
+        parse_decimal_or_throw(assignment.substr(equals + 1), "--material-override " + name);
   }
 }
 
 v1::CollisionSpec build_spec(const SpecFlags& flags) {
   v1::CollisionSpec spec;
   if (!flags.spec_file.empty()) {
-    spec = api::spec_from_json(read_file_or_throw(flags.spec_file, "spec file"));
+    spec = api::spec_from_json(read_spec_file(flags.spec_file));
   } else {
     spec.mutable_target()->set_filling_factor(kDefaultFillingFactor);
     spec.mutable_projectile()->set_filling_factor(kDefaultFillingFactor);

@@ -3,6 +3,7 @@
 // fourpop.v1.CollisionSpec) and flags that override its fields. Shared by run, submit, sweep.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,13 @@ struct SpecFlags {
 // bodies and the default lattice spacing; radii, speed and end time must then come from flags.
 inline constexpr double kDefaultFillingFactor = 0.35;
 inline constexpr double kDefaultLatticeSpacing_m = 0.0026;
+
+// Spec files are small; larger input is refused before it is read (issue 14).
+inline constexpr std::uint64_t kMaxSpecFileBytes = 1024 * 1024;
+
+// The content of a spec file: refuses (CommandError, usage) a path that is not a regular file
+// (/dev/zero, a FIFO, a directory) and a file over kMaxSpecFileBytes, before reading it.
+std::string read_spec_file(const std::string& path);
 
 void add_spec_flags(CLI::App& command, SpecFlags& flags);
 

@@ -3,7 +3,8 @@
 //
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
-// start, 2 for a usage error.
+// start (a missing or unreadable token, certificate or key file included: those files are read
+// at start, not checked by the flag parser), 2 for a usage error.
 #include "fourpop/version.hpp"
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -116,11 +117,11 @@ int main(int argc, char** argv) {
       ->envname("FOURPOPD_DATA_DIR");
   app.add_option("--auth-token-file", flags.auth_token_file,
                  "file holding the bearer token clients must send (required off loopback)")
-      ->envname("FOURPOPD_AUTH_TOKEN_FILE")->check(CLI::ExistingFile);
+      ->envname("FOURPOPD_AUTH_TOKEN_FILE");
   app.add_option("--tls-cert", flags.tls_cert, "PEM certificate chain: serve TLS")
-      ->envname("FOURPOPD_TLS_CERT")->check(CLI::ExistingFile);
+      ->envname("FOURPOPD_TLS_CERT");
   app.add_option("--tls-key", flags.tls_key, "PEM private key of --tls-cert")
-      ->envname("FOURPOPD_TLS_KEY")->check(CLI::ExistingFile);
+      ->envname("FOURPOPD_TLS_KEY");
   app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error, critical, off")
       ->envname("FOURPOPD_LOG_LEVEL")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))

@@ -4,6 +4,7 @@
 #include "commands/commands.hpp"
 #include "job_format.hpp"
 #include "outcome_format.hpp"
+#include "numbers.hpp"
 #include "spec_flags.hpp"
 
 namespace fourpop::client {
@@ -21,15 +22,17 @@ Command add_sweep_command(CLI::App& parent, Context& context) {
                "from the base spec (spec file and/or flags)");
   add_spec_flags(*command, options->spec);
   command->add_option("--velocities", options->velocities, "v0 values, m/s (e.g. 1,5,10)")
-      ->delimiter(',');
-  command->add_option("--target-radii", options->target_radii, "r_t values, m")->delimiter(',');
+      ->delimiter(',')->check(decimal_number());
+  command->add_option("--target-radii", options->target_radii, "r_t values, m")
+      ->delimiter(',')->check(decimal_number());
   command->add_option("--projectile-radii", options->projectile_radii, "r_p values, m")
-      ->delimiter(',');
-  command->add_option("--target-phis", options->target_phis, "φ_t values")->delimiter(',');
+      ->delimiter(',')->check(decimal_number());
+  command->add_option("--target-phis", options->target_phis, "φ_t values")
+      ->delimiter(',')->check(decimal_number());
   command->add_option("--projectile-phis", options->projectile_phis, "φ_p values")
-      ->delimiter(',');
+      ->delimiter(',')->check(decimal_number());
   command->add_option("--impact-parameters", options->impact_parameters, "b values, m")
-      ->delimiter(',');
+      ->delimiter(',')->check(decimal_number());
   command->add_option("--priority", options->priority, "higher runs first (default 0)");
 
   return {command, [options, &context]() -> int {

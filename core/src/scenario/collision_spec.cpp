@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <string_view>
 
 #include "fourpop/material/material_parameters.hpp"
 
@@ -48,6 +50,24 @@ const ParameterDeclaration& declaration(std::string_view name) {
 
 void check(std::string_view name, double value) { check_parameter(declaration(name), value); }
 
+// Names (preset, override parameters, kernel) are echoed in error messages: a name longer than
+// any real one is refused with its first bytes only, so a 20 KB name cannot blow up the error
+// (issue 14: it overflowed the client's metadata limit and lost the field name).
+constexpr std::size_t kMaxNameBytes = 64;
+
+std::string name_excerpt(std::string_view name) {
+  if (name.size() <= kMaxNameBytes) return std::string(name);
+  std::size_t cut = 32;
+  while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(name.substr(0, cut)) + "…";
+}
+
+void check_name(const std::string& field, std::string_view name) {
+  if (name.size() <= kMaxNameBytes) return;
+  throw SpecError(field, "the name '" + name_excerpt(name) + "' has " + std::to_string(name.size()) +
+                             " bytes; a name has at most " + std::to_string(kMaxNameBytes));
+}
+
 void check_body(const std::string& which, const BodySpec& body) {
   check(which + ".radius_m", body.radius_m);
   check(which + ".filling_factor", body.filling_factor);
@@ -67,6 +87,8 @@ std::uint64_t estimated_particle_count(const CollisionSpec& spec) {
 }
 
 void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
+  check_name("material.preset", spec.material.preset);
+  for (const auto& entry : spec.material.overrides) check_name("material.overrides", entry.first);
   check_body("target", spec.target);
   check_body("projectile", spec.projectile);
   check("velocity_mps", spec.velocity_mps);
@@ -147,8 +169,8 @@ const char* kernel_name(KernelType kernel) {
 KernelType kernel_from_name(const std::string& name) {
   if (name == "cubic_spline") return KernelType::cubic_spline;
   if (name == "wendland_c2") return KernelType::wendland_c2;
-  throw SpecError("numerics.kernel",
-                  "unknown kernel '" + name + "' (allowed: cubic_spline, wendland_c2)");
+  throw SpecError("numerics.kernel", "unknown kernel '" + name_excerpt(name) +
+                                         "' (allowed: cubic_spline, wendland_c2)");
 }
 
 }  // namespace fourpop

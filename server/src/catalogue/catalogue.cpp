@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -404,9 +405,13 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
   const std::string now = server::utc_now();
   auto update = writer_->prepare(
       "UPDATE jobs SET state = 'SUCCEEDED', finished_at = ?, error = NULL, "
-      "progress_simulated_time_s = max(progress_simulated_time_s, ?) "
+      "progress_simulated_time_s = max(progress_simulated_time_s, ?), "
+      "progress_step = max(progress_step, ?), progress_eta_s = 0 "
       "WHERE id = ? AND state = 'RUNNING'");
-  update.bind(1, now).bind(2, stored.diagnostics().simulated_time_s()).bind(3, job_id);
+  // Progress rows are throttled while the job runs; the finished job's progress is its last step
+  // (issue 14: a 153-step job showed step 0).
+  update.bind(1, now).bind(2, stored.diagnostics().simulated_time_s())
+      .bind(3, static_cast<std::int64_t>(stored.diagnostics().steps())).bind(4, job_id);
   update.run();
   if (writer_->changes() != 1)
     throw server::FailedPrecondition("job " + job_id + " is not running; its outcome is discarded");
@@ -646,17 +651,32 @@ CatalogueResult Catalogue::query(const CatalogueQuery& query) {
       throw server::InvalidArgument(
           "filters[" + std::to_string(i) + "].field",
           "'" + range.field + "' is not a filterable column (e.g. velocity_mps, largest_mass_kg, kappa)");
+    // A bound is bound as a double; SQLite would take NaN or ±inf as NULL and match nothing
+    // (issue 14). NaN is refused; -inf for min and +inf for max are open ends; +inf for min or
+    // -inf for max can match nothing and are refused as well.
+    const double min = range.min.value_or(0.0), max = range.max.value_or(0.0);
+    const auto refuse = [&](const char* end, const char* why) {
+      return server::InvalidArgument("filters[" + std::to_string(i) + "]." + end,
+                                     std::string(why) + " (filter on '" + range.field + "')");
+    };
+    if (range.min && std::isnan(min)) throw refuse("min", "NaN is not a bound");
+    if (range.max && std::isnan(max)) throw refuse("max", "NaN is not a bound");
+    if (range.min && std::isinf(min) && min > 0)
+      throw refuse("min", "+inf matches nothing; leave min unset for an open end");
+    if (range.max && std::isinf(max) && max < 0)
+      throw refuse("max", "-inf matches nothing; leave max unset for an open end");
+    const bool has_min = range.min && std::isfinite(min), has_max = range.max && std::isfinite(max);
     fingerprint_text << range.field << "[";
-    if (range.min) {
+    if (has_min) {
       where += " AND " + column->second + " >= ?";
-      binds.emplace_back(*range.min);
-      fingerprint_text << *range.min;
+      binds.emplace_back(min);
+      fingerprint_text << min;
     }
     fingerprint_text << ",";
-    if (range.max) {
+    if (has_max) {
       where += " AND " + column->second + " <= ?";
-      binds.emplace_back(*range.max);
-      fingerprint_text << *range.max;
+      binds.emplace_back(max);
+      fingerprint_text << max;
     }
     fingerprint_text << "]";
   }

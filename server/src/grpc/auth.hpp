@@ -8,6 +8,12 @@
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/security/auth_metadata_processor.h>
 
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,18 +27,59 @@ bool constant_time_equal(std::string_view a, std::string_view b);
 // std::runtime_error when the file cannot be read or holds no token. The token is never logged.
 std::string read_token_file(const std::string& path);
 
+// The audit trail of refused authentication (issue 14): one warning per refusal with the peer
+// address, the method and the reason, never the token. Rate-limited so that a client hammering
+// the port cannot flood the log: at most `burst` lines per `window`; the refusals beyond that are
+// counted and reported in one line when the next refusal after the window arrives.
+class AuthRefusalLog {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using Sink = std::function<void(const std::string&)>;  // default: spdlog::warn
+  explicit AuthRefusalLog(std::size_t burst = 20, Clock::duration window = std::chrono::seconds(60),
+                          Sink sink = {});
+  void refused(std::string_view peer, std::string_view method, std::string_view reason,
+               Clock::time_point now = Clock::now());
+  std::uint64_t total() const;  // refusals seen, logged or not
+
+ private:
+  const std::size_t burst_;
+  const Clock::duration window_;
+  Sink sink_;
+  mutable std::mutex mutex_;
+  Clock::time_point window_start_{};
+  std::size_t logged_in_window_ = 0;
+  std::uint64_t suppressed_ = 0;
+  std::uint64_t total_ = 0;
+};
+
+// Why a call's authorization is refused, or nullopt when it is accepted. Never holds the token.
+enum class AuthRefusal { missing, not_bearer, wrong_token };
+const char* describe(AuthRefusal refusal);
+
 class TokenCheck {
  public:
-  explicit TokenCheck(std::optional<std::string> token) : token_(std::move(token)) {}
+  explicit TokenCheck(std::optional<std::string> token,
+                      std::shared_ptr<AuthRefusalLog> log = std::make_shared<AuthRefusalLog>())
+      : token_(std::move(token)), log_(std::move(log)) {}
   bool enabled() const { return token_.has_value(); }
   // True when no token is configured or the metadata value is "Bearer <token>".
   bool accepts(std::string_view authorization) const;
-  // OK or UNAUTHENTICATED for a call's client metadata.
-  grpc::Status check(const grpc::ServerContext& context) const;
+  // nullopt, or why a call's metadata (all its "authorization" entries) is refused.
+  std::optional<AuthRefusal> refusal(
+      const std::multimap<grpc::string_ref, grpc::string_ref>& metadata) const;
+  // OK or UNAUTHENTICATED for a call's client metadata; a refusal is logged with the peer and
+  // `method`.
+  grpc::Status check(const grpc::ServerContext& context, std::string_view method) const;
+  AuthRefusalLog& log() const { return *log_; }
 
  private:
   std::optional<std::string> token_;
+  std::shared_ptr<AuthRefusalLog> log_;
 };
+
+// Peer and method strings come from the network: control characters become '?', and they are
+// cut to `limit` bytes before they reach the log.
+std::string printable_for_log(std::string_view text, std::size_t limit = 128);
 
 class BearerTokenProcessor : public grpc::AuthMetadataProcessor {
  public:

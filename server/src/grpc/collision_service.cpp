@@ -20,30 +20,50 @@ constexpr const char* kServiceName = "fourpop.v1.CollisionService";
 // Responses stay below the clients' default 4 MiB receive limit with room for framing.
 constexpr std::size_t kMaxResponseBytes = 3 * 1024 * 1024 + 512 * 1024;
 
+}  // namespace
+
+std::string bounded_error_message(std::string message) {
+  // The message travels in the grpc-message trailer; clients refuse metadata above 8 KiB
+  // ("received initial metadata size exceeds limit"), which would hide the field name.
+  if (message.size() <= kMaxErrorMessageBytes) return message;
+  std::size_t cut = kMaxErrorMessageBytes - 64;
+  while (cut > 0 && (static_cast<unsigned char>(message[cut]) & 0xC0) == 0x80) --cut;
+  const std::size_t full = message.size();
+  message.resize(cut);
+  return message + "… (message cut, " + std::to_string(full) + " bytes)";
+}
+
+namespace {
+
+grpc::Status status(grpc::StatusCode code, const char* what) {
+  return {code, bounded_error_message(what)};
+}
+
 // Runs a handler body and maps the domain's exceptions onto status codes (DESIGN.md §4).
 template <typename Body>
 grpc::Status guarded(const char* method, Body&& body) {
   try {
     return body();
   } catch (const SpecError& error) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, error.what()};
+    return status(grpc::StatusCode::INVALID_ARGUMENT, error.what());
   } catch (const InvalidArgument& error) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, error.what()};
+    return status(grpc::StatusCode::INVALID_ARGUMENT, error.what());
   } catch (const NotFound& error) {
-    return {grpc::StatusCode::NOT_FOUND, error.what()};
+    return status(grpc::StatusCode::NOT_FOUND, error.what());
   } catch (const ResourceExhausted& error) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED, error.what()};
+    return status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
   } catch (const FailedPrecondition& error) {
-    return {grpc::StatusCode::FAILED_PRECONDITION, error.what()};
+    return status(grpc::StatusCode::FAILED_PRECONDITION, error.what());
   } catch (const catalogue::DatabaseError& error) {
     spdlog::error("{}: catalogue error: {}", method, error.what());
     const int primary = error.code() & 0xff;
     if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
       return {grpc::StatusCode::UNAVAILABLE, "the catalogue is busy, retry"};
-    return {grpc::StatusCode::INTERNAL, std::string("catalogue error: ") + error.what()};
+    return {grpc::StatusCode::INTERNAL,
+            bounded_error_message(std::string("catalogue error: ") + error.what())};
   } catch (const std::exception& error) {
-    spdlog::error("{}: {}", method, error.what());
-    return {grpc::StatusCode::INTERNAL, error.what()};
+    spdlog::error("{}: {}", method, bounded_error_message(error.what()));
+    return status(grpc::StatusCode::INTERNAL, error.what());
   }
 }
 
@@ -122,7 +142,7 @@ v1::Job to_proto(const Job& job) {
 grpc::Status CollisionServiceImpl::SubmitCollision(grpc::ServerContext* context,
                                                    const v1::SubmitCollisionRequest* request,
                                                    v1::SubmitCollisionResponse* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "SubmitCollision"); !status.ok()) return status;
   return guarded("SubmitCollision", [&] {
     if (!request->has_spec()) throw SpecError("spec", "a collision spec is required");
     const auto submitted = jobs_.submit(submitted_spec(request->spec()), request->priority());
@@ -135,7 +155,7 @@ grpc::Status CollisionServiceImpl::SubmitCollision(grpc::ServerContext* context,
 grpc::Status CollisionServiceImpl::SubmitSweep(grpc::ServerContext* context,
                                                const v1::SubmitSweepRequest* request,
                                                v1::SubmitSweepResponse* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "SubmitSweep"); !status.ok()) return status;
   return guarded("SubmitSweep", [&] {
     if (!request->has_base()) throw SpecError("base", "a base collision spec is required");
     const auto& grid = request->grid();
@@ -157,7 +177,7 @@ grpc::Status CollisionServiceImpl::SubmitSweep(grpc::ServerContext* context,
 
 grpc::Status CollisionServiceImpl::GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
                                           v1::Job* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "GetJob"); !status.ok()) return status;
   return guarded("GetJob", [&] {
     *response = to_proto(jobs_.get(request->job_id()));
     return grpc::Status::OK;
@@ -167,7 +187,7 @@ grpc::Status CollisionServiceImpl::GetJob(grpc::ServerContext* context, const v1
 grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
                                             const v1::WatchJobRequest* request,
                                             grpc::ServerWriter<v1::Job>* writer) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "WatchJob"); !status.ok()) return status;
   return guarded("WatchJob", [&]() -> grpc::Status {
     std::string last_sent;
     std::uint64_t seen = jobs_.change_count();
@@ -195,7 +215,7 @@ grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
 
 grpc::Status CollisionServiceImpl::CancelJob(grpc::ServerContext* context,
                                              const v1::CancelJobRequest* request, v1::Job* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "CancelJob"); !status.ok()) return status;
   return guarded("CancelJob", [&] {
     *response = to_proto(jobs_.cancel(request->job_id()));
     return grpc::Status::OK;
@@ -205,7 +225,7 @@ grpc::Status CollisionServiceImpl::CancelJob(grpc::ServerContext* context,
 grpc::Status CollisionServiceImpl::ListJobs(grpc::ServerContext* context,
                                             const v1::ListJobsRequest* request,
                                             v1::ListJobsResponse* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "ListJobs"); !status.ok()) return status;
   return guarded("ListJobs", [&] {
     catalogue::ListJobsQuery query;
     query.states = states_from_proto(request->states(), "states");
@@ -222,7 +242,7 @@ grpc::Status CollisionServiceImpl::ListJobs(grpc::ServerContext* context,
 grpc::Status CollisionServiceImpl::QueryCatalogue(grpc::ServerContext* context,
                                                   const v1::QueryCatalogueRequest* request,
                                                   v1::QueryCatalogueResponse* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "QueryCatalogue"); !status.ok()) return status;
   return guarded("QueryCatalogue", [&] {
     catalogue::CatalogueQuery query;
     for (int i = 0; i < request->filters_size(); ++i) {
@@ -274,7 +294,7 @@ grpc::Status CollisionServiceImpl::QueryCatalogue(grpc::ServerContext* context,
 grpc::Status CollisionServiceImpl::GetOutcome(grpc::ServerContext* context,
                                               const v1::GetOutcomeRequest* request,
                                               v1::Outcome* response) {
-  if (auto status = auth_.check(*context); !status.ok()) return status;
+  if (auto status = auth_.check(*context, "GetOutcome"); !status.ok()) return status;
   return guarded("GetOutcome", [&] {
     const Job job = jobs_.get(request->job_id());
     if (job.state != JobState::succeeded)

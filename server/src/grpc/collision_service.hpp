@@ -18,6 +18,11 @@ namespace fourpop::server {
 
 v1::Job to_proto(const Job& job);
 
+// Error messages sent to clients are at most this long (issue 14); longer ones are cut with
+// their full size named.
+inline constexpr std::size_t kMaxErrorMessageBytes = 1024;
+std::string bounded_error_message(std::string message);
+
 class CollisionServiceImpl final : public v1::CollisionService::Service {
  public:
   CollisionServiceImpl(JobService& jobs, const TokenCheck& auth) : jobs_(jobs), auth_(auth) {}

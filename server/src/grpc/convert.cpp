@@ -6,6 +6,7 @@
 
 #include "fourpop/error.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "grpc/strict_json.hpp"
 
 namespace fourpop::api {
 namespace {
@@ -126,9 +127,9 @@ CollisionSpec from_proto(const v1::CollisionSpec& message) {
   spec.projectile = from_proto(message.projectile());
   spec.velocity_mps = message.velocity_mps();
   spec.impact_parameter_m = message.impact_parameter_m();
-  // proto3 cannot tell an unset double from 0; a spacing of 0 is meaningless, so 0 means "the
-  // default" (MODEL.md §5: 2.6 mm, the paper's resolution).
-  if (message.lattice_spacing_m() != 0) spec.lattice_spacing_m = message.lattice_spacing_m();
+  // Unset means the default (MODEL.md §5: 2.6 mm, the paper's resolution); an explicit 0 is
+  // kept so that validate_spec refuses it (issue 14) instead of silently running at 2.6 mm.
+  if (message.has_lattice_spacing_m()) spec.lattice_spacing_m = message.lattice_spacing_m();
   spec.end_time_s = message.end_time_s();
   if (!message.material().preset().empty()) spec.material.preset = message.material().preset();
   for (const auto& [name, value] : message.material().overrides())
@@ -256,13 +257,16 @@ v1::Outcome to_proto(const Outcome& o) {
 }
 
 v1::CollisionSpec spec_from_json(const std::string& json) {
+  // Trailing commas, duplicate keys, bare NaN and 1e999 are refused here naming the key, line and
+  // column; protobuf's parser would accept the first two and report a parser excerpt for the rest.
+  check_strict_json(json);
   v1::CollisionSpec spec;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;  // a misspelt field must not silently fall back to 0
   const auto status = google::protobuf::util::JsonStringToMessage(json, &spec, options);
   if (!status.ok())
     throw SpecError("spec", "not a valid fourpop.v1.CollisionSpec JSON: " +
-                                std::string(status.message()));
+                                std::string(status.message()).substr(0, 512));
   return spec;
 }
 

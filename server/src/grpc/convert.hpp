@@ -16,8 +16,10 @@ v1::CollisionSpec to_proto(const CollisionSpec& spec);  // every numerics field 
 
 v1::Outcome to_proto(const Outcome& outcome);
 
-// The spec-file format: protobuf JSON of fourpop.v1.CollisionSpec. Throws SpecError("spec", ...)
-// with the parser's message for malformed JSON or an unknown field.
+// The spec-file format: protobuf JSON of fourpop.v1.CollisionSpec. Strict JSON first
+// (check_strict_json: no trailing comma, no duplicate key, finite numbers; SpecError naming the
+// key path, line and column), then SpecError("spec", ...) with protobuf's message for an unknown
+// field or a value of the wrong type.
 v1::CollisionSpec spec_from_json(const std::string& json);
 
 // Protobuf JSON with snake_case field names (DESIGN.md §3); `pretty` adds indentation.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cinttypes>
 #include <filesystem>
+#include <optional>
 #include <cstdio>
 #include <sstream>
 
@@ -283,12 +284,16 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   const std::string& id = job.id;
   spdlog::info("job {} running (attempt {})", id, job.attempts);
   auto last_write = std::chrono::steady_clock::now() - options_.progress_interval;
+  // The newest progress seen, stored or not: a failed job keeps its last step (issue 14).
+  std::optional<JobProgress> latest, stored;
   const ProgressCallback progress = [&](const SimulationProgress& p) {
+    latest = JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s};
     const auto now = std::chrono::steady_clock::now();
     if (now - last_write < options_.progress_interval) return;
     last_write = now;
     try {
-      catalogue_.record_progress(id, JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s});
+      catalogue_.record_progress(id, *latest);
+      stored = latest;
       notify_change();
     } catch (const std::exception& error) {
       // Progress is advisory: a failed write must not fail the run.
@@ -302,6 +307,11 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   };
   auto fail = [&](const std::string& message) {
     spdlog::warn("job {} failed: {}", id, message);
+    try {
+      if (latest && (!stored || stored->step != latest->step)) catalogue_.record_progress(id, *latest);
+    } catch (const std::exception& error) {
+      spdlog::warn("job {}: last progress not stored: {}", id, error.what());
+    }
     try {
       catalogue_.record_failure(id, message);
     } catch (const std::exception& error) {

@@ -1,0 +1,33 @@
+#pragma once
+// Numbers on the command line (issue 14, item 3): decimal floating point only, i.e.
+// [+-]digits[.digits][(e|E)[+-]digits] (".5" and "5." too). Hexadecimal ("0x10"), "inf", "nan",
+// an empty string and trailing characters are refused naming the flag; so is a value that does
+// not fit a double (1e999).
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace fourpop::client {
+
+// True when `text` has the decimal grammar above (says nothing about range).
+bool is_decimal_number(std::string_view text);
+
+// The finite double `text` denotes, or nullopt with `why` set ("is empty", "is not a decimal
+// number", "is out of the range of a double").
+std::optional<double> parse_decimal(std::string_view text, std::string* why = nullptr);
+
+// parse_decimal or CommandError(usage): "<what>: '<text>' <why> (decimal, e.g. 2.5 or 1e-3)".
+// Long input is shown shortened.
+double parse_decimal_or_throw(std::string_view text, const std::string& what);
+
+// A CLI11 check for options that hold doubles (or lists of them): refuses what parse_decimal
+// refuses, before CLI11's own conversion (which would read "0x10" as 16 and ignore "").
+CLI::Validator decimal_number();
+
+// `text` cut to at most `limit` bytes (on a UTF-8 boundary) with "…" and the full size appended
+// when cut: for echoing user input in messages without echoing megabytes.
+std::string shorten_for_message(std::string_view text, std::size_t limit = 64);
+
+}  // namespace fourpop::client

@@ -1,0 +1,180 @@
+// Issue 14, client side: numbers on the command line are decimal (no hex, no empty value, no
+// inf/nan), --spacing 0 is refused, --filter takes ±inf as an open end and refuses NaN, and spec
+// files are capped and must be regular files. Each test failed before the fix.
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "exit_codes.hpp"
+#include "numbers.hpp"
+#include "query_flags.hpp"
+#include "spec_flags.hpp"
+#include "unit/server_test_support.hpp"
+
+namespace fourpop::client {
+namespace {
+
+struct CliResult {
+  int code;
+  std::string out, err;
+};
+
+CliResult run(std::vector<std::string> args) {
+  std::vector<const char*> argv{"fourpop"};
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = run_cli(int(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A local run that would start simulating if the flags were accepted: every test here expects
+// it to be refused before that.
+std::vector<std::string> run_args(std::vector<std::string> extra) {
+  std::vector<std::string> args{"run", "--target-radius", "0.03", "--projectile-radius", "0.015",
+                                "--end-time", "0.002"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+TEST(ClientDecimal, AcceptsDecimalFloatingPointOnly) {
+  for (const char* good : {"0", "5", "-3", "+2.5", "2.", ".5", "1e-3", "1E+3", "0.0026"})
+    EXPECT_TRUE(parse_decimal(good).has_value()) << good;
+  EXPECT_EQ(*parse_decimal("+2.5"), 2.5);
+  EXPECT_EQ(*parse_decimal("1e-3"), 1e-3);
+  for (const char* bad : {"", " 1", "1 ", "0x10", "0X1p3", "inf", "-inf", "nan", "NaN", "1e",
+                          "e5", ".", "-", "1,5", "1.2.3", "5m", "1e999", "-1e999", "1e-999"}) {
+    std::string why;
+    EXPECT_FALSE(parse_decimal(bad, &why).has_value()) << bad;
+    EXPECT_FALSE(why.empty()) << bad;
+  }
+}
+
+TEST(ClientDecimal, SpecFlagsRefuseEmptyHexAndNonFiniteNamingTheFlag) {
+  for (const char* bad : {"", "0x10", "inf", "nan", "1e999", "16abc"}) {
+    const auto result = run(run_args({"--velocity", bad}));
+    EXPECT_EQ(result.code, 2) << "'" << bad << "'";
+    EXPECT_TRUE(contains(result.err, "--velocity")) << result.err;
+  }
+  const auto spacing = run(run_args({"--velocity", "1", "--spacing", "0x1p-8"}));
+  EXPECT_EQ(spacing.code, 2);
+  EXPECT_TRUE(contains(spacing.err, "--spacing")) << spacing.err;
+  const auto timeout = run({"--timeout", "0x10", "health"});
+  EXPECT_EQ(timeout.code, 2);
+  EXPECT_TRUE(contains(timeout.err, "--timeout")) << timeout.err;
+  const auto sweep = run({"sweep", "--velocities", "1,0x10", "--target-radius", "0.03"});
+  EXPECT_EQ(sweep.code, 2);
+  EXPECT_TRUE(contains(sweep.err, "--velocities")) << sweep.err;
+}
+
+TEST(ClientDecimal, MaterialOverrideValuesAreDecimal) {
+  const auto result = run(run_args({"--velocity", "1", "--material-override",
+                                    "bulk_modulus_rbd_pa=0x10"}));
+  EXPECT_EQ(result.code, 2);
+  EXPECT_TRUE(contains(result.err, "--material-override bulk_modulus_rbd_pa")) << result.err;
+}
+
+TEST(ClientSpacing, AnExplicitZeroIsRefusedAndUnsetMeansTheDefault) {
+  for (const char* bad : {"0", "-0", "0.0", "-0.001"}) {
+    const auto result = run(run_args({"--velocity", "1", "--spacing", bad}));
+    EXPECT_EQ(result.code, 2) << bad;
+    EXPECT_TRUE(contains(result.err, "--spacing")) << result.err;
+  }
+  SpecFlags flags;
+  flags.target_radius_m = 0.03;
+  const auto spec = build_spec(flags);
+  ASSERT_TRUE(spec.has_lattice_spacing_m());
+  EXPECT_EQ(spec.lattice_spacing_m(), kDefaultLatticeSpacing_m);
+}
+
+TEST(ClientFilterBounds, InfinityIsAnOpenEndAndNanIsRefusedNamingTheField) {
+  auto f = parse_filter("velocity_mps=0:inf");
+  EXPECT_TRUE(f.has_min());
+  EXPECT_EQ(f.min(), 0.0);
+  EXPECT_FALSE(f.has_max());
+  f = parse_filter("velocity_mps=-inf:");
+  EXPECT_FALSE(f.has_min());
+  EXPECT_FALSE(f.has_max());
+  f = parse_filter("velocity_mps=:inf");
+  EXPECT_FALSE(f.has_min() || f.has_max());
+  f = parse_filter("velocity_mps=-Infinity:+INF");
+  EXPECT_FALSE(f.has_min() || f.has_max());
+  for (const char* bad : {"velocity_mps=nan:", "velocity_mps=:nan", "velocity_mps=nan",
+                          "velocity_mps=NaN:1", "velocity_mps=inf:", "velocity_mps=:-inf",
+                          "velocity_mps=inf", "velocity_mps=0x10:", "velocity_mps=:0x10",
+                          "velocity_mps=1e999:"}) {
+    try {
+      parse_filter(bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const CommandError& e) {
+      EXPECT_EQ(e.code(), ExitCode::usage) << bad;
+      EXPECT_TRUE(contains(e.what(), "velocity_mps")) << e.what();
+    }
+  }
+  try {
+    parse_filter("velocity_mps=nan:");
+  } catch (const CommandError& e) {
+    EXPECT_TRUE(contains(e.what(), "NaN")) << e.what();
+  }
+}
+
+TEST(ClientSpecFile, DevZeroAndFifosAreRefusedAtOnce) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto zero = run(run_args({"--velocity", "1", "--spec", "/dev/zero"}));
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_TRUE(contains(zero.err, "not a regular file")) << zero.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+
+  testing::TempDir dir;
+  const std::string fifo = dir.file("spec.fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(read_spec_file(fifo), CommandError);  // would block forever if it were opened
+}
+
+TEST(ClientSpecFile, AFileAboveOneMebibyteIsRefusedBeforeItIsRead) {
+  testing::TempDir dir;
+  const std::string path = dir.file("big.json");
+  {
+    std::ofstream out(path);
+    out << "{\"velocity_mps\": 1" << std::string(kMaxSpecFileBytes, ' ') << "}";
+  }
+  try {
+    read_spec_file(path);
+    FAIL() << "a file above the cap was read";
+  } catch (const CommandError& e) {
+    EXPECT_EQ(e.code(), ExitCode::usage);
+    EXPECT_TRUE(contains(e.what(), std::to_string(kMaxSpecFileBytes))) << e.what();
+  }
+  // Exactly at the cap is fine.
+  std::filesystem::resize_file(path, kMaxSpecFileBytes);
+  EXPECT_EQ(read_spec_file(path).size(), kMaxSpecFileBytes);
+}
+
+TEST(ClientSpecFile, StrictJsonErrorsReachTheUserNamingTheKey) {
+  testing::TempDir dir;
+  const std::string path = dir.file("spec.json");
+  {
+    std::ofstream out(path);
+    out << "{\"target\": {\"radius_m\": 0.03, \"filling_factor\": 0.35},\n"
+           " \"velocity_mps\": 1, \"velocity_mps\": 2}\n";
+  }
+  const auto result = run({"run", "--spec", path});
+  EXPECT_EQ(result.code, 2);
+  EXPECT_TRUE(contains(result.err, "velocity_mps")) << result.err;
+  EXPECT_TRUE(contains(result.err, "duplicate")) << result.err;
+  EXPECT_TRUE(contains(result.err, "line 2")) << result.err;
+}
+
+}  // namespace
+}  // namespace fourpop::client
