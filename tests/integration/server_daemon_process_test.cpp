@@ -200,5 +200,17 @@ TEST(ServerDaemonProcess, UsageErrorsExitTwo) {
   EXPECT_EQ(unknown.wait_exit(), 2);
 }
 
+// Issue 14, item 8: a token, certificate or key file that is missing is a refused start (exit 1,
+// as docs/service.md says), not a usage error.
+TEST(ServerDaemonProcess, AMissingTokenOrTlsFileIsARefusedStartExitingOne) {
+  TempDir dir;
+  DaemonProcess token(dir.file("c.db"), free_loopback_port(),
+                      {"--auth-token-file", dir.file("no-such-token")});
+  EXPECT_EQ(token.wait_exit(), 1);
+  DaemonProcess cert(dir.file("c.db"), free_loopback_port(),
+                     {"--tls-cert", dir.file("no-such.crt"), "--tls-key", dir.file("no-such.key")});
+  EXPECT_EQ(cert.wait_exit(), 1);
+}
+
 }  // namespace
 }  // namespace fourpop::server
