@@ -11,6 +11,8 @@ packages=(
   libhdf5-dev libpng-dev
   yamllint python3-yaml shellcheck openssl systemd
 )
+# Optional: clang-14 with libFuzzer for scripts/fuzz.sh (the test suite does not need it).
+if [ "${FOURPOP_FUZZ_DEPS:-0}" = 1 ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -24,6 +24,10 @@ function(fourpop_add_test_dir label)
     target_compile_definitions(${target} PRIVATE
       FOURPOP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       FOURPOP_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    if(name MATCHES "fuzz")
+      target_compile_definitions(${target} PRIVATE
+        FOURPOP_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+    endif()
     gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
