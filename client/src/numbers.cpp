@@ -79,4 +79,22 @@ CLI::Validator decimal_number() {
       "DECIMAL");
 }
 
+CLI::Validator decimal_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::size_t i = text.empty() || (text[0] != '+' && text[0] != '-') ? 0 : 1;
+        const bool digits = i < text.size() &&
+                            text.find_first_not_of("0123456789", i) == std::string::npos;
+        if (digits) {
+          // CLI11 converts with base 0: "010" would be 8. Leading zeros go, so it reads as 10.
+          const std::size_t first = text.find_first_not_of('0', i);
+          text.erase(i, (first == std::string::npos ? text.size() - 1 : first) - i);
+          return {};
+        }
+        return "'" + shorten_for_message(text) + "' " + (text.empty() ? "is empty" : "is not a decimal integer") +
+               " (e.g. 4)";
+      },
+      "INTEGER");
+}
+
 }  // namespace fourpop::client

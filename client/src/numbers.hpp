@@ -26,6 +26,10 @@ double parse_decimal_or_throw(std::string_view text, const std::string& what);
 // refuses, before CLI11's own conversion (which would read "0x10" as 16 and ignore "").
 CLI::Validator decimal_number();
 
+// The same for integer options: [+-]digits only, leading zeros dropped. CLI11 would read "0x10"
+// as 16, "010" as 8 and ignore an empty value. Attach with ->transform (it rewrites "010").
+CLI::Validator decimal_integer();
+
 // `text` cut to at most `limit` bytes (on a UTF-8 boundary) with "…" and the full size appended
 // when cut: for echoing user input in messages without echoing megabytes.
 std::string shorten_for_message(std::string_view text, std::size_t limit = 64);

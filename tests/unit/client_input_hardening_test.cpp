@@ -78,6 +78,32 @@ TEST(ClientDecimal, SpecFlagsRefuseEmptyHexAndNonFiniteNamingTheFlag) {
   EXPECT_TRUE(contains(sweep.err, "--velocities")) << sweep.err;
 }
 
+TEST(ClientDecimal, IntegerFlagsRefuseHexOctalAndEmptyNamingTheFlag) {
+  for (const char* bad : {"0x10", "010x", "", "1.5", "4e2"}) {
+    const auto priority = run({"submit", "--priority", bad, "--target-radius", "0.03"});
+    EXPECT_EQ(priority.code, 2) << "'" << bad << "'";
+    EXPECT_TRUE(contains(priority.err, "--priority")) << priority.err;
+  }
+  const auto limit = run({"query", "--limit", "0x10"});
+  EXPECT_EQ(limit.code, 2);
+  EXPECT_TRUE(contains(limit.err, "--limit")) << limit.err;
+  const auto threads = run(run_args({"--velocity", "1", "--threads", "0x2"}));
+  EXPECT_EQ(threads.code, 2);
+  EXPECT_TRUE(contains(threads.err, "--threads")) << threads.err;
+}
+
+TEST(ClientDecimal, IntegerLeadingZerosAreDecimalNotOctal) {
+  CLI::App app{"test"};
+  int value = 0;
+  app.add_option("--n", value)->transform(decimal_integer());
+  for (const auto& [text, expected] : std::vector<std::pair<std::string, int>>{
+           {"010", 10}, {"-007", -7}, {"0", 0}, {"000", 0}, {"+5", 5}}) {
+    const char* argv[] = {"test", "--n", text.c_str()};
+    app.parse(3, argv);
+    EXPECT_EQ(value, expected) << text;
+  }
+}
+
 TEST(ClientDecimal, MaterialOverrideValuesAreDecimal) {
   const auto result = run(run_args({"--velocity", "1", "--material-override",
                                     "bulk_modulus_rbd_pa=0x10"}));

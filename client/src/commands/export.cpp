@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands/commands.hpp"
+#include "numbers.hpp"
 #include "outcome_format.hpp"
 #include "query_flags.hpp"
 
@@ -24,6 +25,7 @@ Command add_export_command(CLI::App& parent, Context& context) {
   command->add_option("--output,-o", options->output, "file to write (default stdout)");
   command->add_option("--page-size", options->page_size, "records fetched per call (1-1000)")
       ->default_val(200)
+      ->transform(decimal_integer())
       ->check(CLI::Range(1, 1000));
 
   return {command, [options, &context]() -> int {

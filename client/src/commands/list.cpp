@@ -3,6 +3,7 @@
 
 #include "commands/commands.hpp"
 #include "job_format.hpp"
+#include "numbers.hpp"
 #include "query_flags.hpp"
 
 namespace fourpop::client {
@@ -23,6 +24,7 @@ Command add_list_command(CLI::App& parent, Context& context) {
   command->add_option("--sweep", options->sweep_id, "only the jobs of this sweep");
   command->add_option("--page-size", options->page_size, "jobs per page (1-1000)")
       ->default_val(50)
+      ->transform(decimal_integer())
       ->check(CLI::Range(1, 1000));
   command->add_option("--page-token", options->page_token, "continue from a previous page");
   command->add_flag("--all", options->all, "follow every page");

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands/commands.hpp"
+#include "numbers.hpp"
 #include "outcome_format.hpp"
 #include "query_flags.hpp"
 
@@ -53,6 +54,7 @@ Command add_query_command(CLI::App& parent, Context& context) {
   add_query_flags(*command, options->query);
   command->add_option("--limit", options->limit, "entries per page (1-1000)")
       ->default_val(50)
+      ->transform(decimal_integer())
       ->check(CLI::Range(1, 1000));
   command->add_option("--page-token", options->page_token, "continue from a previous page");
   command->add_flag("--all", options->all, "follow every page");

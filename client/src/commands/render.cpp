@@ -5,6 +5,7 @@
 #include "commands/commands.hpp"
 #include "fourpop/io/render.hpp"
 #include "fourpop/io/snapshot.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
 
 namespace fourpop::client {
@@ -51,9 +52,11 @@ Command add_render_command(CLI::App& parent, Context& context) {
   command->add_option("--output,-o", options->output, "PNG file to write")->required();
   command->add_option("--width", options->render.width_px, "picture width, px")
       ->default_val(1000)
+      ->transform(decimal_integer())
       ->check(CLI::Range(200, 10000));
   command->add_option("--height", options->render.height_px, "picture height, px")
       ->default_val(700)
+      ->transform(decimal_integer())
       ->check(CLI::Range(150, 10000));
   command->add_option("--phi-range", options->phi_range, "colour bar range of φ, LOW:HIGH")
       ->default_val("0.1:0.6");

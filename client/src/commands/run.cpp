@@ -10,6 +10,7 @@
 #include "fourpop/error.hpp"
 #include "grpc/convert.hpp"
 #include "job_format.hpp"
+#include "numbers.hpp"
 #include "outcome_format.hpp"
 #include "spec_flags.hpp"
 
@@ -75,8 +76,10 @@ Command add_run_command(CLI::App& parent, Context& context) {
   command->add_option("--snapshots", options->snapshot_directory,
                       "write HDF5 + XDMF snapshots of the particle state into this directory");
   command->add_option("--snapshot-count", options->snapshot_count,
-                      "snapshots evenly spaced in simulated time (with --snapshots; default 10)");
-  command->add_option("--threads", options->threads, "worker threads (0 = all cores)");
+                      "snapshots evenly spaced in simulated time (with --snapshots; default 10)")
+      ->transform(decimal_integer());
+  command->add_option("--threads", options->threads, "worker threads (0 = all cores)")
+      ->transform(decimal_integer());
 
   return {command, [options, &context]() -> int {
             v1::CollisionSpec message = build_spec(options->spec);

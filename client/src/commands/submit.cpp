@@ -4,6 +4,7 @@
 #include "commands/commands.hpp"
 #include "job_format.hpp"
 #include "job_watch.hpp"
+#include "numbers.hpp"
 #include "outcome_format.hpp"
 #include "spec_flags.hpp"
 
@@ -20,7 +21,8 @@ Command add_submit_command(CLI::App& parent, Context& context) {
       "submit", "Queue one collision on fourpopd (spec file and/or flags); --wait follows it and "
                 "prints its outcome record");
   add_spec_flags(*command, options->spec);
-  command->add_option("--priority", options->priority, "higher runs first (default 0)");
+  command->add_option("--priority", options->priority, "higher runs first (default 0)")
+      ->transform(decimal_integer());
   command->add_flag("--wait", options->wait,
                     "watch the job (progress on stderr) and print its outcome when it finishes");
 

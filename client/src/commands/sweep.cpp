@@ -3,8 +3,8 @@
 
 #include "commands/commands.hpp"
 #include "job_format.hpp"
-#include "outcome_format.hpp"
 #include "numbers.hpp"
+#include "outcome_format.hpp"
 #include "spec_flags.hpp"
 
 namespace fourpop::client {
@@ -33,7 +33,8 @@ Command add_sweep_command(CLI::App& parent, Context& context) {
       ->delimiter(',')->check(decimal_number());
   command->add_option("--impact-parameters", options->impact_parameters, "b values, m")
       ->delimiter(',')->check(decimal_number());
-  command->add_option("--priority", options->priority, "higher runs first (default 0)");
+  command->add_option("--priority", options->priority, "higher runs first (default 0)")
+      ->transform(decimal_integer());
 
   return {command, [options, &context]() -> int {
             v1::SubmitSweepRequest request;
