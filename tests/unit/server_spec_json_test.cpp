@@ -3,6 +3,7 @@
 // an unset one takes the default; names echoed in errors are capped.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "fourpop/error.hpp"
@@ -43,6 +44,19 @@ TEST(SpecJson, ValidSpecsStillParse) {
   EXPECT_NO_THROW(spec_from_json(" {\"velocityMps\": 2, \"target\": {\"radiusM\": 1e-2}}\n"));
   EXPECT_NO_THROW(spec_from_json(R"({"velocity_mps": 1e-999, "end_time_s": -0.0})"));
   EXPECT_NO_THROW(spec_from_json(R"({"material": {"preset": "sio2-geretshauser2010\u0000x"}})"));
+}
+
+// Found by the spec JSON fuzzer: "-0e9" read as -0.0 but its printed form "-0" as +0.0, so the
+// spec changed on a round trip (and had two canonical identities).
+TEST(SpecJson, NegativeZeroReadsAsZeroSoTheRoundTripIsExact) {
+  for (const char* json : {R"({"velocity_mps": -0e9})", R"({"velocity_mps": -0.0})",
+                           R"({"material": {"overrides": {"bulk_modulus_rbd_pa": -0.0}}})",
+                           R"({"target": {"angular_velocity_radps": {"x": -0.0}}})"}) {
+    const auto spec = spec_from_json(json);
+    const auto again = spec_from_json(to_json(spec, false));
+    EXPECT_EQ(spec.SerializeAsString(), again.SerializeAsString()) << json;
+    EXPECT_FALSE(std::signbit(spec.velocity_mps())) << json;
+  }
 }
 
 TEST(SpecJson, TrailingCommasAreRefused) {

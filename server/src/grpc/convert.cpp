@@ -119,6 +119,33 @@ std::string number(double value) {
   return text;
 }
 
+// protobuf's JSON parser reads "-0.0" and "-0e9" as -0.0 but "-0" (what its printer writes for
+// -0.0) as +0.0, so a spec with a negative zero changed on a JSON round trip and got a second
+// canonical identity (found by the spec JSON fuzzer). Zero is zero: every double becomes +0.0.
+void clear_negative_zeros(google::protobuf::Message& message) {
+  const auto* descriptor = message.GetDescriptor();
+  const auto* reflection = message.GetReflection();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const auto* field = descriptor->field(i);
+    if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) {
+      if (field->is_repeated()) {
+        for (int j = 0; j < reflection->FieldSize(message, field); ++j)
+          if (reflection->GetRepeatedDouble(message, field, j) == 0.0)
+            reflection->SetRepeatedDouble(&message, field, j, 0.0);
+      } else if (reflection->HasField(message, field) && reflection->GetDouble(message, field) == 0.0) {
+        reflection->SetDouble(&message, field, 0.0);
+      }
+    } else if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (field->is_repeated()) {  // map entries too
+        for (int j = 0; j < reflection->FieldSize(message, field); ++j)
+          clear_negative_zeros(*reflection->MutableRepeatedMessage(&message, field, j));
+      } else if (reflection->HasField(message, field)) {
+        clear_negative_zeros(*reflection->MutableMessage(&message, field));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 CollisionSpec from_proto(const v1::CollisionSpec& message) {
@@ -267,6 +294,7 @@ v1::CollisionSpec spec_from_json(const std::string& json) {
   if (!status.ok())
     throw SpecError("spec", "not a valid fourpop.v1.CollisionSpec JSON: " +
                                 std::string(status.message()).substr(0, 512));
+  clear_negative_zeros(spec);
   return spec;
 }
 
