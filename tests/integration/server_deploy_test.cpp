@@ -1,4 +1,4 @@
-// Deployment checks (issue 6): the files under deploy/ lint clean, and the built fourpopd serves
+// Deployment checks: the files under deploy/ lint clean, and the built fourpopd serves
 // when started exactly as each of them starts it.
 //
 // No container engine, cluster or systemd runs here, so every route is replayed on the host
@@ -597,7 +597,7 @@ std::optional<std::string> daemon_help() {
   do {                                                                                           \
     const auto help = daemon_help();                                                             \
     if (!help || help->find("--listen") == std::string::npos)                                    \
-      GTEST_SKIP() << "build/bin/fourpopd is still the placeholder without --listen (issue 5); " \
+      GTEST_SKIP() << "build/bin/fourpopd is still the placeholder without --listen; " \
                       "the daemon replay needs the real daemon";                                 \
   } while (false)
 

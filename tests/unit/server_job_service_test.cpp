@@ -184,7 +184,11 @@ TEST(ServerJobService, FailuresAreRecordedAndTheWorkerCarriesOn) {
   const auto collapses = service.submit({tiny_spec(13.0), false}, 2).job.id;
   const auto throws_int = service.submit({tiny_spec(14.0), false}, 1).job.id;
   const auto fine = service.submit({tiny_spec(3.0), false}, 0).job.id;
-  EXPECT_TRUE(eventually([&] { return finished(service, fine); }));
+  // Several workers may run them in any order: wait for all three, not only the last queued.
+  EXPECT_TRUE(eventually([&] {
+    return finished(service, fine) && finished(service, collapses) &&
+           finished(service, throws_int);
+  }));
   const Job failed = service.get(collapses);
   EXPECT_EQ(failed.state, JobState::failed);
   EXPECT_NE(failed.error.find("time step collapsed"), std::string::npos);

@@ -6,6 +6,7 @@
 
 #include "fourpop/error.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "grpc/strict_json.hpp"
 
 namespace fourpop::api {
 namespace {
@@ -135,6 +136,33 @@ std::string number(double value) {
   return text;
 }
 
+// protobuf's JSON parser reads "-0.0" and "-0e9" as -0.0 but "-0" (what its printer writes for
+// -0.0) as +0.0, so a spec with a negative zero changed on a JSON round trip and got a second
+// canonical identity (found by the spec JSON fuzzer). Zero is zero: every double becomes +0.0.
+void clear_negative_zeros(google::protobuf::Message& message) {
+  const auto* descriptor = message.GetDescriptor();
+  const auto* reflection = message.GetReflection();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const auto* field = descriptor->field(i);
+    if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) {
+      if (field->is_repeated()) {
+        for (int j = 0; j < reflection->FieldSize(message, field); ++j)
+          if (reflection->GetRepeatedDouble(message, field, j) == 0.0)
+            reflection->SetRepeatedDouble(&message, field, j, 0.0);
+      } else if (reflection->HasField(message, field) && reflection->GetDouble(message, field) == 0.0) {
+        reflection->SetDouble(&message, field, 0.0);
+      }
+    } else if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (field->is_repeated()) {  // map entries too
+        for (int j = 0; j < reflection->FieldSize(message, field); ++j)
+          clear_negative_zeros(*reflection->MutableRepeatedMessage(&message, field, j));
+      } else if (reflection->HasField(message, field)) {
+        clear_negative_zeros(*reflection->MutableMessage(&message, field));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 CollisionSpec from_proto(const v1::CollisionSpec& message) {
@@ -143,9 +171,9 @@ CollisionSpec from_proto(const v1::CollisionSpec& message) {
   spec.projectile = from_proto(message.projectile());
   spec.velocity_mps = message.velocity_mps();
   spec.impact_parameter_m = message.impact_parameter_m();
-  // proto3 cannot tell an unset double from 0; a spacing of 0 is meaningless, so 0 means "the
-  // default" (MODEL.md §5: 2.6 mm, the paper's resolution).
-  if (message.lattice_spacing_m() != 0) spec.lattice_spacing_m = message.lattice_spacing_m();
+  // Unset means the default (MODEL.md §5: 2.6 mm, the paper's resolution); an explicit 0 is
+  // kept so that validate_spec refuses it instead of silently running at 2.6 mm.
+  if (message.has_lattice_spacing_m()) spec.lattice_spacing_m = message.lattice_spacing_m();
   // Unset: the automatic cap (analysis/settling.hpp, default_end_time_cap_s).
   if (message.has_end_time_s()) spec.end_time_s = message.end_time_s();
   if (!message.material().preset().empty()) spec.material.preset = message.material().preset();
@@ -310,13 +338,17 @@ v1::Outcome to_proto(const Outcome& o) {
 }
 
 v1::CollisionSpec spec_from_json(const std::string& json) {
+  // Trailing commas, duplicate keys, bare NaN and 1e999 are refused here naming the key, line and
+  // column; protobuf's parser would accept the first two and report a parser excerpt for the rest.
+  check_strict_json(json);
   v1::CollisionSpec spec;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;  // a misspelt field must not silently fall back to 0
   const auto status = google::protobuf::util::JsonStringToMessage(json, &spec, options);
   if (!status.ok())
     throw SpecError("spec", "not a valid fourpop.v1.CollisionSpec JSON: " +
-                                std::string(status.message()));
+                                std::string(status.message()).substr(0, 512));
+  clear_negative_zeros(spec);
   return spec;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The simulation API (issue 3): run one collision from its spec to its end time.
+// The simulation API: run one collision from its spec to its end time.
 #include <cstdint>
 #include <functional>
 #include <map>
