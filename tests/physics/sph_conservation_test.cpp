@@ -46,10 +46,13 @@ TEST(Conservation, LinearMomentumToRoundOffInACollision) {
   EXPECT_GT(max_phi, 0.3507);
 }
 
-// Each particle accumulates its own sums in neighbour-list order, and the list does not depend
-// on the thread count: the state after some steps is bit-for-bit the same on 1 and 2 threads.
+// The stepper evaluates each pair once (half Verlet list) and each thread accumulates into its
+// own buffer, reduced in thread order: the state after some steps is bit-for-bit the same for a
+// given thread count (two runs on 2 threads). Between 1 and 2 threads only the association of
+// the per-particle sums differs (~1e-16 relative per sum); after 6 steps the states agree to
+// 1e-12 of each field's scale (measured: ≤ 3.3e-16), far below any physical change.
 // (Above KickDriftKick::kSerialBelow particles, so that two threads really run.)
-TEST(Conservation, DeterministicAcrossThreadCounts) {
+TEST(Conservation, DeterministicForAGivenThreadCount) {
   CollisionSpec s = small_collision(1);
   s.lattice_spacing_m = 0.0008;
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
@@ -61,11 +64,25 @@ TEST(Conservation, DeterministicAcrossThreadCounts) {
     for (int k = 0; k < 6; ++k) stepper.step(1.0);
     return bodies.particles;
   };
-  const ParticleSet one = run(1), two = run(2);
-  EXPECT_EQ(one.x, two.x);
-  EXPECT_EQ(one.vx, two.vx);
-  EXPECT_EQ(one.density, two.density);
-  EXPECT_EQ(one.sxy, two.sxy);
+  const ParticleSet two = run(2), again = run(2);
+  EXPECT_EQ(two.x, again.x);
+  EXPECT_EQ(two.vx, again.vx);
+  EXPECT_EQ(two.density, again.density);
+  EXPECT_EQ(two.sxy, again.sxy);
+  const ParticleSet one = run(1);
+  ASSERT_EQ(one.id, two.id);
+  auto relative_difference = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double scale = 0, diff = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      scale = std::max(scale, std::abs(a[i]));
+      diff = std::max(diff, std::abs(a[i] - b[i]));
+    }
+    return diff / scale;
+  };
+  EXPECT_LT(relative_difference(one.x, two.x), 1e-12);
+  EXPECT_LT(relative_difference(one.vx, two.vx), 1e-12);
+  EXPECT_LT(relative_difference(one.density, two.density), 1e-12);
+  EXPECT_LT(relative_difference(one.sxy, two.sxy), 1e-12);
 }
 
 // A spinning sphere (ω = 25 rad/s, rim speed 0.5 m/s) over 5 ms (4.5 sound crossings of the

@@ -32,6 +32,14 @@ struct RingOutcome {
   double max_strain = 0;
 };
 
+// The stepper's list is a half Verlet list with a skin: a listed pair interacts only within the
+// kernel support |r| < 2h̄.
+bool in_support(const ParticleSet& p, std::size_t i, std::size_t j) {
+  const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+  const double support = p.smoothing_length[i] + p.smoothing_length[j];
+  return dx * dx + dy * dy + dz * dz < support * support;
+}
+
 int components(const ParticleSet& p, const NeighbourList& list, std::uint8_t body) {
   std::vector<std::uint32_t> parent(p.size());
   std::iota(parent.begin(), parent.end(), 0u);
@@ -42,7 +50,7 @@ int components(const ParticleSet& p, const NeighbourList& list, std::uint8_t bod
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.body[i] != body) continue;
     for (std::uint32_t j : list.row(i))
-      if (p.body[j] == body) parent[find(std::uint32_t(i))] = find(j);
+      if (p.body[j] == body && in_support(p, i, j)) parent[find(std::uint32_t(i))] = find(j);
   }
   int count = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -88,7 +96,7 @@ RingOutcome collide_rings(bool tensile_correction) {
     const NeighbourList& list = stepper.neighbour_list();
     for (std::size_t i = 0; i < p.size() && !contact; ++i)
       for (std::uint32_t j : list.row(i))
-        if (p.body[j] != p.body[i]) {
+        if (p.body[j] != p.body[i] && in_support(p, i, j)) {
           contact = true;
           break;
         }

@@ -59,30 +59,31 @@ CollisionSpec golden_spec() {
 // half list, per-thread buffers, another neighbour order) changes a rate by ~1e-16 of Σ|terms|,
 // which for accelerations and stress rates (differences of large opposing stresses) is up to
 // ~1e-12 of the field's scale, and 30 steps of an elastic-plastic collision amplify it by at
-// most a few orders (measured: reordering the neighbour rows moves positions by < 1e-13 and
-// rates by < 1e-9 of scale). Any physics change (a term dropped, a factor 1.01, a pair mean
+// most a few orders. Any physics change (a term dropped, a factor 1.01, a pair mean
 // taken from one side) moves these fields by ≥ 1e-4.
 struct Field {
   const char* name;
   double tolerance;
 };
 
-// State: positions relative to the body size (the scale is max |x| ~ 2 cm; 1e-10 of it is
-// 2e-12 m, 1e-9 Δx). Velocity, density, pressure, deviator and porosity history at 1e-8.
-// Rates at 1e-6: accelerations and dS/dt are differences of terms ~100× their own size at the
-// contact front, and the porosity model switches regime at thresholds, so a particle sitting at
-// a threshold can amplify round-off most. Powers and max |μ| follow the accelerations.
+// State: positions, density and porosity history at 1e-10 of scale (for x, 2e-12 m = 1e-9 Δx);
+// velocity, pressure and deviator at 1e-9. Rates at 1e-8: accelerations and dS/dt are
+// differences of terms ~100× their own size at the contact front, and the porosity model
+// switches regime at thresholds, so a particle sitting at a threshold amplifies round-off most.
+// Powers and max |μ| follow the accelerations. Measured when the half Verlet list and fused
+// pair pass replaced the full-list loops: every field within 4e-13 of scale (the 13 digits the
+// sampled values are stored with), so the margin is > 200 for the state and > 10⁴ for rates.
 const Field kFields[] = {
     {"x", 1e-10},          {"y", 1e-10},          {"z", 1e-10},
-    {"vx", 1e-8},          {"vy", 1e-8},          {"vz", 1e-8},
-    {"density", 1e-10},    {"pressure", 1e-8},    {"sxx", 1e-8},
-    {"syy", 1e-8},         {"sxy", 1e-8},         {"sxz", 1e-8},
-    {"syz", 1e-8},         {"phi0", 1e-10},       {"phic_plus", 1e-10},
-    {"phic_minus", 1e-10}, {"ax", 1e-6},          {"ay", 1e-6},
-    {"az", 1e-6},          {"density_rate", 1e-6}, {"sxx_rate", 1e-6},
-    {"syy_rate", 1e-6},    {"sxy_rate", 1e-6},    {"sxz_rate", 1e-6},
-    {"syz_rate", 1e-6},    {"max_viscous_mu", 1e-6}, {"sound_speed", 1e-10},
-    {"stress_power", 1e-6}, {"tensile_power", 1e-6}, {"viscous_power", 1e-6}};
+    {"vx", 1e-9},          {"vy", 1e-9},          {"vz", 1e-9},
+    {"density", 1e-10},    {"pressure", 1e-9},    {"sxx", 1e-9},
+    {"syy", 1e-9},         {"sxy", 1e-9},         {"sxz", 1e-9},
+    {"syz", 1e-9},         {"phi0", 1e-10},       {"phic_plus", 1e-10},
+    {"phic_minus", 1e-10}, {"ax", 1e-8},          {"ay", 1e-8},
+    {"az", 1e-8},          {"density_rate", 1e-8}, {"sxx_rate", 1e-8},
+    {"syy_rate", 1e-8},    {"sxy_rate", 1e-8},    {"sxz_rate", 1e-8},
+    {"syz_rate", 1e-8},    {"max_viscous_mu", 1e-8}, {"sound_speed", 1e-10},
+    {"stress_power", 1e-8}, {"tensile_power", 1e-8}, {"viscous_power", 1e-8}};
 constexpr std::size_t kFieldCount = std::size(kFields);
 
 struct GoldenRun {
@@ -231,6 +232,9 @@ TEST(GoldenCollision, StateAndRatesMatchTheReference) {
     }
     const double rms = std::sqrt(sum2 / double(run.values.size()));
     const double s = scale > 0 ? scale : 1.0;
+    if (std::getenv("FOURPOP_GOLDEN_VERBOSE"))
+      std::cout << field.name << " worst " << worst << " (id " << worst_id << "), max "
+                << std::abs(max_abs - scale) / s << ", rms " << std::abs(rms - rms_ref) / s << '\n';
     EXPECT_LE(worst, field.tolerance) << field.name << ": particle id " << worst_id;
     // The all-particle norms catch a change in particles that are not sampled.
     EXPECT_LE(std::abs(max_abs - scale) / s, field.tolerance) << field.name << " max";

@@ -62,26 +62,41 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   proposed_by_ = limit_.limiter;
 }
 
+bool KickDriftKick::list_outlived() const {
+  if (!list_valid_ || list_x_.size() != p_.size()) return true;
+  // Two particles that each moved less than skin/2 since the build are still listed if they
+  // are within the support now (docs/numerics.md, "Verlet list").
+  const std::size_t n = p_.size();
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) num_threads(team()) reduction(max : max_d2)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - list_x_[i], dy = p_.y[i] - list_y_[i], dz = p_.z[i] - list_z_[i];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+  }
+  return !(4 * max_d2 < skin_ * skin_);
+}
+
 void KickDriftKick::evaluate_rates(SphRates& out) {
   auto start = Clock::now();
   const std::size_t n = p_.size();
-  if (n > 0) {
-    cells_.build(p_.x, p_.y, p_.z, support_factor_ * largest_smoothing_length(p_));
-    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_);
-  } else {
+  if (n == 0) {
     list_.offsets.assign(1, 0);
     list_.neighbours.clear();
+  } else if (list_outlived()) {
+    const double support = support_factor_ * largest_smoothing_length(p_);
+    skin_ = kSkinFraction * support;
+    cells_.build(p_.x, p_.y, p_.z, support + skin_);
+    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_,
+                      skin_, true);
+    list_x_ = p_.x, list_y_ = p_.y, list_z_ = p_.z;
+    list_valid_ = true;
+    ++list_builds_;
   }
   times_.neighbours_s += seconds_since(start);
 
   start = Clock::now();
-  continuity_and_velocity_gradient(p_, list_, sph_, options_.prescribed, team(), work_, out);
-  times_.forces_s += seconds_since(start);
-  start = Clock::now();
-  stress_rates_and_stress_terms(p_, material_.parameters, sph_, options_.prescribed, team(), work_, out);
-  times_.material_s += seconds_since(start);
-  start = Clock::now();
-  momentum_equation(p_, list_, sph_, options_.prescribed, team(), work_, out);
+  solid_body_rates(p_, material_.parameters, list_, support_factor_, sph_, options_.prescribed,
+                   team(), work_, out);
   times_.forces_s += seconds_since(start);
   times_.evaluations += 1;
   times_.particle_evaluations += n;
@@ -99,6 +114,7 @@ void KickDriftKick::resort() {
 }
 
 void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
+  list_valid_ = false;  // the list holds indices
   p_.permute(order);
   if (!rates_.ax.empty()) rates_.permute(order);  // none before the first evaluation
   if (!options_.prescribed.empty()) {

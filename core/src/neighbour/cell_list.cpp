@@ -92,12 +92,14 @@ void CellList::build(std::span<const double> x, std::span<const double> y,
 
 void CellList::neighbours(std::span<const double> x, std::span<const double> y,
                           std::span<const double> z, std::span<const double> h,
-                          double support_factor, int threads, NeighbourList& out) const {
+                          double support_factor, int threads, NeighbourList& out, double skin,
+                          bool half) const {
   const std::size_t n = x.size();
   if (particle_keys_.size() != n)
     throw std::logic_error("CellList::neighbours: cell list built for another particle count");
   const double max_h = n ? *std::max_element(h.begin(), h.end()) : 0.0;
-  if (support_factor * max_h > cell_size_ * (1 + 1e-12))
+  if (!(skin >= 0)) throw std::invalid_argument("CellList::neighbours: negative skin");
+  if (support_factor * max_h + skin > cell_size_ * (1 + 1e-12))
     throw std::logic_error("CellList::neighbours: cells smaller than the kernel support");
 
   // The 27 neighbour cell ranges of each occupied cell, found once per cell.
@@ -161,7 +163,7 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
     chunk_begin[std::size_t(t)] = begin;
     auto& local = chunks[std::size_t(t)];
     local.clear();
-    local.reserve((end - begin) * 64);
+    local.reserve((end - begin) * (half ? 40 : 64));
     for (std::size_t i = begin; i < end; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i], hi = h[i];
       const std::uint32_t* cell_ranges = &ranges[std::size_t(particle_cell_[i]) * 54];
@@ -170,9 +172,10 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
         const std::uint32_t b = cell_ranges[2 * slot], e = cell_ranges[2 * slot + 1];
         for (std::uint32_t k = b; k < e; ++k) {
           const double dx = xi - xs[k], dy = yi - ys[k], dz = zi - zs[k];
-          const double support = half_support * (hi + hs[k]);
-          if (dx * dx + dy * dy + dz * dz < support * support && sorted_[k] != i)
-            local.push_back(sorted_[k]);
+          const double support = half_support * (hi + hs[k]) + skin;
+          const std::uint32_t j = sorted_[k];
+          if (dx * dx + dy * dy + dz * dz < support * support && (half ? j > i : j != i))
+            local.push_back(j);
         }
       }
       out.offsets[i + 1] = local.size() - row_start;

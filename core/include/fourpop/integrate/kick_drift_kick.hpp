@@ -65,6 +65,11 @@ class KickDriftKick {
   // more than they gain, and on a busy machine (several jobs) OpenMP's spin-waiting at each
   // barrier dominated small runs completely.
   static constexpr std::size_t kSerialBelow = 6000;
+  // The Verlet skin as a fraction of the kernel support 2 max h: the half neighbour list holds
+  // pairs within 2h̄ + skin and is rebuilt when some particle has moved skin/2 since the build
+  // (or the set was re-sorted). 0.1 adds ~1.33× the pairs (skipped by r < 2h̄ in the loops) and
+  // lets the list live ~25 steps at the paper's speeds (docs/numerics.md, "Verlet list").
+  static constexpr double kSkinFraction = 0.1;
 
   KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                 const Numerics& numerics, StepperOptions options = {});
@@ -91,7 +96,10 @@ class KickDriftKick {
   int threads() const noexcept { return threads_; }
   // Threads used for the current particle count.
   int team() const noexcept { return p_.size() < kSerialBelow ? 1 : threads_; }
+  // The HALF Verlet list of the last evaluation: row i holds the j > i that were within
+  // 2h̄ + skin at its last build (test r < 2h̄ for the interacting pairs).
   const NeighbourList& neighbour_list() const noexcept { return list_; }
+  std::uint64_t neighbour_list_builds() const noexcept { return list_builds_; }
   const SphRates& rates() const noexcept { return rates_; }
   const std::vector<std::uint8_t>& prescribed() const noexcept { return options_.prescribed; }
 
@@ -100,6 +108,7 @@ class KickDriftKick {
 
  private:
   void evaluate_rates(SphRates& out);
+  bool list_outlived() const;
   void resort();
   void save_start();
   void restore_start();
@@ -118,6 +127,10 @@ class KickDriftKick {
 
   CellList cells_;
   NeighbourList list_;
+  bool list_valid_ = false;
+  double skin_ = 0;
+  std::vector<double> list_x_, list_y_, list_z_;  // positions at the list's build
+  std::uint64_t list_builds_ = 0;
   SphWorkspace work_;
   SphRates rates_;  // at the start of the step
   SphRates trial_;  // at the predicted state

@@ -9,6 +9,7 @@
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/neighbour/neighbour_list.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/sph/deviatoric_stress.hpp"
 #include "fourpop/sph/particles.hpp"
 
 namespace fourpop {
@@ -39,8 +40,30 @@ struct SphRates {
   void permute(const std::vector<std::uint32_t>& order);
 };
 
+// What a pair loop reads of particle j, gathered into one record (three cache lines instead of
+// ~25 arrays): position, h, velocity, m, m/ρ, ρ, c_l, Δp, the Balsara factor, σ/ρ² and R
+// (xx, yy, zz, xy, xz, yz).
+struct alignas(64) PairInput {
+  double x, y, z, h, vx, vy, vz, mass, volume, rho, c, spacing, vf;
+  double s[6], r[6];
+};
+
+// What a pair loop accumulates per particle: ∇v (g[3a+b] = ∂v_a/∂x_b), the stress,
+// artificial-stress and viscous parts of dv/dt, and max |μ|.
+struct PairSums {
+  double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double as[3] = {0, 0, 0}, at[3] = {0, 0, 0}, av[3] = {0, 0, 0};
+  double mu = 0;
+};
+
 // Intermediates of one evaluation, kept between calls to avoid reallocation.
 struct SphWorkspace {
+  // solid_body_rates: the gathered records, per-thread accumulators (thread t's at [t n, (t+1) n)),
+  // the shear modulus at the current φ and ∇v per particle.
+  std::vector<PairInput> gathered;
+  std::vector<PairSums> sums;
+  std::vector<double> shear_modulus;
+  std::vector<VelocityGradient> velocity_gradient;
   // Per neighbour-list entry: (dW/dr)/r at r_ij, h̄_ij, and the artificial-stress weight f_ij^n.
   std::vector<double> gradient_factor, tensile_weight;
   // Per particle: current spacing (m/ρ)^(1/3), the artificial stress's reference Δp.
@@ -53,6 +76,16 @@ struct SphWorkspace {
   // Per particle: the Balsara factor f_i (only with the switch on).
   std::vector<double> viscosity_factor;
 };
+
+// The integrator's path: all of SphRates from the state, on a HALF list (row i holds j > i only,
+// each pair once) that may hold pairs beyond the support (a Verlet skin): they are skipped by
+// |r_ij| < support_factor · h̄_ij. The same equations as the three functions below (which take a
+// full list and are the readable reference the unit tests call); the sums are reassociated, so
+// results agree with them to round-off. Deterministic for a given thread count.
+void solid_body_rates(const ParticleSet& particles, const MaterialParameters& material,
+                      const NeighbourList& half_list, double support_factor,
+                      const SphOptions& options, std::span<const std::uint8_t> prescribed,
+                      int threads, SphWorkspace& work, SphRates& rates);
 
 // Loop 1 (MODEL.md §4, continuity and velocity gradient): dρ_i/dt and (∂v/∂x)_i, plus the pair
 // kernel cache reused by loop 2. Rows of `prescribed` particles are skipped.
