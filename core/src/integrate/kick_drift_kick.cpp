@@ -64,15 +64,36 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
 
 bool KickDriftKick::list_outlived() const {
   if (!list_valid_ || list_x_.size() != p_.size()) return true;
-  // Two particles that each moved less than skin/2 since the build are still listed if they
-  // are within the support now (docs/numerics.md, "Verlet list").
+  // Pair separations change by d_i − d_j (d the displacement since the build), and
+  // |d_i − d_j| ≤ |d_i − c| + |d_j − c| for any common shift c: when every |d_i − c| < skin/2,
+  // every pair now within the support was within support + skin at the build (docs/numerics.md,
+  // "Verlet list"). c = the centre of the displacements' bounding box, so a body translating
+  // as a whole (the projectile's approach) does not age the list by itself.
   const std::size_t n = p_.size();
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  const std::vector<double>* now[3] = {&p_.x, &p_.y, &p_.z};
+  const std::vector<double>* then[3] = {&list_x_, &list_y_, &list_z_};
+  for (int a = 0; a < 3; ++a) {
+    const double* u = now[a]->data();
+    const double* u0 = then[a]->data();
+    double l = INFINITY, h = -INFINITY;
+#pragma omp parallel for schedule(static) num_threads(team()) reduction(min : l) reduction(max : h)
+    for (std::size_t i = 0; i < n; ++i) {
+      l = std::min(l, u[i] - u0[i]);
+      h = std::max(h, u[i] - u0[i]);
+    }
+    lo[a] = l, hi[a] = h;
+  }
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), cz = 0.5 * (lo[2] + hi[2]);
   double max_d2 = 0;
 #pragma omp parallel for schedule(static) num_threads(team()) reduction(max : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p_.x[i] - list_x_[i], dy = p_.y[i] - list_y_[i], dz = p_.z[i] - list_z_[i];
+    const double dx = p_.x[i] - list_x_[i] - cx, dy = p_.y[i] - list_y_[i] - cy;
+    const double dz = p_.z[i] - list_z_[i] - cz;
     max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
   }
+  // Rounding of the shifted differences is ~1e-16 of the coordinates, far inside the margin
+  // that 4 d² < skin² (strict) leaves; a non-finite position fails the test and rebuilds.
   return !(4 * max_d2 < skin_ * skin_);
 }
 
@@ -125,17 +146,11 @@ void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
 }
 
 void KickDriftKick::save_start() {
-  x0_ = p_.x, y0_ = p_.y, z0_ = p_.z;
-  vx0_ = p_.vx, vy0_ = p_.vy, vz0_ = p_.vz;
-  rho0_ = p_.density, p0_ = p_.pressure;
-  sxx0_ = p_.sxx, syy0_ = p_.syy, sxy0_ = p_.sxy, sxz0_ = p_.sxz, syz0_ = p_.syz;
+  for (std::size_t f = 0; f < kSavedFields.size(); ++f) saved_[f] = p_.*kSavedFields[f];
 }
 
 void KickDriftKick::restore_start() {
-  p_.x = x0_, p_.y = y0_, p_.z = z0_;
-  p_.vx = vx0_, p_.vy = vy0_, p_.vz = vz0_;
-  p_.density = rho0_, p_.pressure = p0_;
-  p_.sxx = sxx0_, p_.syy = syy0_, p_.sxy = sxy0_, p_.sxz = sxz0_, p_.syz = syz0_;
+  for (std::size_t f = 0; f < kSavedFields.size(); ++f) p_.*kSavedFields[f] = saved_[f];
 }
 
 double KickDriftKick::step(double max_dt) {
@@ -153,28 +168,26 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt2 = 0.5 * dt * dt;
     const SphRates& r = rates_;
+    // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀);
+    // prescribed particles drift with their own velocity.
+    for (int a = 0; a < 3; ++a) {
+      double* x = (p_.*kPositions[a]).data();
+      const double* x0 = saved_[std::size_t(a)].data();
+      const double* v0 = saved_[kSavedVelocity + std::size_t(a)].data();
+      const double* acc = (r.*kIntegratedFields[std::size_t(a)].rate).data();
 #pragma omp parallel for schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!fixed.empty() && fixed[i]) {
-        p_.x[i] = x0_[i] + dt * vx0_[i];
-        p_.y[i] = y0_[i] + dt * vy0_[i];
-        p_.z[i] = z0_[i] + dt * vz0_[i];
-        continue;
-      }
-      // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀).
-      p_.x[i] = x0_[i] + dt * vx0_[i] + half_dt2 * r.ax[i];
-      p_.y[i] = y0_[i] + dt * vy0_[i] + half_dt2 * r.ay[i];
-      p_.z[i] = z0_[i] + dt * vz0_[i] + half_dt2 * r.az[i];
-      // Predicted v, ρ, S at the end of the step (first order), for the rate evaluation.
-      p_.vx[i] = vx0_[i] + dt * r.ax[i];
-      p_.vy[i] = vy0_[i] + dt * r.ay[i];
-      p_.vz[i] = vz0_[i] + dt * r.az[i];
-      p_.density[i] = rho0_[i] + dt * r.density_rate[i];
-      p_.sxx[i] = sxx0_[i] + dt * r.sxx_rate[i];
-      p_.syy[i] = syy0_[i] + dt * r.syy_rate[i];
-      p_.sxy[i] = sxy0_[i] + dt * r.sxy_rate[i];
-      p_.sxz[i] = sxz0_[i] + dt * r.sxz_rate[i];
-      p_.syz[i] = syz0_[i] + dt * r.syz_rate[i];
+      for (std::size_t i = 0; i < n; ++i)
+        x[i] = (!fixed.empty() && fixed[i]) ? x0[i] + dt * v0[i]
+                                            : x0[i] + dt * v0[i] + half_dt2 * acc[i];
+    }
+    // Predicted v, ρ, S at the end of the step (first order), for the rate evaluation.
+    for (const IntegratedField& field : kIntegratedFields) {
+      double* u = (p_.*field.state).data();
+      const double* u0 = saved_[field.saved].data();
+      const double* rate = (r.*field.rate).data();
+#pragma omp parallel for schedule(static) num_threads(team())
+      for (std::size_t i = 0; i < n; ++i)
+        if (fixed.empty() || !fixed[i]) u[i] = u0[i] + dt * rate[i];
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
@@ -205,25 +218,21 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt = 0.5 * dt;
     const SphRates& t = trial_;
+    // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
+    for (const IntegratedField& field : kIntegratedFields) {
+      double* u = (p_.*field.state).data();
+      const double* u0 = saved_[field.saved].data();
+      const double* rate0 = (r.*field.rate).data();
+      const double* rate1 = (t.*field.rate).data();
 #pragma omp parallel for schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!fixed.empty() && fixed[i]) continue;
-      // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
-      p_.vx[i] = vx0_[i] + half_dt * (r.ax[i] + t.ax[i]);
-      p_.vy[i] = vy0_[i] + half_dt * (r.ay[i] + t.ay[i]);
-      p_.vz[i] = vz0_[i] + half_dt * (r.az[i] + t.az[i]);
-      p_.density[i] = rho0_[i] + half_dt * (r.density_rate[i] + t.density_rate[i]);
-      p_.sxx[i] = sxx0_[i] + half_dt * (r.sxx_rate[i] + t.sxx_rate[i]);
-      p_.syy[i] = syy0_[i] + half_dt * (r.syy_rate[i] + t.syy_rate[i]);
-      p_.sxy[i] = sxy0_[i] + half_dt * (r.sxy_rate[i] + t.sxy_rate[i]);
-      p_.sxz[i] = sxz0_[i] + half_dt * (r.sxz_rate[i] + t.sxz_rate[i]);
-      p_.syz[i] = syz0_[i] + half_dt * (r.syz_rate[i] + t.syz_rate[i]);
+      for (std::size_t i = 0; i < n; ++i)
+        if (fixed.empty() || !fixed[i]) u[i] = u0[i] + half_dt * (rate0[i] + rate1[i]);
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
-    const StepStart step_start{rho0_, p0_};
+    const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
     update_pressure_and_yield(p_, material_, fixed, true, team(), &step_start,
                               &channels_.material);
     times_.material_s += seconds_since(start);
@@ -254,17 +263,16 @@ double KickDriftKick::step(double max_dt) {
 
 void KickDriftKick::check_finite(const char* stage) const {
   const std::size_t n = p_.size();
+  static constexpr const char* kNames[kSavedFields.size()] = {
+      "x", "y", "z", "vx", "vy", "vz", "density", "pressure", "sxx", "syy", "sxy", "sxz", "syz"};
   struct Field {
     const char* name;
     const std::vector<double>* values;
     bool positive;  // must also be > 0 (density)
   };
-  const Field fields[] = {
-      {"x", &p_.x, false},           {"y", &p_.y, false},     {"z", &p_.z, false},
-      {"vx", &p_.vx, false},         {"vy", &p_.vy, false},   {"vz", &p_.vz, false},
-      {"density", &p_.density, true}, {"pressure", &p_.pressure, false},
-      {"sxx", &p_.sxx, false},       {"syy", &p_.syy, false}, {"sxy", &p_.sxy, false},
-      {"sxz", &p_.sxz, false},       {"syz", &p_.syz, false}};
+  std::array<Field, kSavedFields.size()> fields;
+  for (std::size_t k = 0; k < fields.size(); ++k)
+    fields[k] = {kNames[k], &(p_.*kSavedFields[k]), k == kSavedDensity};
   for (const Field& f : fields) {
     const std::vector<double>& v = *f.values;
     auto invalid = [&](std::size_t i) {

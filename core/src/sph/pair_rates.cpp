@@ -38,18 +38,24 @@ struct Flags {
 // One pass over the half list. kGradient: ∇v (and so continuity); kMomentum: the three parts
 // of dv/dt and max |μ|. Row i's own sums stay in registers; j's are added to the thread's buffer.
 template <class K, bool kGradient, bool kMomentum, bool kTensile, bool kBalsara>
-void pair_pass(const NeighbourList& list, const PairInput* in, const Flags& f, std::size_t begin,
-               std::size_t end, PairSums* out) {
+void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_t* has_r,
+               const double* vf, const Flags& f, std::size_t begin, std::size_t end,
+               PairSums* out) {
+  const bool exponent_four = f.exponent_four;
+  const double exponent = f.exponent, alpha = f.alpha, beta = f.beta;
+  const double half_support = f.half_support;
+  const std::uint64_t* offsets = list.offsets.data();
+  const std::uint32_t* neighbours = list.neighbours.data();
   for (std::size_t i = begin; i < end; ++i) {
     const PairInput& a = in[i];
     PairSums own{};
-    for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
-      const std::uint32_t j = list.neighbours[k];
+    for (std::uint64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      const std::uint32_t j = neighbours[k];
       const PairInput& b = in[j];
       const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
       const double r2 = dx * dx + dy * dy + dz * dz;
       // The skin's extra pairs: outside the support |r| < 2h̄ (the cell list's own test).
-      const double support = f.half_support * (a.h + b.h);
+      const double support = half_support * (a.h + b.h);
       if (!(r2 < support * support)) continue;
       const double r = std::sqrt(r2);
       const double hij = 0.5 * (a.h + b.h);
@@ -76,8 +82,8 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const Flags& f, s
         double mu;
         double viscosity =
             monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, hij, 0.5 * (a.c + b.c),
-                               0.5 * (a.rho + b.rho), f.alpha, f.beta, mu);
-        if constexpr (kBalsara) viscosity *= 0.5 * (a.vf + b.vf);
+                               0.5 * (a.rho + b.rho), alpha, beta, mu);
+        if constexpr (kBalsara) viscosity *= 0.5 * (vf[i] + vf[j]);
         own.mu = std::max(own.mu, -mu);
         o.mu = std::max(o.mu, -mu);
         const double si = b.mass * F, sj = a.mass * F;
@@ -88,11 +94,13 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const Flags& f, s
         const double uz = txz * dx + tyz * dy + tzz * dz;
         own.as[0] += si * ux, own.as[1] += si * uy, own.as[2] += si * uz;
         o.as[0] -= sj * ux, o.as[1] -= sj * uy, o.as[2] -= sj * uz;
-        if constexpr (kTensile) {
+        // A pair with R_i + R_j = 0 (both compressed, the common case in a collision) adds
+        // nothing: skip the two kernel evaluations of its weight.
+        if (kTensile && (has_r[i] | has_r[j])) {
           // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing.
           const double ratio = K::shape(q) / K::shape(0.5 * (a.spacing + b.spacing) * inv_h);
           const double ratio2 = ratio * ratio;
-          const double w = f.exponent_four ? ratio2 * ratio2 : std::pow(ratio, f.exponent);
+          const double w = exponent_four ? ratio2 * ratio2 : std::pow(ratio, exponent);
           const double qxx = w * (a.r[0] + b.r[0]), qyy = w * (a.r[1] + b.r[1]);
           const double qzz = w * (a.r[2] + b.r[2]), qxy = w * (a.r[3] + b.r[3]);
           const double qxz = w * (a.r[4] + b.r[4]), qyz = w * (a.r[5] + b.r[5]);
@@ -136,8 +144,9 @@ void run_pass(const NeighbourList& list, const Flags& f, int threads, SphWorkspa
     std::fill(out, out + n, PairSums{});  // each thread clears its own buffer
     const std::size_t begin = n * t / team, end = n * (t + 1) / team;
     auto pass = [&]<bool kTensile, bool kBalsara>() {
-      pair_pass<K, kGradient, kMomentum, kTensile, kBalsara>(list, w.gathered.data(), f, begin,
-                                                            end, out);
+      pair_pass<K, kGradient, kMomentum, kTensile, kBalsara>(
+          list, w.gathered.data(), w.has_artificial_stress.data(), w.balsara.data(), f, begin, end,
+          out);
     };
     if (f.tensile) {
       if (f.balsara) pass.template operator()<true, true>();
@@ -175,6 +184,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
   const std::size_t n = p.size();
   rates.resize(n);
   w.gathered.resize(n);
+  w.has_artificial_stress.resize(n);
+  if (options.balsara_switch) w.balsara.resize(n);
   w.shear_modulus.resize(n);
   w.velocity_gradient.resize(n);
   const Flags f{options.tensile_correction && options.tensile_epsilon > 0,
@@ -194,14 +205,14 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     const double rho = p.density[i];
     const double phi = rho / matrix_density;  // MODEL.md §2, φ = ρ/ρ_s
     const double bulk = bulk_modulus(phi, material);
-    const double shear = shear_modulus(phi, material);
+    const double shear = material.shear_to_bulk_ratio * bulk;  // = shear_modulus(φ), one pow
     w.shear_modulus[i] = shear;
     const double c = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
     rates.sound_speed[i] = c;
     PairInput& g = w.gathered[i];
     g.x = p.x[i], g.y = p.y[i], g.z = p.z[i], g.h = p.smoothing_length[i];
     g.vx = p.vx[i], g.vy = p.vy[i], g.vz = p.vz[i];
-    g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c, g.vf = 1.0;
+    g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c;
     // σ = −p I + S (MODEL.md §2), divided by ρ² for the momentum equation.
     const double sxx = p.sxx[i], syy = p.syy[i], szz = -sxx - syy;
     const SymmetricTensor sigma{-p.pressure[i] + sxx, -p.pressure[i] + syy, -p.pressure[i] + szz,
@@ -213,6 +224,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     if (f.tensile && !certainly_not_tensile(sigma))
       r = artificial_stress(sigma, rho, options.tensile_epsilon);
     g.r[0] = r.xx, g.r[1] = r.yy, g.r[2] = r.zz, g.r[3] = r.xy, g.r[4] = r.xz, g.r[5] = r.yz;
+    w.has_artificial_stress[i] = r.xx != 0 || r.yy != 0 || r.zz != 0 || r.xy != 0 || r.xz != 0 || r.yz != 0;
     // MODEL.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
     g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
   }
@@ -248,7 +260,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
       // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
       const double cx = g.g[2][1] - g.g[1][2], cy = g.g[0][2] - g.g[2][0];
       const double cz = g.g[1][0] - g.g[0][1];
-      w.gathered[i].vf =
+      w.balsara[i] =
           balsara_factor(g.g[0][0] + g.g[1][1] + g.g[2][2], std::sqrt(cx * cx + cy * cy + cz * cz),
                          rates.sound_speed[i], p.smoothing_length[i]);
     }

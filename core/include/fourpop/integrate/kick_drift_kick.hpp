@@ -55,6 +55,36 @@ struct StepperOptions {
   std::function<void(ParticleSet&)> boundary_update;
 };
 
+// The per-field tables that drive the integrator's loops (one list, so no loop can forget a
+// field): what is saved at the step start and restored on rejection, and the fields integrated
+// like v with their rates, by index into the saved list.
+inline constexpr std::array<std::vector<double> ParticleSet::*, 13> kSavedFields{
+    &ParticleSet::x,   &ParticleSet::y,       &ParticleSet::z,       &ParticleSet::vx,
+    &ParticleSet::vy,  &ParticleSet::vz,      &ParticleSet::density, &ParticleSet::pressure,
+    &ParticleSet::sxx, &ParticleSet::syy,     &ParticleSet::sxy,     &ParticleSet::sxz,
+    &ParticleSet::syz};
+inline constexpr std::size_t kSavedVelocity = 3, kSavedDensity = 6, kSavedPressure = 7;
+inline constexpr std::array<std::vector<double> ParticleSet::*, 3> kPositions{
+    &ParticleSet::x, &ParticleSet::y, &ParticleSet::z};
+
+struct IntegratedField {
+  std::vector<double> ParticleSet::*state;
+  std::vector<double> SphRates::*rate;
+  std::size_t saved;  // index in kSavedFields
+};
+// v (the first three, whose rates also drive the drift), ρ and S.
+inline constexpr std::array<IntegratedField, 9> kIntegratedFields{{
+    {&ParticleSet::vx, &SphRates::ax, 3},
+    {&ParticleSet::vy, &SphRates::ay, 4},
+    {&ParticleSet::vz, &SphRates::az, 5},
+    {&ParticleSet::density, &SphRates::density_rate, 6},
+    {&ParticleSet::sxx, &SphRates::sxx_rate, 8},
+    {&ParticleSet::syy, &SphRates::syy_rate, 9},
+    {&ParticleSet::sxy, &SphRates::sxy_rate, 10},
+    {&ParticleSet::sxz, &SphRates::sxz_rate, 11},
+    {&ParticleSet::syz, &SphRates::syz_rate, 12},
+}};
+
 class KickDriftKick {
  public:
   // A step is rejected when the limits at the predicted state allow less than dt / this.
@@ -134,8 +164,8 @@ class KickDriftKick {
   SphWorkspace work_;
   SphRates rates_;  // at the start of the step
   SphRates trial_;  // at the predicted state
-  std::vector<double> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_, p0_, sxx0_, syy0_, sxy0_, sxz0_,
-      syz0_;
+  // The state at the step start, kSavedFields order (restored when a step is rejected).
+  std::array<std::vector<double>, 13> saved_;
 
   double time_ = 0;
   double proposed_dt_ = 0;

@@ -40,17 +40,17 @@ struct SphRates {
   void permute(const std::vector<std::uint32_t>& order);
 };
 
-// What a pair loop reads of particle j, gathered into one record (three cache lines instead of
-// ~25 arrays): position, h, velocity, m, m/ρ, ρ, c_l, Δp, the Balsara factor, σ/ρ² and R
-// (xx, yy, zz, xy, xz, yz).
+// What a pair loop reads of particle j, gathered into one record of three cache lines (instead
+// of ~25 arrays): position, h, velocity, m, m/ρ, ρ, c_l, Δp, σ/ρ² and R (xx, yy, zz, xy, xz, yz).
 struct alignas(64) PairInput {
-  double x, y, z, h, vx, vy, vz, mass, volume, rho, c, spacing, vf;
+  double x, y, z, h, vx, vy, vz, mass, volume, rho, c, spacing;
   double s[6], r[6];
 };
+static_assert(sizeof(PairInput) == 192);
 
 // What a pair loop accumulates per particle: ∇v (g[3a+b] = ∂v_a/∂x_b), the stress,
 // artificial-stress and viscous parts of dv/dt, and max |μ|.
-struct PairSums {
+struct alignas(32) PairSums {
   double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   double as[3] = {0, 0, 0}, at[3] = {0, 0, 0}, av[3] = {0, 0, 0};
   double mu = 0;
@@ -58,9 +58,12 @@ struct PairSums {
 
 // Intermediates of one evaluation, kept between calls to avoid reallocation.
 struct SphWorkspace {
-  // solid_body_rates: the gathered records, per-thread accumulators (thread t's at [t n, (t+1) n)),
+  // solid_body_rates: the gathered records, R ≠ 0 and f_i, per-thread accumulators (thread t's
+  // at [t n, (t+1) n)),
   // the shear modulus at the current φ and ∇v per particle.
   std::vector<PairInput> gathered;
+  std::vector<std::uint8_t> has_artificial_stress;  // R ≠ 0
+  std::vector<double> balsara;                      // f_i (only with the switch on)
   std::vector<PairSums> sums;
   std::vector<double> shear_modulus;
   std::vector<VelocityGradient> velocity_gradient;
