@@ -140,7 +140,14 @@ BENCHMARK(BM_PaperResolutionStep)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 BENCHMARK(BM_PaperGeometrySimulate)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
 
-BENCHMARK(BM_PaperGeometryStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(20);
+// UseRealTime: the rate counters are per wall second. (Google Benchmark's default divides by the
+// main thread's CPU time, which overstates a multi-threaded run whenever the other thread waits.)
+BENCHMARK(BM_PaperGeometryStep)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace fourpop

@@ -70,20 +70,18 @@ bool KickDriftKick::list_outlived() const {
   // "Verlet list"). c = the centre of the displacements' bounding box, so a body translating
   // as a whole (the projectile's approach) does not age the list by itself.
   const std::size_t n = p_.size();
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  const std::vector<double>* now[3] = {&p_.x, &p_.y, &p_.z};
-  const std::vector<double>* then[3] = {&list_x_, &list_y_, &list_z_};
-  for (int a = 0; a < 3; ++a) {
-    const double* u = now[a]->data();
-    const double* u0 = then[a]->data();
-    double l = INFINITY, h = -INFINITY;
-#pragma omp parallel for schedule(static) num_threads(team()) reduction(min : l) reduction(max : h)
-    for (std::size_t i = 0; i < n; ++i) {
-      l = std::min(l, u[i] - u0[i]);
-      h = std::max(h, u[i] - u0[i]);
-    }
-    lo[a] = l, hi[a] = h;
+  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+  const double *x0 = list_x_.data(), *y0 = list_y_.data(), *z0 = list_z_.data();
+  double lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY,
+         hz = -INFINITY;
+#pragma omp parallel for schedule(static) num_threads(team()) \
+    reduction(min : lx, ly, lz) reduction(max : hx, hy, hz)
+  for (std::size_t i = 0; i < n; ++i) {
+    lx = std::min(lx, x[i] - x0[i]), hx = std::max(hx, x[i] - x0[i]);
+    ly = std::min(ly, y[i] - y0[i]), hy = std::max(hy, y[i] - y0[i]);
+    lz = std::min(lz, z[i] - z0[i]), hz = std::max(hz, z[i] - z0[i]);
   }
+  const double lo[3] = {lx, ly, lz}, hi[3] = {hx, hy, hz};
   const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), cz = 0.5 * (lo[2] + hi[2]);
   double max_d2 = 0;
 #pragma omp parallel for schedule(static) num_threads(team()) reduction(max : max_d2)
@@ -168,26 +166,31 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt2 = 0.5 * dt * dt;
     const SphRates& r = rates_;
-    // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀);
-    // prescribed particles drift with their own velocity.
-    for (int a = 0; a < 3; ++a) {
-      double* x = (p_.*kPositions[a]).data();
-      const double* x0 = saved_[std::size_t(a)].data();
-      const double* v0 = saved_[kSavedVelocity + std::size_t(a)].data();
-      const double* acc = (r.*kIntegratedFields[std::size_t(a)].rate).data();
-#pragma omp parallel for schedule(static) num_threads(team())
-      for (std::size_t i = 0; i < n; ++i)
-        x[i] = (!fixed.empty() && fixed[i]) ? x0[i] + dt * v0[i]
-                                            : x0[i] + dt * v0[i] + half_dt2 * acc[i];
-    }
-    // Predicted v, ρ, S at the end of the step (first order), for the rate evaluation.
-    for (const IntegratedField& field : kIntegratedFields) {
-      double* u = (p_.*field.state).data();
-      const double* u0 = saved_[field.saved].data();
-      const double* rate = (r.*field.rate).data();
-#pragma omp parallel for schedule(static) num_threads(team())
-      for (std::size_t i = 0; i < n; ++i)
-        if (fixed.empty() || !fixed[i]) u[i] = u0[i] + dt * rate[i];
+    // One parallel region, one independent loop per field (nowait): a barrier per field cost a
+    // scheduler time slice each on a loaded machine.
+#pragma omp parallel num_threads(team())
+    {
+      // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀);
+      // prescribed particles drift with their own velocity.
+      for (std::size_t a = 0; a < 3; ++a) {
+        double* x = (p_.*kPositions[a]).data();
+        const double* x0 = saved_[a].data();
+        const double* v0 = saved_[kSavedVelocity + a].data();
+        const double* acc = (r.*kIntegratedFields[a].rate).data();
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i)
+          x[i] = (!fixed.empty() && fixed[i]) ? x0[i] + dt * v0[i]
+                                              : x0[i] + dt * v0[i] + half_dt2 * acc[i];
+      }
+      // Predicted v, ρ, S at the end of the step (first order), for the rate evaluation.
+      for (const IntegratedField& field : kIntegratedFields) {
+        double* u = (p_.*field.state).data();
+        const double* u0 = saved_[field.saved].data();
+        const double* rate = (r.*field.rate).data();
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i)
+          if (fixed.empty() || !fixed[i]) u[i] = u0[i] + dt * rate[i];
+      }
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
@@ -219,12 +222,13 @@ double KickDriftKick::step(double max_dt) {
     const double half_dt = 0.5 * dt;
     const SphRates& t = trial_;
     // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
+#pragma omp parallel num_threads(team())
     for (const IntegratedField& field : kIntegratedFields) {
       double* u = (p_.*field.state).data();
       const double* u0 = saved_[field.saved].data();
       const double* rate0 = (r.*field.rate).data();
       const double* rate1 = (t.*field.rate).data();
-#pragma omp parallel for schedule(static) num_threads(team())
+#pragma omp for schedule(static) nowait
       for (std::size_t i = 0; i < n; ++i)
         if (fixed.empty() || !fixed[i]) u[i] = u0[i] + half_dt * (rate0[i] + rate1[i]);
     }
@@ -273,15 +277,24 @@ void KickDriftKick::check_finite(const char* stage) const {
   std::array<Field, kSavedFields.size()> fields;
   for (std::size_t k = 0; k < fields.size(); ++k)
     fields[k] = {kNames[k], &(p_.*kSavedFields[k]), k == kSavedDensity};
-  for (const Field& f : fields) {
+  // One parallel pass over all fields (a region per field cost a time slice per barrier on a
+  // loaded machine): bit k set when field k has an invalid value.
+  const double* data[kSavedFields.size()];
+  for (std::size_t k = 0; k < fields.size(); ++k) data[k] = fields[k].values->data();
+  unsigned any_bad = 0;
+#pragma omp parallel for reduction(| : any_bad) schedule(static) num_threads(team())
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < kSavedFields.size(); ++k) {
+      const double u = data[k][i];
+      if (!std::isfinite(u) || (k == kSavedDensity && !(u > 0))) any_bad |= 1u << k;
+    }
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const Field& f = fields[k];
     const std::vector<double>& v = *f.values;
     auto invalid = [&](std::size_t i) {
       return !std::isfinite(v[i]) || (f.positive && !(v[i] > 0));
     };
-    bool bad = false;
-#pragma omp parallel for reduction(|| : bad) schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) bad = bad || invalid(i);
-    if (!bad) continue;
+    if (!(any_bad >> k & 1u)) continue;
     // Rare path: find the first offending particle, serially, to name it.
     for (std::size_t i = 0; i < n; ++i)
       if (invalid(i)) {
