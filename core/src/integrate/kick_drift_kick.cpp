@@ -62,26 +62,60 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   proposed_by_ = limit_.limiter;
 }
 
+bool KickDriftKick::list_outlived() const {
+  if (!list_valid_ || list_x_.size() != p_.size()) return true;
+  // Pair separations change by d_i − d_j (d the displacement since the build), and
+  // |d_i − d_j| ≤ |d_i − c| + |d_j − c| for any common shift c: when every |d_i − c| < skin/2,
+  // every pair now within the support was within support + skin at the build (docs/numerics.md,
+  // "Verlet list"). c = the centre of the displacements' bounding box, so a body translating
+  // as a whole (the projectile's approach) does not age the list by itself.
+  const std::size_t n = p_.size();
+  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+  const double *x0 = list_x_.data(), *y0 = list_y_.data(), *z0 = list_z_.data();
+  double lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY,
+         hz = -INFINITY;
+#pragma omp parallel for schedule(static) num_threads(team()) \
+    reduction(min : lx, ly, lz) reduction(max : hx, hy, hz)
+  for (std::size_t i = 0; i < n; ++i) {
+    lx = std::min(lx, x[i] - x0[i]), hx = std::max(hx, x[i] - x0[i]);
+    ly = std::min(ly, y[i] - y0[i]), hy = std::max(hy, y[i] - y0[i]);
+    lz = std::min(lz, z[i] - z0[i]), hz = std::max(hz, z[i] - z0[i]);
+  }
+  const double lo[3] = {lx, ly, lz}, hi[3] = {hx, hy, hz};
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), cz = 0.5 * (lo[2] + hi[2]);
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) num_threads(team()) reduction(max : max_d2)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - list_x_[i] - cx, dy = p_.y[i] - list_y_[i] - cy;
+    const double dz = p_.z[i] - list_z_[i] - cz;
+    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+  }
+  // Rounding of the shifted differences is ~1e-16 of the coordinates, far inside the margin
+  // that 4 d² < skin² (strict) leaves; a non-finite position fails the test and rebuilds.
+  return !(4 * max_d2 < skin_ * skin_);
+}
+
 void KickDriftKick::evaluate_rates(SphRates& out) {
   auto start = Clock::now();
   const std::size_t n = p_.size();
-  if (n > 0) {
-    cells_.build(p_.x, p_.y, p_.z, support_factor_ * largest_smoothing_length(p_));
-    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_);
-  } else {
+  if (n == 0) {
     list_.offsets.assign(1, 0);
     list_.neighbours.clear();
+  } else if (list_outlived()) {
+    const double support = support_factor_ * largest_smoothing_length(p_);
+    skin_ = kSkinFraction * support;
+    cells_.build(p_.x, p_.y, p_.z, support + skin_);
+    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_,
+                      skin_, true);
+    list_x_ = p_.x, list_y_ = p_.y, list_z_ = p_.z;
+    list_valid_ = true;
+    ++list_builds_;
   }
   times_.neighbours_s += seconds_since(start);
 
   start = Clock::now();
-  continuity_and_velocity_gradient(p_, list_, sph_, options_.prescribed, team(), work_, out);
-  times_.forces_s += seconds_since(start);
-  start = Clock::now();
-  stress_rates_and_stress_terms(p_, material_.parameters, sph_, options_.prescribed, team(), work_, out);
-  times_.material_s += seconds_since(start);
-  start = Clock::now();
-  momentum_equation(p_, list_, sph_, options_.prescribed, team(), work_, out);
+  solid_body_rates(p_, material_.parameters, list_, support_factor_, sph_, options_.prescribed,
+                   team(), work_, out);
   times_.forces_s += seconds_since(start);
   times_.evaluations += 1;
   times_.particle_evaluations += n;
@@ -99,6 +133,7 @@ void KickDriftKick::resort() {
 }
 
 void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
+  list_valid_ = false;  // the list holds indices
   p_.permute(order);
   if (!rates_.ax.empty()) rates_.permute(order);  // none before the first evaluation
   if (!options_.prescribed.empty()) {
@@ -109,17 +144,11 @@ void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
 }
 
 void KickDriftKick::save_start() {
-  x0_ = p_.x, y0_ = p_.y, z0_ = p_.z;
-  vx0_ = p_.vx, vy0_ = p_.vy, vz0_ = p_.vz;
-  rho0_ = p_.density, p0_ = p_.pressure;
-  sxx0_ = p_.sxx, syy0_ = p_.syy, sxy0_ = p_.sxy, sxz0_ = p_.sxz, syz0_ = p_.syz;
+  for (std::size_t f = 0; f < kSavedFields.size(); ++f) saved_[f] = p_.*kSavedFields[f];
 }
 
 void KickDriftKick::restore_start() {
-  p_.x = x0_, p_.y = y0_, p_.z = z0_;
-  p_.vx = vx0_, p_.vy = vy0_, p_.vz = vz0_;
-  p_.density = rho0_, p_.pressure = p0_;
-  p_.sxx = sxx0_, p_.syy = syy0_, p_.sxy = sxy0_, p_.sxz = sxz0_, p_.syz = syz0_;
+  for (std::size_t f = 0; f < kSavedFields.size(); ++f) p_.*kSavedFields[f] = saved_[f];
 }
 
 double KickDriftKick::step(double max_dt) {
@@ -137,28 +166,31 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt2 = 0.5 * dt * dt;
     const SphRates& r = rates_;
-#pragma omp parallel for schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!fixed.empty() && fixed[i]) {
-        p_.x[i] = x0_[i] + dt * vx0_[i];
-        p_.y[i] = y0_[i] + dt * vy0_[i];
-        p_.z[i] = z0_[i] + dt * vz0_[i];
-        continue;
+    // One parallel region, one independent loop per field (nowait): a barrier per field cost a
+    // scheduler time slice each on a loaded machine.
+#pragma omp parallel num_threads(team())
+    {
+      // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀);
+      // prescribed particles drift with their own velocity.
+      for (std::size_t a = 0; a < 3; ++a) {
+        double* x = (p_.*kPositions[a]).data();
+        const double* x0 = saved_[a].data();
+        const double* v0 = saved_[kSavedVelocity + a].data();
+        const double* acc = (r.*kIntegratedFields[a].rate).data();
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i)
+          x[i] = (!fixed.empty() && fixed[i]) ? x0[i] + dt * v0[i]
+                                              : x0[i] + dt * v0[i] + half_dt2 * acc[i];
       }
-      // Drift to the end of the step with the half-kicked velocity: x₀ + dt (v₀ + dt/2 a₀).
-      p_.x[i] = x0_[i] + dt * vx0_[i] + half_dt2 * r.ax[i];
-      p_.y[i] = y0_[i] + dt * vy0_[i] + half_dt2 * r.ay[i];
-      p_.z[i] = z0_[i] + dt * vz0_[i] + half_dt2 * r.az[i];
       // Predicted v, ρ, S at the end of the step (first order), for the rate evaluation.
-      p_.vx[i] = vx0_[i] + dt * r.ax[i];
-      p_.vy[i] = vy0_[i] + dt * r.ay[i];
-      p_.vz[i] = vz0_[i] + dt * r.az[i];
-      p_.density[i] = rho0_[i] + dt * r.density_rate[i];
-      p_.sxx[i] = sxx0_[i] + dt * r.sxx_rate[i];
-      p_.syy[i] = syy0_[i] + dt * r.syy_rate[i];
-      p_.sxy[i] = sxy0_[i] + dt * r.sxy_rate[i];
-      p_.sxz[i] = sxz0_[i] + dt * r.sxz_rate[i];
-      p_.syz[i] = syz0_[i] + dt * r.syz_rate[i];
+      for (const IntegratedField& field : kIntegratedFields) {
+        double* u = (p_.*field.state).data();
+        const double* u0 = saved_[field.saved].data();
+        const double* rate = (r.*field.rate).data();
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i)
+          if (fixed.empty() || !fixed[i]) u[i] = u0[i] + dt * rate[i];
+      }
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
@@ -189,25 +221,22 @@ double KickDriftKick::step(double max_dt) {
     start = Clock::now();
     const double half_dt = 0.5 * dt;
     const SphRates& t = trial_;
-#pragma omp parallel for schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!fixed.empty() && fixed[i]) continue;
-      // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
-      p_.vx[i] = vx0_[i] + half_dt * (r.ax[i] + t.ax[i]);
-      p_.vy[i] = vy0_[i] + half_dt * (r.ay[i] + t.ay[i]);
-      p_.vz[i] = vz0_[i] + half_dt * (r.az[i] + t.az[i]);
-      p_.density[i] = rho0_[i] + half_dt * (r.density_rate[i] + t.density_rate[i]);
-      p_.sxx[i] = sxx0_[i] + half_dt * (r.sxx_rate[i] + t.sxx_rate[i]);
-      p_.syy[i] = syy0_[i] + half_dt * (r.syy_rate[i] + t.syy_rate[i]);
-      p_.sxy[i] = sxy0_[i] + half_dt * (r.sxy_rate[i] + t.sxy_rate[i]);
-      p_.sxz[i] = sxz0_[i] + half_dt * (r.sxz_rate[i] + t.sxz_rate[i]);
-      p_.syz[i] = syz0_[i] + half_dt * (r.syz_rate[i] + t.syz_rate[i]);
+    // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
+#pragma omp parallel num_threads(team())
+    for (const IntegratedField& field : kIntegratedFields) {
+      double* u = (p_.*field.state).data();
+      const double* u0 = saved_[field.saved].data();
+      const double* rate0 = (r.*field.rate).data();
+      const double* rate1 = (t.*field.rate).data();
+#pragma omp for schedule(static) nowait
+      for (std::size_t i = 0; i < n; ++i)
+        if (fixed.empty() || !fixed[i]) u[i] = u0[i] + half_dt * (rate0[i] + rate1[i]);
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
-    const StepStart step_start{rho0_, p0_};
+    const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
     update_pressure_and_yield(p_, material_, fixed, true, team(), &step_start,
                               &channels_.material);
     times_.material_s += seconds_since(start);
@@ -238,26 +267,34 @@ double KickDriftKick::step(double max_dt) {
 
 void KickDriftKick::check_finite(const char* stage) const {
   const std::size_t n = p_.size();
+  static constexpr const char* kNames[kSavedFields.size()] = {
+      "x", "y", "z", "vx", "vy", "vz", "density", "pressure", "sxx", "syy", "sxy", "sxz", "syz"};
   struct Field {
     const char* name;
     const std::vector<double>* values;
     bool positive;  // must also be > 0 (density)
   };
-  const Field fields[] = {
-      {"x", &p_.x, false},           {"y", &p_.y, false},     {"z", &p_.z, false},
-      {"vx", &p_.vx, false},         {"vy", &p_.vy, false},   {"vz", &p_.vz, false},
-      {"density", &p_.density, true}, {"pressure", &p_.pressure, false},
-      {"sxx", &p_.sxx, false},       {"syy", &p_.syy, false}, {"sxy", &p_.sxy, false},
-      {"sxz", &p_.sxz, false},       {"syz", &p_.syz, false}};
-  for (const Field& f : fields) {
+  std::array<Field, kSavedFields.size()> fields;
+  for (std::size_t k = 0; k < fields.size(); ++k)
+    fields[k] = {kNames[k], &(p_.*kSavedFields[k]), k == kSavedDensity};
+  // One parallel pass over all fields (a region per field cost a time slice per barrier on a
+  // loaded machine): bit k set when field k has an invalid value.
+  const double* data[kSavedFields.size()];
+  for (std::size_t k = 0; k < fields.size(); ++k) data[k] = fields[k].values->data();
+  unsigned any_bad = 0;
+#pragma omp parallel for reduction(| : any_bad) schedule(static) num_threads(team())
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < kSavedFields.size(); ++k) {
+      const double u = data[k][i];
+      if (!std::isfinite(u) || (k == kSavedDensity && !(u > 0))) any_bad |= 1u << k;
+    }
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const Field& f = fields[k];
     const std::vector<double>& v = *f.values;
     auto invalid = [&](std::size_t i) {
       return !std::isfinite(v[i]) || (f.positive && !(v[i] > 0));
     };
-    bool bad = false;
-#pragma omp parallel for reduction(|| : bad) schedule(static) num_threads(team())
-    for (std::size_t i = 0; i < n; ++i) bad = bad || invalid(i);
-    if (!bad) continue;
+    if (!(any_bad >> k & 1u)) continue;
     // Rare path: find the first offending particle, serially, to name it.
     for (std::size_t i = 0; i < n; ++i)
       if (invalid(i)) {

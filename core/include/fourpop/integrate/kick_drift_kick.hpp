@@ -55,6 +55,36 @@ struct StepperOptions {
   std::function<void(ParticleSet&)> boundary_update;
 };
 
+// The per-field tables that drive the integrator's loops (one list, so no loop can forget a
+// field): what is saved at the step start and restored on rejection, and the fields integrated
+// like v with their rates, by index into the saved list.
+inline constexpr std::array<std::vector<double> ParticleSet::*, 13> kSavedFields{
+    &ParticleSet::x,   &ParticleSet::y,       &ParticleSet::z,       &ParticleSet::vx,
+    &ParticleSet::vy,  &ParticleSet::vz,      &ParticleSet::density, &ParticleSet::pressure,
+    &ParticleSet::sxx, &ParticleSet::syy,     &ParticleSet::sxy,     &ParticleSet::sxz,
+    &ParticleSet::syz};
+inline constexpr std::size_t kSavedVelocity = 3, kSavedDensity = 6, kSavedPressure = 7;
+inline constexpr std::array<std::vector<double> ParticleSet::*, 3> kPositions{
+    &ParticleSet::x, &ParticleSet::y, &ParticleSet::z};
+
+struct IntegratedField {
+  std::vector<double> ParticleSet::*state;
+  std::vector<double> SphRates::*rate;
+  std::size_t saved;  // index in kSavedFields
+};
+// v (the first three, whose rates also drive the drift), ρ and S.
+inline constexpr std::array<IntegratedField, 9> kIntegratedFields{{
+    {&ParticleSet::vx, &SphRates::ax, 3},
+    {&ParticleSet::vy, &SphRates::ay, 4},
+    {&ParticleSet::vz, &SphRates::az, 5},
+    {&ParticleSet::density, &SphRates::density_rate, 6},
+    {&ParticleSet::sxx, &SphRates::sxx_rate, 8},
+    {&ParticleSet::syy, &SphRates::syy_rate, 9},
+    {&ParticleSet::sxy, &SphRates::sxy_rate, 10},
+    {&ParticleSet::sxz, &SphRates::sxz_rate, 11},
+    {&ParticleSet::syz, &SphRates::syz_rate, 12},
+}};
+
 class KickDriftKick {
  public:
   // A step is rejected when the limits at the predicted state allow less than dt / this.
@@ -65,6 +95,11 @@ class KickDriftKick {
   // more than they gain, and on a busy machine (several jobs) OpenMP's spin-waiting at each
   // barrier dominated small runs completely.
   static constexpr std::size_t kSerialBelow = 6000;
+  // The Verlet skin as a fraction of the kernel support 2 max h: the half neighbour list holds
+  // pairs within 2h̄ + skin and is rebuilt when some particle has moved skin/2 since the build
+  // (or the set was re-sorted). 0.1 adds ~1.33× the pairs (skipped by r < 2h̄ in the loops) and
+  // lets the list live ~25 steps at the paper's speeds (docs/numerics.md, "Verlet list").
+  static constexpr double kSkinFraction = 0.1;
 
   KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                 const Numerics& numerics, StepperOptions options = {});
@@ -91,7 +126,10 @@ class KickDriftKick {
   int threads() const noexcept { return threads_; }
   // Threads used for the current particle count.
   int team() const noexcept { return p_.size() < kSerialBelow ? 1 : threads_; }
+  // The HALF Verlet list of the last evaluation: row i holds the j > i that were within
+  // 2h̄ + skin at its last build (test r < 2h̄ for the interacting pairs).
   const NeighbourList& neighbour_list() const noexcept { return list_; }
+  std::uint64_t neighbour_list_builds() const noexcept { return list_builds_; }
   const SphRates& rates() const noexcept { return rates_; }
   const std::vector<std::uint8_t>& prescribed() const noexcept { return options_.prescribed; }
 
@@ -100,6 +138,7 @@ class KickDriftKick {
 
  private:
   void evaluate_rates(SphRates& out);
+  bool list_outlived() const;
   void resort();
   void save_start();
   void restore_start();
@@ -118,11 +157,15 @@ class KickDriftKick {
 
   CellList cells_;
   NeighbourList list_;
+  bool list_valid_ = false;
+  double skin_ = 0;
+  std::vector<double> list_x_, list_y_, list_z_;  // positions at the list's build
+  std::uint64_t list_builds_ = 0;
   SphWorkspace work_;
   SphRates rates_;  // at the start of the step
   SphRates trial_;  // at the predicted state
-  std::vector<double> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_, p0_, sxx0_, syy0_, sxy0_, sxz0_,
-      syz0_;
+  // The state at the step start, kSavedFields order (restored when a step is rejected).
+  std::array<std::vector<double>, 13> saved_;
 
   double time_ = 0;
   double proposed_dt_ = 0;
