@@ -126,9 +126,7 @@ TEST(Jaumann, SphVelocityGradientOfRigidRotation) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (std::hypot(p.x[i], p.y[i], p.z[i]) > 0.02 - 2.5 * dx) continue;
     ++interior;
-    const double g[3][3] = {{work.gxx[i], work.gxy[i], work.gxz[i]},
-                            {work.gyx[i], work.gyy[i], work.gyz[i]},
-                            {work.gzx[i], work.gzy[i], work.gzz[i]}};
+    const auto& g = work.velocity_gradient[i].g;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) ASSERT_NEAR(g[a][b], exact.g[a][b], 2.5e-2 * w.norm()) << a << b;
     EXPECT_NEAR(rates.density_rate[i], 0.0, 1e-12 * w.norm() * p.density[i]);

@@ -69,15 +69,9 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
       g[7] += c * dvz * dy;
       g[8] += c * dvz * dz;
     }
-    w.gxx[i] = g[0];
-    w.gxy[i] = g[1];
-    w.gxz[i] = g[2];
-    w.gyx[i] = g[3];
-    w.gyy[i] = g[4];
-    w.gyz[i] = g[5];
-    w.gzx[i] = g[6];
-    w.gzy[i] = g[7];
-    w.gzz[i] = g[8];
+    VelocityGradient& out = w.velocity_gradient[i];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) out.g[a][b] = g[3 * a + b];
     // MODEL.md §4, continuity: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇_i W_ij = −ρ_i tr(∇v)_i.
     rates.density_rate[i] = -rho[i] * (g[0] + g[4] + g[8]);
   }
@@ -96,9 +90,7 @@ void continuity_and_velocity_gradient(const ParticleSet& particles, const Neighb
     work.tensile_weight.resize(pairs);
     work.spacing.resize(n);
   }
-  for (auto* v : {&work.gxx, &work.gxy, &work.gxz, &work.gyx, &work.gyy, &work.gyz, &work.gzx,
-                  &work.gzy, &work.gzz})
-    v->assign(n, 0.0);
+  work.velocity_gradient.assign(n, VelocityGradient{});
   rates.resize(n);
   with_kernel(options.kernel, [&](auto kernel) {
     loop<decltype(kernel)>(particles, list, options, prescribed, threads, work, rates);

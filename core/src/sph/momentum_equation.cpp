@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include "fourpop/sph/artificial_stress.hpp"
 #include "fourpop/sph/artificial_viscosity.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 
@@ -25,10 +26,8 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
   const double* tw = w.tensile_weight.data();
   const bool balsara = options.balsara_switch;
   const double* vf = w.viscosity_factor.data();
-  const double *axx = w.axx.data(), *ayy = w.ayy.data(), *azz = w.azz.data();
-  const double *axy = w.axy.data(), *axz = w.axz.data(), *ayz = w.ayz.data();
-  const double *rxx = w.rxx.data(), *ryy = w.ryy.data(), *rzz = w.rzz.data();
-  const double *rxy = w.rxy.data(), *rxz = w.rxz.data(), *ryz = w.ryz.data();
+  const SymmetricTensor* a = w.stress_over_rho2.data();  // σ/ρ²
+  const SymmetricTensor* R = w.artificial_stress.data();
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) {
@@ -41,12 +40,9 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
     const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
     const double hi = h[i], ci = c[i], rhoi = rho[i];
     const double fi = balsara ? vf[i] : 1.0;
-    const double axxi = axx[i], ayyi = ayy[i], azzi = azz[i];
-    const double axyi = axy[i], axzi = axz[i], ayzi = ayz[i];
-    // The artificial-stress arrays exist only when the correction is on.
-    const double rxxi = tensile ? rxx[i] : 0, ryyi = tensile ? ryy[i] : 0;
-    const double rzzi = tensile ? rzz[i] : 0, rxyi = tensile ? rxy[i] : 0;
-    const double rxzi = tensile ? rxz[i] : 0, ryzi = tensile ? ryz[i] : 0;
+    const SymmetricTensor ai = a[i];
+    // The artificial-stress array exists only when the correction is on.
+    const SymmetricTensor ri = tensile ? R[i] : SymmetricTensor{};
     double ax = 0, ay = 0, az = 0, max_mu = 0;
     // The viscous and artificial-stress parts of a_i, for their power m_i v_i·a_i (docs/physics.md,
     // energy channels); summed over i they equal the pair-symmetric ½ Σ_ij m_i m_j v_ij·(…)∇W.
@@ -65,14 +61,16 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
                              0.5 * (ci + c[j]), 0.5 * (rhoi + rho[j]), alpha, beta, mu);
       if (balsara) viscosity *= 0.5 * (fi + vf[j]);
       max_mu = std::max(max_mu, -mu);
-      const double txx = axxi + axx[j], tyy = ayyi + ayy[j], tzz = azzi + azz[j];
-      const double txy = axyi + axy[j], txz = axzi + axz[j], tyz = ayzi + ayz[j];
+      const SymmetricTensor& aj = a[j];
+      const double txx = ai.xx + aj.xx, tyy = ai.yy + aj.yy, tzz = ai.zz + aj.zz;
+      const double txy = ai.xy + aj.xy, txz = ai.xz + aj.xz, tyz = ai.yz + aj.yz;
       const double s = m[j] * gf[k];
       if (tensile) {
         const double f = tw[k];
-        const double qxx = f * (rxxi + rxx[j]), qyy = f * (ryyi + ryy[j]);
-        const double qzz = f * (rzzi + rzz[j]), qxy = f * (rxyi + rxy[j]);
-        const double qxz = f * (rxzi + rxz[j]), qyz = f * (ryzi + ryz[j]);
+        const SymmetricTensor& rj = R[j];
+        const double qxx = f * (ri.xx + rj.xx), qyy = f * (ri.yy + rj.yy);
+        const double qzz = f * (ri.zz + rj.zz), qxy = f * (ri.xy + rj.xy);
+        const double qxz = f * (ri.xz + rj.xz), qyz = f * (ri.yz + rj.yz);
         vx_tens += s * (qxx * dx + qxy * dy + qxz * dz);
         vy_tens += s * (qxy * dx + qyy * dy + qyz * dz);
         vz_tens += s * (qxz * dx + qyz * dy + qzz * dz);

@@ -48,12 +48,9 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
                                    std::span<const std::uint8_t> prescribed, int threads,
                                    SphWorkspace& w, SphRates& rates) {
   const std::size_t n = p.size();
-  for (auto* v : {&w.axx, &w.ayy, &w.azz, &w.axy, &w.axz, &w.ayz}) v->resize(n);
-  if (options.tensile_correction)
-    for (auto* v : {&w.rxx, &w.ryy, &w.rzz, &w.rxy, &w.rxz, &w.ryz}) v->assign(n, 0.0);
-  if (w.gxx.size() != n)
-    for (auto* v : {&w.gxx, &w.gxy, &w.gxz, &w.gyx, &w.gyy, &w.gyz, &w.gzx, &w.gzy, &w.gzz})
-      v->assign(n, 0.0);
+  w.stress_over_rho2.resize(n);
+  if (options.tensile_correction) w.artificial_stress.assign(n, SymmetricTensor{});
+  if (w.velocity_gradient.size() != n) w.velocity_gradient.assign(n, VelocityGradient{});
   rates.resize(n);
   if (options.balsara_switch) w.viscosity_factor.resize(n);
   const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
@@ -68,24 +65,16 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     rates.sound_speed[i] = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
     if (options.balsara_switch) {
       // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
-      const double curl_x = w.gzy[i] - w.gyz[i], curl_y = w.gxz[i] - w.gzx[i];
-      const double curl_z = w.gyx[i] - w.gxy[i];
+      const auto& g = w.velocity_gradient[i].g;
+      const double curl_x = g[2][1] - g[1][2], curl_y = g[0][2] - g[2][0];
+      const double curl_z = g[1][0] - g[0][1];
       w.viscosity_factor[i] = balsara_factor(
-          w.gxx[i] + w.gyy[i] + w.gzz[i], std::sqrt(curl_x * curl_x + curl_y * curl_y + curl_z * curl_z),
+          g[0][0] + g[1][1] + g[2][2], std::sqrt(curl_x * curl_x + curl_y * curl_y + curl_z * curl_z),
           rates.sound_speed[i], p.smoothing_length[i]);
     }
     const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
     if (prescribed.empty() || !prescribed[i]) {
-      VelocityGradient g;
-      g.g[0][0] = w.gxx[i];
-      g.g[0][1] = w.gxy[i];
-      g.g[0][2] = w.gxz[i];
-      g.g[1][0] = w.gyx[i];
-      g.g[1][1] = w.gyy[i];
-      g.g[1][2] = w.gyz[i];
-      g.g[2][0] = w.gzx[i];
-      g.g[2][1] = w.gzy[i];
-      g.g[2][2] = w.gzz[i];
+      const VelocityGradient& g = w.velocity_gradient[i];
       const Deviator ds = jaumann_stress_rate(g, s, shear);
       rates.sxx_rate[i] = ds.xx;
       rates.syy_rate[i] = ds.yy;
@@ -97,21 +86,9 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     const SymmetricTensor sigma{-p.pressure[i] + s.xx, -p.pressure[i] + s.yy,
                                 -p.pressure[i] + s.zz(), s.xy, s.xz, s.yz};
     const double inv_rho2 = 1.0 / (rho * rho);
-    w.axx[i] = sigma.xx * inv_rho2;
-    w.ayy[i] = sigma.yy * inv_rho2;
-    w.azz[i] = sigma.zz * inv_rho2;
-    w.axy[i] = sigma.xy * inv_rho2;
-    w.axz[i] = sigma.xz * inv_rho2;
-    w.ayz[i] = sigma.yz * inv_rho2;
-    if (tensile) {
-      const SymmetricTensor r = artificial_stress(sigma, rho, options.tensile_epsilon);
-      w.rxx[i] = r.xx;
-      w.ryy[i] = r.yy;
-      w.rzz[i] = r.zz;
-      w.rxy[i] = r.xy;
-      w.rxz[i] = r.xz;
-      w.ryz[i] = r.yz;
-    }
+    w.stress_over_rho2[i] = {sigma.xx * inv_rho2, sigma.yy * inv_rho2, sigma.zz * inv_rho2,
+                             sigma.xy * inv_rho2, sigma.xz * inv_rho2, sigma.yz * inv_rho2};
+    if (tensile) w.artificial_stress[i] = artificial_stress(sigma, rho, options.tensile_epsilon);
   }
 }
 

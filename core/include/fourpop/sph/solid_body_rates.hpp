@@ -9,6 +9,7 @@
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/neighbour/neighbour_list.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/sph/artificial_stress.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 #include "fourpop/sph/particles.hpp"
 
@@ -66,16 +67,14 @@ struct SphWorkspace {
   std::vector<double> balsara;                      // f_i (only with the switch on)
   std::vector<PairSums> sums;
   std::vector<double> shear_modulus;
+  // Per particle, both paths: ∂v_a/∂x_b.
   std::vector<VelocityGradient> velocity_gradient;
   // Per neighbour-list entry: (dW/dr)/r at r_ij, h̄_ij, and the artificial-stress weight f_ij^n.
   std::vector<double> gradient_factor, tensile_weight;
   // Per particle: current spacing (m/ρ)^(1/3), the artificial stress's reference Δp.
   std::vector<double> spacing;
-  // Per particle: ∂v_a/∂x_b.
-  std::vector<double> gxx, gxy, gxz, gyx, gyy, gyz, gzx, gzy, gzz;
-  // Per particle: σ/ρ² and the artificial stress R (symmetric, 6 components each).
-  std::vector<double> axx, ayy, azz, axy, axz, ayz;
-  std::vector<double> rxx, ryy, rzz, rxy, rxz, ryz;
+  // Per particle (full-list reference path): σ/ρ² and the artificial stress R.
+  std::vector<SymmetricTensor> stress_over_rho2, artificial_stress;
   // Per particle: the Balsara factor f_i (only with the switch on).
   std::vector<double> viscosity_factor;
 };
