@@ -1,0 +1,108 @@
+// The integrator's fast path (solid_body_rates on a half Verlet list with a skin) against the
+// full-list reference functions (continuity_and_velocity_gradient, stress_rates_and_stress_terms,
+// momentum_equation), which state the equations of MODEL.md §4 directly: with and without the
+// Balsara switch, with prescribed particles, on a sheared, compressed and partly tensile state
+// so that every term (viscosity, artificial stress, Jaumann rotation) is active.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/neighbour/cell_list.hpp"
+#include "fourpop/scenario/collision_bodies.hpp"
+#include "fourpop/sph/solid_body_rates.hpp"
+
+namespace fourpop {
+namespace {
+
+ParticleSet perturbed_sphere(const MaterialParameters& m) {
+  ParticleSet p;
+  const double dx = 0.002;
+  append_body(p, lattice_sphere(0.012, dx, {0.5, 0.5, 0.5}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0},
+              0.4, dx, 1.2 * dx, BodyId::target, m);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] += 0.2 * dx * u(rng), p.y[i] += 0.2 * dx * u(rng), p.z[i] += 0.2 * dx * u(rng);
+    // Converging (viscosity) plus shear (rotation, Balsara), and noise.
+    p.vx[i] = -30 * p.x[i] + 50 * p.y[i] + 0.05 * u(rng);
+    p.vy[i] = -30 * p.y[i] + 0.05 * u(rng);
+    p.vz[i] = 20 * p.z[i] + 0.05 * u(rng);
+    p.density[i] *= 1 + 0.05 * u(rng);
+    // Pressures of both signs, so some particles carry tensile principal stresses (R ≠ 0).
+    p.pressure[i] = 2e4 * u(rng);
+    p.sxx[i] = 1e4 * u(rng), p.syy[i] = 1e4 * u(rng), p.sxy[i] = 5e3 * u(rng);
+    p.sxz[i] = 5e3 * u(rng), p.syz[i] = 5e3 * u(rng);
+  }
+  return p;
+}
+
+void expect_close(const std::vector<double>& fast, const std::vector<double>& reference,
+                  const char* name) {
+  ASSERT_EQ(fast.size(), reference.size()) << name;
+  double scale = 0, diff = 0;
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    scale = std::max(scale, std::abs(reference[i]));
+    diff = std::max(diff, std::abs(fast[i] - reference[i]));
+  }
+  // Reassociated sums of ~50 terms: round-off of order 1e-15 of the field's scale.
+  EXPECT_LE(diff, 1e-12 * scale) << name;
+  EXPECT_GT(scale, 0) << name << " is identically zero: the comparison would not test it";
+}
+
+void compare(bool balsara) {
+  const MaterialParameters m = material_preset(kDefaultMaterialPreset);
+  const ParticleSet p = perturbed_sphere(m);
+  std::vector<std::uint8_t> prescribed(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); i += 7) prescribed[i] = 1;
+  SphOptions options;
+  options.balsara_switch = balsara;
+  double max_h = 0;
+  for (double h : p.smoothing_length) max_h = std::max(max_h, h);
+
+  const NeighbourList full = brute_force_neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0);
+  SphWorkspace ref_work;
+  SphRates ref;
+  continuity_and_velocity_gradient(p, full, options, prescribed, 1, ref_work, ref);
+  stress_rates_and_stress_terms(p, m, options, prescribed, 1, ref_work, ref);
+  momentum_equation(p, full, options, prescribed, 1, ref_work, ref);
+
+  // A generous skin, so that many listed pairs lie beyond the support and must be skipped.
+  const double skin = 0.5 * 2.0 * max_h;
+  CellList cells;
+  cells.build(p.x, p.y, p.z, 2.0 * max_h + skin);
+  NeighbourList half;
+  cells.neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0, 2, half, skin, true);
+  ASSERT_GT(half.interactions(), full.interactions() / 2 + full.interactions() / 4);
+  for (int threads : {1, 2}) {
+    SphWorkspace work;
+    SphRates fast;
+    solid_body_rates(p, m, half, 2.0, options, prescribed, threads, work, fast);
+    expect_close(fast.ax, ref.ax, "ax");
+    expect_close(fast.ay, ref.ay, "ay");
+    expect_close(fast.az, ref.az, "az");
+    expect_close(fast.density_rate, ref.density_rate, "density_rate");
+    expect_close(fast.sxx_rate, ref.sxx_rate, "sxx_rate");
+    expect_close(fast.syy_rate, ref.syy_rate, "syy_rate");
+    expect_close(fast.sxy_rate, ref.sxy_rate, "sxy_rate");
+    expect_close(fast.sxz_rate, ref.sxz_rate, "sxz_rate");
+    expect_close(fast.syz_rate, ref.syz_rate, "syz_rate");
+    expect_close(fast.max_viscous_mu, ref.max_viscous_mu, "max_viscous_mu");
+    expect_close(fast.sound_speed, ref.sound_speed, "sound_speed");
+    expect_close(fast.stress_power, ref.stress_power, "stress_power");
+    expect_close(fast.tensile_power, ref.tensile_power, "tensile_power");
+    expect_close(fast.viscous_power, ref.viscous_power, "viscous_power");
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (prescribed[i]) {
+        ASSERT_EQ(fast.ax[i], 0.0);
+      }
+  }
+}
+
+TEST(PairRates, HalfVerletListMatchesTheFullListReference) { compare(false); }
+
+TEST(PairRates, HalfVerletListMatchesTheFullListReferenceWithBalsara) { compare(true); }
+
+}  // namespace
+}  // namespace fourpop
