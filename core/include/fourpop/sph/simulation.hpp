@@ -43,7 +43,9 @@ struct SimulationDiagnostics {
   double force_time_s = 0;        // the two SPH pair loops
   double material_time_s = 0;     // EOS with history, von Mises, stress rates
   double integration_time_s = 0;  // kicks, drifts, time-step limits, state checks
-  double mean_neighbours = 0;     // neighbour-list entries per particle, averaged over steps
+  // Half Verlet list entries per particle (each pair once, skin pairs included: ~0.7 × the
+  // neighbours within 2h̄), averaged over steps.
+  double mean_neighbours = 0;
   // What holds the run back (docs/numerics.md, time integration).
   double mean_time_step_s = 0;          // simulated time / accepted steps
   double mean_courant_time_step_s = 0;  // mean of the Courant limit alone over accepted steps
