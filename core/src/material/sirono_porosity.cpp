@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <utility>
 
 namespace fourpop {
@@ -205,21 +206,34 @@ PorosityHistory initial_porosity_history(double phi, const MaterialParameters& m
   return branch_history(phi, m);
 }
 
+namespace {
+
+// The plastic update onto a strength curve at φ (Σ in compression, T in tension): the branch
+// reset through (φ, pressure), whose crossing with that curve is φ itself. Below φ_t a branch
+// through a point of Σ is stiffer than Σ there, and below φ a branch through a point of T falls
+// while T rises, so the crossing is exact (a search could miss the narrow window above Σ next to
+// φ_t). Empty where the implicit reset has no root.
+std::optional<PorosityUpdate> plastic_update(double phi, double pressure, PorosityRegime regime,
+                                             const MaterialParameters& m) {
+  const double reference = reference_filling_factor_through(phi, pressure, m);
+  if (!std::isfinite(reference)) return std::nullopt;
+  PorosityHistory reset = branch_history(reference, m);
+  (regime == PorosityRegime::plastic_compaction ? reset.critical_compression
+                                                : reset.critical_tension) = phi;
+  return PorosityUpdate{pressure, reset, regime};
+}
+
+}  // namespace
+
 // MODEL.md §3, p(φ) with plastic history (Geretshauser et al. 2011, Eq. 7), with the dense end
 // of MODEL.md §3: compaction ends at φ_t (CompactionLimit).
 PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
                                const MaterialParameters& m, const CompactionLimit& limit) {
+  std::optional<PorosityUpdate> plastic;
   if (phi > history.critical_compression) {
     if (phi <= limit.filling_factor) {
-      const double pressure = compressive_strength(phi, m);
-      const double reference = reference_filling_factor_through(phi, pressure, m);
-      if (std::isfinite(reference)) {
-        // Below φ_t the new branch is stiffer than Σ at φ, so it meets Σ at φ itself: φc+ = φ
-        // exactly (a search could miss the narrow window above Σ next to φ_t).
-        PorosityHistory reset = branch_history(reference, m);
-        reset.critical_compression = phi;
-        return {pressure, reset, PorosityRegime::plastic_compaction};
-      }
+      plastic = plastic_update(phi, compressive_strength(phi, m),
+                               PorosityRegime::plastic_compaction, m);
     } else if (history.critical_compression < limit.filling_factor) {
       // The path runs along Σ to φ_t and on along the densest branch.
       return {elastic_pressure(phi, limit.branch.reference_filling_factor, m), limit.branch,
@@ -228,15 +242,9 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
     // A branch that meets Σ only beyond φ_t (reached through tension resets): Σ is stiffer than
     // it there, so the trial pressure stays below Σ: elastic.
   } else if (phi < history.critical_tension) {
-    const double pressure = tensile_strength(phi, m);
-    const double reference = reference_filling_factor_through(phi, pressure, m);
-    if (std::isfinite(reference)) {
-      // Below φ the branch falls while T rises: it meets T at φ itself, φc− = φ exactly.
-      PorosityHistory reset = branch_history(reference, m);
-      reset.critical_tension = phi;
-      return {pressure, reset, PorosityRegime::plastic_expansion};
-    }
+    plastic = plastic_update(phi, tensile_strength(phi, m), PorosityRegime::plastic_expansion, m);
   }
+  if (plastic) return *plastic;
   return {elastic_pressure(phi, history.reference_filling_factor, m), history,
           PorosityRegime::elastic};
 }
