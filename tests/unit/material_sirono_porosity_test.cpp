@@ -218,6 +218,32 @@ TEST(SironoPorosity, OneLargeIncrementEqualsManySmallOnes) {
   EXPECT_NEAR(u.pressure, compressive_strength(0.45, kSio2), 1e-12 * u.pressure);
 }
 
+// The stored elastic energy per unit mass is ∫ p_el dV along the branch, V = 1/(ρ_s φ): checked
+// against a 2,000-interval Simpson quadrature of that integral (error ~1e-12 relative) and, for a
+// small strain ε, against its leading term K ε² / (2 ρ_s φ0′) (relative error O(ε) = 1e-3).
+TEST(SironoPorosity, ElasticEnergyIsThePressureWorkAlongTheBranch) {
+  const double reference = 0.40;
+  for (double phi : {0.399, 0.401, 0.37, 0.43}) {
+    const int n = 2000;
+    const double a = reference, b = phi, step = (b - a) / n;
+    auto integrand = [&](double x) {  // p_el dV/dφ with dV = −dφ/(ρ_s φ²), work done on the dust
+      return elastic_pressure(x, reference, kSio2) / (kSio2.matrix_density_kgpm3 * x * x);
+    };
+    double simpson = integrand(a) + integrand(b);
+    for (int k = 1; k < n; ++k) simpson += (k % 2 ? 4 : 2) * integrand(a + k * step);
+    simpson *= step / 3;
+    const double energy = elastic_energy_per_mass(phi, reference, kSio2);
+    EXPECT_GT(energy, 0.0) << phi;
+    EXPECT_NEAR(energy, simpson, 1e-9 * energy) << phi;
+  }
+  const double strain = 1e-3;
+  EXPECT_NEAR(elastic_energy_per_mass(reference * (1 + strain), reference, kSio2),
+              bulk_modulus(reference, kSio2) * strain * strain /
+                  (2 * kSio2.matrix_density_kgpm3 * reference),
+              2e-3 * bulk_modulus(reference, kSio2) * strain * strain /
+                  (2 * kSio2.matrix_density_kgpm3 * reference));
+}
+
 TEST(SironoPorosity, ImplicitResetDiffersFromExplicitByUnderOnePercent) {
   // MODEL.md §3: evaluating K at φ instead of φ0′ changes K by under 1 %.
   const double phi = 0.42, p = compressive_strength(phi, kSio2);
