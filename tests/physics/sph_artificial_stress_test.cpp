@@ -106,5 +106,45 @@ TEST(ArtificialStress, PreCompactedBodyUnderTensionStaysTogether) {
   EXPECT_LT(max_displacement, 0.1 * spacing);
 }
 
+// A dust ball in uniform expansion v = ė r goes into tension at once and, past T(φ), expands
+// plastically at p ≈ T: its pairs separate while they are in tension. The Monaghan (2000) pair
+// term is a repulsion there, so applied to every pair it pushes the separating particles apart and
+// does positive work that no term of the model pays for (the model has no internal energy).
+// Applied only where its pair power m_i m_j F w·v_ij is not positive (the default), its work is
+// never positive: the sum over the pairs of non-positive powers, at every evaluation, so the
+// trapezoid over each step cannot be positive either; the bound allows round-off only.
+TEST(ArtificialStress, DoesNoPositiveWorkOnExpandingDustWhereAllPairsWould) {
+  const MaterialParameters m = material_preset(kDefaultMaterialPreset);
+  const double dx = 0.0026, phi = 0.35, rate = 50.0;  // 1/s: the surface moves out at 1 m/s
+  auto expand = [&](TensileCorrectionPairs pairs) {
+    ParticleSet p;
+    append_body(p, lattice_sphere(0.02, dx, kProjectileLatticeOffset), {0, 0, 0}, {0, 0, 0},
+                {0, 0, 0}, phi, dx, 1.2 * dx, BodyId::target, m);
+    double kinetic = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.vx[i] = rate * p.x[i], p.vy[i] = rate * p.y[i], p.vz[i] = rate * p.z[i];
+      kinetic += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    }
+    Numerics n;
+    n.threads = 2;
+    n.tensile_correction_pairs = pairs;
+    KickDriftKick stepper(p, m, n);
+    const double end = 2e-3;  // s: tension reaches T after ~0.3 ms, then plastic expansion
+    while (stepper.time() < end) stepper.step(end - stepper.time());
+    const double work = stepper.energy_channels().artificial_stress_work_j;
+    std::printf("%s pairs: %zu particles, %llu steps, artificial stress work %.3e J of %.3e J "
+                "kinetic, expansion dissipation %.3e J\n",
+                tensile_correction_pairs_name(pairs), p.size(),
+                (unsigned long long)stepper.steps(), work, kinetic,
+                stepper.energy_channels().material.expansion_j);
+    return std::pair{work, kinetic};
+  };
+  const auto [approaching, kinetic] = expand(TensileCorrectionPairs::approaching);
+  EXPECT_LE(approaching, 1e-12 * kinetic);
+  EXPECT_LT(approaching, 0.0);  // it did act: resisting the pairs that approach
+  const auto [all, ignored] = expand(TensileCorrectionPairs::all);
+  EXPECT_GT(all, 1e-3 * kinetic);  // the energy source the default removes
+}
+
 }  // namespace
 }  // namespace fourpop

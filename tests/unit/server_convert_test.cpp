@@ -48,7 +48,8 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
           "projectile": {"radius_m": 0.06, "filling_factor": 0.4},
           "velocity_mps": 5, "impact_parameter_m": 0.02, "end_time_s": 0.1,
           "material": {"overrides": {"bulk_modulus_rbd_pa": 5000}},
-          "numerics": {"smoothing_length_factor": 1.3, "tensile_correction": false}})");
+          "numerics": {"smoothing_length_factor": 1.3, "tensile_correction": false,
+                       "tensile_correction_pairs": "all"}})");
   const CollisionSpec spec = api::from_proto(message);
   EXPECT_DOUBLE_EQ(spec.target.angular_velocity_radps[2], 2.5);
   EXPECT_DOUBLE_EQ(spec.lattice_spacing_m, 0.0026);  // absent -> MODEL.md §5 default
@@ -56,6 +57,18 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
   EXPECT_DOUBLE_EQ(spec.material.overrides.at("bulk_modulus_rbd_pa"), 5000);
   EXPECT_DOUBLE_EQ(spec.numerics.smoothing_length_factor, 1.3);
   EXPECT_FALSE(spec.numerics.tensile_correction);
+  EXPECT_EQ(spec.numerics.tensile_correction_pairs, TensileCorrectionPairs::all);
+  EXPECT_EQ(api::from_proto(v1::CollisionSpec{}).numerics.tensile_correction_pairs,
+            TensileCorrectionPairs::approaching);  // the default
+  v1::CollisionSpec unknown = message;
+  unknown.mutable_numerics()->set_tensile_correction_pairs("some");
+  try {
+    api::from_proto(unknown);
+    ADD_FAILURE() << "an unknown tensile_correction_pairs was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.field(), "numerics.tensile_correction_pairs");
+    EXPECT_NE(std::string(e.what()).find("approaching, all"), std::string::npos) << e.what();
+  }
   EXPECT_DOUBLE_EQ(spec.numerics.courant_factor, Numerics{}.courant_factor);
 
   const v1::CollisionSpec resolved = api::to_proto(spec);

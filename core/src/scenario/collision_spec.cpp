@@ -215,4 +215,19 @@ VonMisesRule von_mises_rule_from_name(const std::string& name) {
                   "unknown rule '" + name + "' (allowed: radial_return, squared_factor)");
 }
 
+const char* tensile_correction_pairs_name(TensileCorrectionPairs pairs) {
+  switch (pairs) {
+    case TensileCorrectionPairs::approaching: return "approaching";
+    case TensileCorrectionPairs::all: return "all";
+  }
+  return "unknown";
+}
+
+TensileCorrectionPairs tensile_correction_pairs_from_name(const std::string& name) {
+  if (name == "approaching") return TensileCorrectionPairs::approaching;
+  if (name == "all") return TensileCorrectionPairs::all;
+  throw SpecError("numerics.tensile_correction_pairs",
+                  "unknown choice '" + name + "' (allowed: approaching, all)");
+}
+
 }  // namespace fourpop

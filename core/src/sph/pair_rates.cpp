@@ -31,7 +31,7 @@ bool certainly_not_tensile(const SymmetricTensor& s) {
 }
 
 struct Flags {
-  bool tensile, exponent_four, balsara;
+  bool tensile, exponent_four, balsara, tensile_approaching_only;
   double exponent, alpha, beta, half_support;
 };
 
@@ -44,6 +44,7 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_
   const bool exponent_four = f.exponent_four;
   const double exponent = f.exponent, alpha = f.alpha, beta = f.beta;
   const double half_support = f.half_support;
+  const bool approaching_only = f.tensile_approaching_only;
   const std::uint64_t* offsets = list.offsets.data();
   const std::uint32_t* neighbours = list.neighbours.data();
   for (std::size_t i = begin; i < end; ++i) {
@@ -107,8 +108,10 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_
           const double wx = qxx * dx + qxy * dy + qxz * dz;
           const double wy = qxy * dx + qyy * dy + qyz * dz;
           const double wz = qxz * dx + qyz * dy + qzz * dz;
-          own.at[0] += si * wx, own.at[1] += si * wy, own.at[2] += si * wz;
-          o.at[0] -= sj * wx, o.at[1] -= sj * wy, o.at[2] -= sj * wz;
+          if (!approaching_only || artificial_stress_does_no_work(F, wx, wy, wz, dvx, dvy, dvz)) {
+            own.at[0] += si * wx, own.at[1] += si * wy, own.at[2] += si * wz;
+            o.at[0] -= sj * wx, o.at[1] -= sj * wy, o.at[2] -= sj * wz;
+          }
         }
         const double vi = si * viscosity, vj = sj * viscosity;
         own.av[0] -= vi * dx, own.av[1] -= vi * dy, own.av[2] -= vi * dz;
@@ -191,6 +194,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
   const Flags f{options.tensile_correction && options.tensile_epsilon > 0,
                 options.tensile_exponent == 4.0,
                 options.balsara_switch,
+                options.tensile_approaching_only,
                 options.tensile_exponent,
                 options.viscosity_alpha,
                 options.viscosity_beta,

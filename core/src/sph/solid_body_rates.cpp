@@ -18,6 +18,7 @@ SphOptions SphOptions::from(const Numerics& n) {
   o.tensile_correction = n.tensile_correction;
   o.tensile_epsilon = n.tensile_epsilon;
   o.tensile_exponent = n.tensile_exponent;
+  o.tensile_approaching_only = n.tensile_correction_pairs == TensileCorrectionPairs::approaching;
   return o;
 }
 
