@@ -34,9 +34,20 @@ std::string resolve_token(const ConnectionOptions& options) {
 Connection::Connection(ConnectionOptions options)
     : options_(std::move(options)), token_(resolve_token(options_)) {
   std::shared_ptr<grpc::ChannelCredentials> credentials;
+  if (!options_.tls && !options_.ca_cert.empty())
+    throw CommandError(ExitCode::usage,
+                       "--ca-cert needs --tls: the CA file is used only for a TLS connection");
   if (options_.tls) {
     grpc::SslCredentialsOptions ssl;
-    if (!options_.ca_cert.empty()) ssl.pem_root_certs = read_file_or_throw(options_.ca_cert, "CA certificate");
+    if (!options_.ca_cert.empty()) {
+      ssl.pem_root_certs = read_file_or_throw(options_.ca_cert, "CA certificate");
+      // gRPC reports a file without a certificate only at the first call, as "empty address
+      // list", which reads like a network fault.
+      if (ssl.pem_root_certs.find("-----BEGIN CERTIFICATE-----") == std::string::npos)
+        throw CommandError(ExitCode::usage, "--ca-cert: '" + options_.ca_cert +
+                                                "' holds no PEM certificate (-----BEGIN "
+                                                "CERTIFICATE-----)");
+    }
     credentials = grpc::SslCredentials(ssl);
   } else {
     credentials = grpc::InsecureChannelCredentials();
@@ -62,9 +73,17 @@ std::string describe_status(const grpc::Status& status, const std::string& serve
                             const std::string& action, double timeout_s) {
   std::ostringstream message;
   switch (status.error_code()) {
-    case grpc::StatusCode::UNAVAILABLE:
-      message << "cannot reach fourpopd at " << server << ": " << status.error_message();
+    case grpc::StatusCode::UNAVAILABLE: {
+      const std::string& why = status.error_message();
+      message << "cannot reach fourpopd at " << server << ": " << why;
+      // The two TLS mismatches gRPC reports in its own words.
+      if (why.find("certificate verify failed") != std::string::npos)
+        message << " (the daemon's certificate is not signed by a CA this client trusts: pass "
+                   "its CA with --ca-cert FILE)";
+      else if (why.find("Socket closed") != std::string::npos)
+        message << " (if fourpopd serves TLS, connect with --tls --ca-cert FILE)";
       break;
+    }
     case grpc::StatusCode::DEADLINE_EXCEEDED:
       message << "cannot reach fourpopd at " << server << ": no answer to " << action
               << " within " << timeout_s << " s (raise --timeout for a slow server)";
