@@ -1,4 +1,4 @@
-# fourpop::core: physics and analysis. No gRPC, protobuf or SQLite dependency (DESIGN.md §1).
+# fourpop::core: physics and analysis. No gRPC, protobuf or SQLite dependency (docs/design.md §2).
 file(GLOB_RECURSE FOURPOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job (DESIGN.md §3): builds fourpop, starts fourpopd on loopback with a throw-away
+# The main job (docs/design.md §6): builds fourpop, starts fourpopd on loopback with a throw-away
 # SQLite catalogue, submits a small collision with `fourpop submit --wait`, prints its
 # four-population record with `fourpop show`, and stops the daemon. Idempotent: every run uses a
 # fresh temporary catalogue, removed on exit, and stops the daemon it started whatever happens.
@@ -48,7 +48,7 @@ done
 fourpop health >&2
 
 # A 1.2 cm projectile onto a 2 cm target at 1 m/s, Δx = 4 mm, end time left to the code: the run
-# goes on until the four populations have settled (MODEL.md §8, docs/numerics.md "Settling"),
+# goes on until the four populations have settled (docs/model.md §8, docs/numerics.md "Settling"),
 # a few thousand steps of a few hundred particles, well under a minute on two cores.
 cat >"$work/collision.json" <<'EOF'
 {"target": {"radius_m": 0.02, "filling_factor": 0.35},

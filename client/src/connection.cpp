@@ -59,7 +59,7 @@ Connection::Connection(ConnectionOptions options)
 std::unique_ptr<grpc::ClientContext> Connection::context(bool with_deadline) const {
   auto context = std::make_unique<grpc::ClientContext>();
   // Over a plain channel call credentials are refused, so the token travels as ordinary
-  // metadata (TOOLCHAIN.md, gRPC behaviour); the daemon checks it in its handlers.
+  // metadata (docs/toolchain.md, gRPC behaviour); the daemon checks it in its handlers.
   if (!token_.empty()) context->AddMetadata("authorization", "Bearer " + token_);
   if (with_deadline) {
     const auto timeout = std::chrono::duration_cast<std::chrono::milliseconds>(

@@ -1,5 +1,5 @@
 #pragma once
-// The CLI's exit codes (DESIGN.md §3) and how gRPC statuses and CLI11 parse errors map onto them.
+// The CLI's exit codes (docs/design.md §6) and how gRPC statuses and CLI11 parse errors map onto them.
 #include <grpcpp/support/status.h>
 
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// fourpop: the command-line client (DESIGN.md §3). Everything lives in the client library.
+// fourpop: the command-line client (docs/design.md §6). Everything lives in the client library.
 #include <unistd.h>
 
 #include <iostream>

@@ -26,7 +26,7 @@ struct SpecFlags {
   std::vector<std::string> material_overrides;  // NAME=VALUE, value in the parameter's SI unit
 };
 
-// Without --spec, the base spec has the paper's reference filling factor (MODEL.md §1) for both
+// Without --spec, the base spec has the paper's reference filling factor (docs/model.md §1) for both
 // bodies and the default lattice spacing; radii, speed and end time must then come from flags.
 inline constexpr double kDefaultFillingFactor = 0.35;
 inline constexpr double kDefaultLatticeSpacing_m = 0.0026;

@@ -1,4 +1,4 @@
-// fourpopd: the collision job daemon (DESIGN.md §3). It owns the SQLite catalogue, runs queued
+// fourpopd: the collision job daemon (docs/design.md §6). It owns the SQLite catalogue, runs queued
 // jobs on a worker pool and serves fourpop.v1.CollisionService, grpc.health.v1 and reflection.
 //
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the

@@ -1,4 +1,4 @@
-// SPH throughput on the paper geometry (DESIGN.md §5): 6 cm projectile onto a 10 cm target,
+// SPH throughput on the paper geometry (docs/design.md §7): 6 cm projectile onto a 10 cm target,
 // φ = 0.35, v0 = 1 m/s, Δx = 5.2 mm (≈36,000 particles), full physics (porosity EOS, Jaumann
 // stress, von Mises, artificial viscosity and stress). One benchmark iteration = one accepted
 // step (all rate evaluations of the step). Run: build/bin/fourpop-bench

@@ -1,4 +1,4 @@
-// Settled outcomes on real runs (MODEL.md §8): a tiny collision with the end time left to the
+// Settled outcomes on real runs (docs/model.md §8): a tiny collision with the end time left to the
 // code runs until it settles, well before its automatic cap; the same collision with an end time
 // far too short stops at the cap, UNRESOLVED, with the reason; a cancelled run gives no outcome.
 #include <gtest/gtest.h>

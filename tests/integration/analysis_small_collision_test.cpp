@@ -60,7 +60,7 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
   // the largest fragment and keeps at least its mass minus a few per cent.
   EXPECT_GE(o.largest.mass_kg, 0.9 * m_t);
   EXPECT_GE(o.largest.filling_factor_mean, 0.35 * (1 - 1e-3));
-  // 1.5 ms is far too short for the contact to end (MODEL.md §8): the outcome is UNRESOLVED, with
+  // 1.5 ms is far too short for the contact to end (docs/model.md §8): the outcome is UNRESOLVED, with
   // no Güttler type, and the reason says why and what the populations read as at the cap.
   EXPECT_FALSE(o.settled);
   EXPECT_EQ(o.stop_reason, StopReason::cap_reached);

@@ -176,7 +176,7 @@ TEST(ServerApi, SubmitRunsTheRealCoreAndTheOutcomeIsQueryable) {
   v1::Outcome outcome;
   ASSERT_TRUE(client.stub().GetOutcome(client.context().get(), outcome_request, &outcome).ok());
   EXPECT_EQ(outcome.job_id(), id);
-  // Mass is conserved across the four populations plus removed particles (MODEL.md §6); the
+  // Mass is conserved across the four populations plus removed particles (docs/model.md §6); the
   // tolerance is rounding of a sum of a few hundred particle masses.
   const double total = outcome.largest().mass_kg() + outcome.second().mass_kg() +
                        outcome.power_law().mass_kg() + outcome.sub_resolution().mass_kg() +

@@ -200,7 +200,7 @@ TEST(ServerDaemonProcess, UsageErrorsExitTwo) {
   EXPECT_EQ(unknown.wait_exit(), 2);
 }
 
-// Issue 14, item 8: a token, certificate or key file that is missing is a refused start (exit 1,
+// a token, certificate or key file that is missing is a refused start (exit 1,
 // as docs/service.md says), not a usage error.
 TEST(ServerDaemonProcess, AMissingTokenOrTlsFileIsARefusedStartExitingOne) {
   TempDir dir;

@@ -1,4 +1,4 @@
-// Issue 14 against a real gRPC server in this process: refused authentication leaves an audit
+// Input edges and the audit trail against a real gRPC server in this process: refused authentication leaves an audit
 // line (peer, method, reason, never the token), rate-limited; a 20 KB name comes back as a short
 // INVALID_ARGUMENT naming the field; a message above the 4 MiB receive limit is refused naming
 // the limit; a NaN filter bound is refused and ±inf is an open end.

@@ -1,4 +1,4 @@
-// MODEL.md §4, artificial stress: its reference spacing is the particles' current spacing
+// docs/model.md §4, artificial stress: its reference spacing is the particles' current spacing
 // (m/ρ)^(1/3), not the initial Δx. A body pre-compacted from φ 0.35 to 0.5 keeps the smoothing
 // length of its original lattice (h = 1.2 Δx) while its particles sit 0.89 Δx apart; a weight
 // W(r)/W(Δx) would then exceed 1 for every nearest pair and, raised to n = 4, more than double
@@ -18,7 +18,7 @@ namespace {
 // The pair weight f = W(r)/W(Δp) at the nearest-neighbour distance of a lattice is exactly 1,
 // whether the lattice is as built or compacted: the reference is the pair's current spacing. With
 // the initial Δx as reference the compacted lattice's nearest pairs would get
-// (w(0.888/1.2)/w(1/1.2))⁴ = 2.28 (M4 kernel), the several-fold repulsion of MODEL.md §4.
+// (w(0.888/1.2)/w(1/1.2))⁴ = 2.28 (M4 kernel), the several-fold repulsion of docs/model.md §4.
 TEST(ArtificialStress, WeightIsOneAtTheCurrentSpacingOfACompactedLattice) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
   const double dx = 0.0026;

@@ -1,4 +1,4 @@
-// MODEL.md §9: linear momentum to round-off in a collision; angular momentum of a spinning
+// docs/model.md §9: linear momentum to round-off in a collision; angular momentum of a spinning
 // sphere; a body at rest stays at rest; determinism for a given thread count.
 #include <gtest/gtest.h>
 
@@ -121,7 +121,7 @@ TEST(Conservation, AngularMomentumOfASpinningSphere) {
   EXPECT_NEAR(l1[2] / iz, 25.0, 1.0);
 }
 
-// MODEL.md §3: φ0′ = φ, p = 0, S = 0 is an exact equilibrium: every rate vanishes identically
+// docs/model.md §3: φ0′ = φ, p = 0, S = 0 is an exact equilibrium: every rate vanishes identically
 // (all velocity differences and stresses are zero), so after many sound-crossing times the
 // body must not have moved by a single bit. Tolerance zero.
 TEST(Conservation, BodyAtRestStaysAtRest) {

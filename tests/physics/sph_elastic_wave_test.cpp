@@ -1,4 +1,4 @@
-// MODEL.md §9: the elastic wave speed matches c_l = sqrt((K + 4μ/3)/ρ).
+// docs/model.md §9: the elastic wave speed matches c_l = sqrt((K + 4μ/3)/ρ).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// MODEL.md §9: a 1D compaction (piston) front obeys the jump conditions with p = Σ(φ):
+// docs/model.md §9: a 1D compaction (piston) front obeys the jump conditions with p = Σ(φ):
 //   ρ1 (u_s − u_p) = ρ0 u_s   and   Σ(φ1) = ρ0 u_s u_p.
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ namespace {
 // u_e ≈ p_e/(ρ0 c). Across the compaction front itself the jump conditions are then
 //   ρ1 (u_s − u_p) = ρ_e (u_s − u_e),   Σ(φ1) − p_e = ρ_e (u_s − u_e)(u_p − u_e),
 // asserted to 3 % (front width ~3 h against 32 mm of travel; plateau still settling by ~1 %).
-// MODEL.md's two-state form (p_e, u_e → 0) differs from these by p_e/Σ(φ1) ≈ 11 % in momentum
+// docs/model.md's two-state form (p_e, u_e → 0) differs from these by p_e/Σ(φ1) ≈ 11 % in momentum
 // and by u_e/u_p ≈ 3 % in mass at u_p = 1 m/s; it is asserted with those margins (15 %, 5 %).
 TEST(PistonCompaction, FrontObeysJumpConditions) {
   MaterialParameters m = material_preset(kDefaultMaterialPreset);
@@ -116,7 +116,7 @@ TEST(PistonCompaction, FrontObeysJumpConditions) {
   EXPECT_NEAR((compressive_strength(phi1, m) - p_e) /
                   (rho_e * (shock_speed - u_e) * (piston_speed - u_e)),
               1.0, 0.03);
-  // MODEL.md §9's two-state form: ρ1 (u_s − u_p) = ρ0 u_s and Σ(φ1) = ρ0 u_s u_p.
+  // docs/model.md §9's two-state form: ρ1 (u_s − u_p) = ρ0 u_s and Σ(φ1) = ρ0 u_s u_p.
   EXPECT_NEAR(rho1 * (shock_speed - piston_speed) / (rho0 * shock_speed), 1.0, 0.05);
   EXPECT_NEAR(compressive_strength(phi1, m) / (rho0 * shock_speed * piston_speed), 1.0, 0.15);
   // The plateau is steady.

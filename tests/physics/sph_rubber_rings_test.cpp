@@ -1,4 +1,4 @@
-// MODEL.md §9: colliding elastic rubber rings (Monaghan 2000; Gray, Monaghan & Swift 2001)
+// docs/model.md §9: colliding elastic rubber rings (Monaghan 2000; Gray, Monaghan & Swift 2001)
 // rebound intact when the tensile-instability correction is on.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Fragment kinematics and the four populations (MODEL.md §6) and the energy budget (MODEL.md §7)
+// Fragment kinematics and the four populations (docs/model.md §6) and the energy budget (docs/model.md §7)
 // on particle sets whose answers are known in closed form.
 #include <gtest/gtest.h>
 
@@ -251,7 +251,7 @@ TEST(EnergyBudget, HeadOnBodiesInBothFrames) {
 }
 
 TEST(EnergyBudget, SpinOfTheBodiesIsInitialEnergy) {
-  // MODEL.md §7: the initial energy includes the bodies' spin, carried by particle velocities.
+  // docs/model.md §7: the initial energy includes the bodies' spin, carried by particle velocities.
   ParticleSet initial;
   add_particle(initial, {-0.01, 0, 0}, {0, -1, 0}, 1.0, 0.35);
   add_particle(initial, {0.01, 0, 0}, {0, 1, 0}, 1.0, 0.35);

@@ -1,5 +1,5 @@
 // The fast fragment finder (hashed cells + union-find) against the slow, obvious one: an O(N²)
-// flood fill over all pairs (DESIGN.md §5, MODEL.md §9). Both number fragments by their first
+// flood fill over all pairs (docs/design.md §7, docs/model.md §9). Both number fragments by their first
 // particle, so the labels must agree exactly, not just up to renaming.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// One synthetic final state per row of the paper's Table 3 (seed §4.3; MODEL.md §9, last item),
+// One synthetic final state per row of the paper's Table 3 (seed §4.3; docs/model.md §9, last item),
 // run through the whole analysis: fragment finder, populations, classifier. Target 1000 and
 // projectile 300 particles of equal mass, so m_t = 1000 m, m_p = 300 m, and the default
 // tolerances read: masses equal within 1 % (10 particles of m_t), debris absent below

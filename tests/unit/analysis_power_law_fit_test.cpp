@@ -1,4 +1,4 @@
-// The power-law fit of the cumulative mass distribution (MODEL.md §6): recovery of a known κ
+// The power-law fit of the cumulative mass distribution (docs/model.md §6): recovery of a known κ
 // from fragments sampled from a known distribution, the definition of m_cum on a hand-worked
 // example, and the validity rule.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 14, item 10: property-based fuzzing of the spec JSON parser + validator and of the query
+// Property-based fuzzing of the spec JSON parser + validator and of the query
 // filter parser (with the daemon's catalogue behind it). Seeds are the corpus under
 // tests/fuzz/corpus/; a deterministic mutator (tests/fuzz/mutator.hpp) derives new inputs for a
 // time budget: FOURPOP_FUZZ_SECONDS per target (default 2, so the suite stays quick), seed
@@ -97,7 +97,7 @@ TEST(FuzzProperties, CatalogueRangesWithAnyDoubles) {
 }
 
 // The properties catch what they are meant to: the inputs that once broke the parsers hold them now.
-TEST(FuzzProperties, TheIssueInputsHoldTheProperties) {
+TEST(FuzzProperties, InputsThatOnceBrokeTheParsersHoldTheProperties) {
   for (const char* input : {R"({"velocity_mps": 1,})", R"({"velocity_mps": 1, "velocity_mps": 2})",
                             R"({"velocity_mps": NaN})", R"({"velocity_mps": 1e999})"})
     EXPECT_EQ(check_spec_json(input), "") << input;

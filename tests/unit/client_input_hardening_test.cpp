@@ -1,4 +1,4 @@
-// Issue 14, client side: numbers on the command line are decimal (no hex, no empty value, no
+// Client-side input edges: numbers on the command line are decimal (no hex, no empty value, no
 // inf/nan), --spacing 0 is refused, --filter takes ±inf as an open end and refuses NaN, and spec
 // files are capped and must be regular files. Each test failed before the fix.
 #include <sys/stat.h>

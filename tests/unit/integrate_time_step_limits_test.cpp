@@ -1,4 +1,4 @@
-// MODEL.md §4, the Courant signal speed: c_l, or on the compaction branch the plastic wave speed
+// docs/model.md §4, the Courant signal speed: c_l, or on the compaction branch the plastic wave speed
 // sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s) where that is larger.
 #include <gtest/gtest.h>
 

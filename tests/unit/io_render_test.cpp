@@ -19,9 +19,9 @@ namespace fs = std::filesystem;
 constexpr double kMatrixDensity = 2000.0;  // ρ_s, kg/m³
 constexpr double kSpacing = 0.004;         // Δx, m
 constexpr double kRadius = 0.04;           // m
-constexpr double kSmoothingPerSpacing = 1.2;  // h = 1.2 Δx (MODEL.md §4)
+constexpr double kSmoothingPerSpacing = 1.2;  // h = 1.2 Δx (docs/model.md §4)
 
-// Lattice points of spacing Δx inside a sphere (MODEL.md §5), with m = φ ρ_s Δx³, ρ = φ ρ_s.
+// Lattice points of spacing Δx inside a sphere (docs/model.md §5), with m = φ ρ_s Δx³, ρ = φ ρ_s.
 void add_lattice_sphere(ParticleSet& particles, double centre_x, double filling_factor,
                         BodyId body) {
   const int k = static_cast<int>(std::ceil(kRadius / kSpacing));

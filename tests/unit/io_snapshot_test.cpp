@@ -96,12 +96,12 @@ TEST_F(SnapshotTest, DerivedDatasetsFollowTheModel) {
   write_snapshot(directory_.string(), 0, 0.0, particles, material);
   const std::string h5 = snapshot_path(directory_.string(), 0);
 
-  // φ = ρ/ρ_s (MODEL.md §5); a single division, so exact.
+  // φ = ρ/ρ_s (docs/model.md §5); a single division, so exact.
   const auto phi = read_snapshot_dataset(h5, "filling_factor");
   ASSERT_EQ(phi.size(), particles.size());
   for (std::size_t i = 0; i < phi.size(); ++i) EXPECT_EQ(phi[i], (700.0 + i) / 2000.0);
 
-  // Tensor6 order xx xy xz yy yz zz, with S_zz = −S_xx − S_yy (traceless, MODEL.md §2).
+  // Tensor6 order xx xy xz yy yz zz, with S_zz = −S_xx − S_yy (traceless, docs/model.md §2).
   const auto stress = read_snapshot_dataset(h5, "deviatoric_stress");
   ASSERT_EQ(stress.size(), 6 * particles.size());
   for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -202,7 +202,7 @@ TEST_F(SnapshotTest, ReadErrorsNameThePathAndTheProblem) {
   }
 }
 
-// Several simulations run in one process (DESIGN.md §4), so concurrent snapshots must neither
+// Several simulations run in one process (docs/design.md §7), so concurrent snapshots must neither
 // crash nor mix up their files.
 TEST_F(SnapshotTest, ConcurrentWritersAndReadersKeepTheirOwnFiles) {
   constexpr int kThreads = 4;

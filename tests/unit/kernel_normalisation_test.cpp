@@ -1,4 +1,4 @@
-// MODEL.md §9: the kernel integrates to one and its gradient is antisymmetric.
+// docs/model.md §9: the kernel integrates to one and its gradient is antisymmetric.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -109,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest,
                          [](const auto& info) { return std::string(kernel_name(info.param)); });
 
 TEST(Kernel, CubicSplineNormalisationIsOneOverPiHCubed) {
-  // MODEL.md §4: W(0, h) = 1/(π h³) for M4.
+  // docs/model.md §4: W(0, h) = 1/(π h³) for M4.
   const double h = 0.01;
   EXPECT_DOUBLE_EQ(SmoothingKernel(KernelType::cubic_spline).value(0, h),
                    1.0 / (std::numbers::pi * h * h * h));

@@ -1,4 +1,4 @@
-// MODEL.md §3 and §9 (material): the calibrated SiO2 porosity model.
+// docs/model.md §3 and §9 (material): the calibrated SiO2 porosity model.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@ namespace {
 const MaterialParameters kSio2 = material_preset(kDefaultMaterialPreset);
 const CompactionLimit kDenseEnd = compaction_limit(kSio2);
 
-// The table of MODEL.md §3 quotes 4 significant figures (3 where it prints 3), so the relative
+// The table of docs/model.md §3 quotes 4 significant figures (3 where it prints 3), so the relative
 // tolerance is half a unit in the last quoted digit.
 void expect_sig_figs(double actual, double quoted, int figures) {
   const double tolerance = 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(quoted))) - figures + 1);
@@ -146,7 +146,7 @@ TEST(SironoPorosity, LoadUnloadReloadInTension) {
   EXPECT_EQ(path.go(0.299).regime, PorosityRegime::plastic_expansion);
 }
 
-// MODEL.md §3, the dense end: φ_t is where Σ becomes stiffer than the branch through it.
+// docs/model.md §3, the dense end: φ_t is where Σ becomes stiffer than the branch through it.
 TEST(SironoPorosity, CompactionEndsWhereSigmaOutgrowsTheElasticBranch) {
   const double phi_t = kDenseEnd.filling_factor;
   EXPECT_GT(phi_t, 0.55);
@@ -164,7 +164,7 @@ TEST(SironoPorosity, CompactionEndsWhereSigmaOutgrowsTheElasticBranch) {
                                                          kSio2)));
 }
 
-// MODEL.md §3: loading 0.35 → 0.75 and back, in small and large increments: p monotone in
+// docs/model.md §3: loading 0.35 → 0.75 and back, in small and large increments: p monotone in
 // loading, continuous, finite, elastic unloading from above φ_max; the history as §3 says.
 TEST(SironoPorosity, LoadThroughTheDenseEndAndUnloadInSmallAndLargeIncrements) {
   const double phi_t = kDenseEnd.filling_factor;
@@ -245,7 +245,7 @@ TEST(SironoPorosity, ElasticEnergyIsThePressureWorkAlongTheBranch) {
 }
 
 TEST(SironoPorosity, ImplicitResetDiffersFromExplicitByUnderOnePercent) {
-  // MODEL.md §3: evaluating K at φ instead of φ0′ changes K by under 1 %.
+  // docs/model.md §3: evaluating K at φ instead of φ0′ changes K by under 1 %.
   const double phi = 0.42, p = compressive_strength(phi, kSio2);
   const double implicit = reference_filling_factor_through(phi, p, kSio2);
   EXPECT_LT(std::abs(bulk_modulus(implicit, kSio2) / bulk_modulus(phi, kSio2) - 1), 0.01);

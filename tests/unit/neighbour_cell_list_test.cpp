@@ -1,4 +1,4 @@
-// MODEL.md §9: neighbour search equal to brute force, on random, lattice and spread-out sets.
+// docs/model.md §9: neighbour search equal to brute force, on random, lattice and spread-out sets.
 #include <gtest/gtest.h>
 
 #include <algorithm>

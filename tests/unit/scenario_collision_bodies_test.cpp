@@ -1,4 +1,4 @@
-// MODEL.md §5: lattice spheres, placement, velocities, spin, per-particle initial state.
+// docs/model.md §5: lattice spheres, placement, velocities, spin, per-particle initial state.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,7 +22,7 @@ CollisionSpec paper_spec(double r_t, double r_p, double phi_t, double phi_p) {
   return s;
 }
 
-// MODEL.md §1: a count within 0.1 % of the paper's is right (the exact count depends on how the
+// docs/model.md §1: a count within 0.1 % of the paper's is right (the exact count depends on how the
 // lattice meets the sphere).
 TEST(CollisionBodies, PaperParticleCountsWithinOnePerMille) {
   const std::vector<Vec3> target = lattice_sphere(0.10, 0.0026, kTargetLatticeOffset);
@@ -33,7 +33,7 @@ TEST(CollisionBodies, PaperParticleCountsWithinOnePerMille) {
   EXPECT_NEAR(double(small.size()), 1905.0, 1.905);
 }
 
-// Masses N·φ ρ_s Δx³ against MODEL.md §1's table, to one unit of its last quoted digit: the
+// Masses N·φ ρ_s Δx³ against docs/model.md §1's table, to one unit of its last quoted digit: the
 // table truncates (the paper's own 238,238 particles at φ = 0.55 give 4.606 kg, quoted 4.60).
 TEST(CollisionBodies, PaperMassesToTheTablesDigits) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);

@@ -1,4 +1,4 @@
-// The v1 API contract: spec files round-trip through protobuf JSON with DESIGN.md §3's names,
+// The v1 API contract: spec files round-trip through protobuf JSON with docs/design.md §6's names,
 // and the proto <-> domain mapping keeps every value.
 #include <gtest/gtest.h>
 
@@ -52,7 +52,7 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
                        "tensile_correction_pairs": "all"}})");
   const CollisionSpec spec = api::from_proto(message);
   EXPECT_DOUBLE_EQ(spec.target.angular_velocity_radps[2], 2.5);
-  EXPECT_DOUBLE_EQ(spec.lattice_spacing_m, 0.0026);  // absent -> MODEL.md §5 default
+  EXPECT_DOUBLE_EQ(spec.lattice_spacing_m, 0.0026);  // absent -> docs/model.md §5 default
   EXPECT_EQ(spec.material.preset, "sio2-geretshauser2010");
   EXPECT_DOUBLE_EQ(spec.material.overrides.at("bulk_modulus_rbd_pa"), 5000);
   EXPECT_DOUBLE_EQ(spec.numerics.smoothing_length_factor, 1.3);
@@ -114,7 +114,7 @@ namespace fourpop {
 namespace {
 
 TEST(ApiContract, AnUnsetEndTimeStaysAutomaticAndSettlingFieldsMap) {
-  // No end_time_s: the automatic cap (MODEL.md §8), not 0; the canonical form keeps it unset.
+  // No end_time_s: the automatic cap (docs/model.md §8), not 0; the canonical form keeps it unset.
   const v1::CollisionSpec message = api::spec_from_json(
       R"({"target": {"radius_m": 0.02, "filling_factor": 0.35},
           "projectile": {"radius_m": 0.012, "filling_factor": 0.35}, "velocity_mps": 1,

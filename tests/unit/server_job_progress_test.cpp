@@ -1,4 +1,4 @@
-// Issue 14, item 9: progress rows are throttled while a job runs, so a finished job used to keep
+// Progress rows are throttled while a job runs, so a finished job used to keep
 // whatever step was stored last (a 153-step job showed step 0 or 1). Now a SUCCEEDED job stores
 // its outcome's step count and a FAILED job the last step its run reported.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 14, spec JSON and spec validation: trailing commas, duplicate keys, bare NaN and 1e999
+// Spec JSON and spec validation at their edges: trailing commas, duplicate keys, bare NaN and 1e999
 // are refused naming the key, line and column; an explicit lattice spacing of 0 is refused while
 // an unset one takes the default; names echoed in errors are capped.
 #include <gtest/gtest.h>

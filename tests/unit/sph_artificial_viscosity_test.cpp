@@ -1,4 +1,4 @@
-// MODEL.md §4, artificial viscosity, and the Balsara (1995) switch of docs/numerics.md.
+// docs/model.md §4, artificial viscosity, and the Balsara (1995) switch of docs/numerics.md.
 #include <gtest/gtest.h>
 
 #include "fourpop/sph/artificial_viscosity.hpp"

@@ -1,4 +1,4 @@
-// MODEL.md §2 and §9: a stress carried by a rigid rotation co-rotates exactly, through the
+// docs/model.md §2 and §9: a stress carried by a rigid rotation co-rotates exactly, through the
 // stress-rate function and through the SPH velocity gradient that feeds it.
 #include <gtest/gtest.h>
 
@@ -87,7 +87,7 @@ TEST(VonMises, FactorUsesHalfSSAsJ2) {
   EXPECT_DOUBLE_EQ(von_mises_factor(1e4, std::numeric_limits<double>::infinity()), 1.0);
 }
 
-// MODEL.md §3: an increment that carries sqrt(3 J2) to 2Y ends on the yield surface with the
+// docs/model.md §3: an increment that carries sqrt(3 J2) to 2Y ends on the yield surface with the
 // radial return, at Y/2 with the squared factor (which is why that one needs tiny steps).
 TEST(VonMises, RadialReturnLandsOnTheYieldSurfaceAtAnyOvershoot) {
   const double y = 735.0;  // Y(0.35), Pa

@@ -1,6 +1,6 @@
 // The integrator's fast path (solid_body_rates on a half Verlet list with a skin) against the
 // full-list reference functions (continuity_and_velocity_gradient, stress_rates_and_stress_terms,
-// momentum_equation), which state the equations of MODEL.md §4 directly: with and without the
+// momentum_equation), which state the equations of docs/model.md §4 directly: with and without the
 // Balsara switch, with prescribed particles, on a sheared, compressed and partly tensile state
 // so that every term (viscosity, artificial stress, Jaumann rotation) is active.
 #include <gtest/gtest.h>

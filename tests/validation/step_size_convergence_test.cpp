@@ -41,7 +41,7 @@ void print(const char* label, const Outcome& o) {
 // energy budget's own time-integration error is 1e-5 of it, tests/physics/
 // sph_energy_channels_test.cpp). Measured at 17.5 m/s to 0.3 s: φ1 0.45700 against 0.45687,
 // dissipated energy equal to 6 figures. The mean step must be at least half the mean Courant limit
-// of the run's own states (MODEL.md §4: no accuracy limit beyond Courant is needed).
+// of the run's own states (docs/model.md §4: no accuracy limit beyond Courant is needed).
 void expect_converged(double velocity, double cap) {
   const Outcome coarse = run_collision(paper_geometry(velocity, cap, 0.3), {}, {});
   const Outcome fine = run_collision(paper_geometry(velocity, cap, 0.15), {}, {});

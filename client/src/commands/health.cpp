@@ -1,5 +1,5 @@
 // fourpop health: is fourpopd up and serving? The project's own probe (no grpc_health_probe on
-// Debian 12, TOOLCHAIN.md).
+// Debian 12, docs/toolchain.md).
 #include <chrono>
 #include <memory>
 

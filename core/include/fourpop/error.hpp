@@ -1,5 +1,5 @@
 #pragma once
-// Errors raised by the core. The daemon maps them to gRPC codes at its edge (DESIGN.md §4):
+// Errors raised by the core. The daemon maps them to gRPC codes at its edge (docs/design.md §7):
 // SpecError -> INVALID_ARGUMENT, SimulationError -> the job FAILS with its message,
 // Cancelled -> the job is CANCELLED.
 #include <stdexcept>

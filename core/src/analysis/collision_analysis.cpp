@@ -100,7 +100,7 @@ std::map<std::string, std::string> analysis_choices(const AnalysisOptions& o) {
        "a run stopped by its cap before it settled has broad class UNRESOLVED, Guttler type "
        "unspecified; the reason says why it was not settled and what the populations read as"},
       {"classification.f3_broad_class",
-       "F3 has m1 > m_t, so its broad class is STICKING (MODEL.md §8 defines broad classes by m1 "
+       "F3 has m1 > m_t, so its broad class is STICKING (docs/model.md §8 defines broad classes by m1 "
        "vs m_t)"},
   };
 }
@@ -182,7 +182,7 @@ Outcome analyse_collision(const SimulationResult& result, const AnalysisOptions&
   in.projectile_filling_factor = before.filling_factor[1];
   o.classification = classify_outcome(in, options.tolerances);
 
-  // MODEL.md §8: a run whose cap came before it settled has no class yet. Its populations stand;
+  // docs/model.md §8: a run whose cap came before it settled has no class yet. Its populations stand;
   // the class they would read as is kept in the reason only. (A result that did not come from
   // the run loop, stop reason unspecified, is classified as it stands.)
   const SettlingResult& settling = result.settling;

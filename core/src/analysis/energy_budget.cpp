@@ -33,12 +33,12 @@ EnergyBudget energy_budget(const ParticleSet& initial, const ParticleSet& final_
                            const ParticleSet& removed, const PopulationAnalysis& populations,
                            const Vec3& v_cm) {
   EnergyBudget budget;
-  // MODEL.md §7, initial: kinetic energy of both bodies, translation and spin.
+  // docs/model.md §7, initial: kinetic energy of both bodies, translation and spin.
   budget.initial_j = kinetic_energy(initial, v_cm);
   budget.lab_initial_j = kinetic_energy(initial, Vec3{0, 0, 0});
   budget.removed_j = kinetic_energy(removed, v_cm);
 
-  // MODEL.md §7, final: Σ populations (translational + rotational + vibrational) + removed.
+  // docs/model.md §7, final: Σ populations (translational + rotational + vibrational) + removed.
   CompensatedSum final_cm;
   for (const Population* p : {&populations.largest, &populations.second, &populations.power_law,
                               &populations.sub_resolution}) {
@@ -55,7 +55,7 @@ EnergyBudget energy_budget(const ParticleSet& initial, const ParticleSet& final_
   budget.lab_final_j =
       kinetic_energy(final_particles, Vec3{0, 0, 0}) + kinetic_energy(removed, Vec3{0, 0, 0});
 
-  budget.dissipated_j = budget.initial_j - budget.final_j;           // MODEL.md §7
+  budget.dissipated_j = budget.initial_j - budget.final_j;           // docs/model.md §7
   budget.lab_dissipated_j = budget.lab_initial_j - budget.lab_final_j;
   return budget;
 }

@@ -17,7 +17,7 @@ constexpr double kSingularInertiaRatio = 1e-12;
 
 double population_radius(double mass_kg, double filling_factor_mean, double matrix_density) {
   if (mass_kg <= 0 || filling_factor_mean <= 0) return 0;
-  // MODEL.md §6, size: sphere of volume V = M / (φ ρ_s).
+  // docs/model.md §6, size: sphere of volume V = M / (φ ρ_s).
   const double volume = mass_kg / (filling_factor_mean * matrix_density);
   return std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
 }
@@ -93,7 +93,7 @@ FragmentProperties fragment_properties(const ParticleSet& ps,
     if (have_bodies && ps.body[i] == static_cast<std::uint8_t>(BodyId::projectile)) {
       projectile_mass += m;
     }
-    const double phi = ps.density[i] / matrix_density_kgpm3;  // MODEL.md §2, φ = ρ/ρ_s
+    const double phi = ps.density[i] / matrix_density_kgpm3;  // docs/model.md §2, φ = ρ/ρ_s
     mass_filling += m * phi;
     f.filling_factor_min = std::min(f.filling_factor_min, phi);
     f.filling_factor_max = std::max(f.filling_factor_max, phi);
@@ -113,7 +113,7 @@ FragmentProperties fragment_properties(const ParticleSet& ps,
   f.centre_of_mass_m = {ox + mx.value() / total, oy + my.value() / total, oz + mz.value() / total};
   const Vec3 v_lab{mvx.value() / total, mvy.value() / total, mvz.value() / total};
   for (int a = 0; a < 3; ++a) f.velocity_mps[a] = v_lab[a] - frame_velocity_mps[a];
-  // MODEL.md §6, translational energy ½ M V_cm².
+  // docs/model.md §6, translational energy ½ M V_cm².
   f.translational_energy_j =
       0.5 * total *
       (f.velocity_mps[0] * f.velocity_mps[0] + f.velocity_mps[1] * f.velocity_mps[1] +
@@ -133,7 +133,7 @@ FragmentProperties fragment_properties(const ParticleSet& ps,
     angular_momentum += m * r.cross(u);
     inertia += m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
-  // MODEL.md §6, rotational energy ½ Lᵀ I⁻¹ L, as a pseudo-inverse when I is singular.
+  // docs/model.md §6, rotational energy ½ Lᵀ I⁻¹ L, as a pseudo-inverse when I is singular.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(inertia);
   const Eigen::Vector3d lambda = eigen.eigenvalues();
   const Eigen::Vector3d l_axes = eigen.eigenvectors().transpose() * angular_momentum;
@@ -146,7 +146,7 @@ FragmentProperties fragment_properties(const ParticleSet& ps,
       f.inertia_singular = true;
     }
   }
-  // MODEL.md §6, vibrational = internal kinetic − rotational. ½LᵀI⁻¹L never exceeds the internal
+  // docs/model.md §6, vibrational = internal kinetic − rotational. ½LᵀI⁻¹L never exceeds the internal
   // kinetic energy (it is the energy of the best-fitting rigid rotation), so a negative
   // difference is round-off: clamp it, keeping their sum exact.
   const double internal = internal_kinetic.value();
@@ -171,7 +171,7 @@ PopulationAnalysis four_populations(const ParticleSet& particles, const Fragment
     p.label = f;
     result.fragments.push_back(p);
   }
-  // MODEL.md §6: sorted by fragment mass; ties broken so the order never depends on storage.
+  // docs/model.md §6: sorted by fragment mass; ties broken so the order never depends on storage.
   std::sort(result.fragments.begin(), result.fragments.end(),
             [](const FragmentProperties& a, const FragmentProperties& b) {
               if (a.mass_kg != b.mass_kg) return a.mass_kg > b.mass_kg;

@@ -104,7 +104,7 @@ Classification classify_outcome(const ClassificationInput& in, const Classificat
       c.transition = true;
       why << "m1 = m_t within " << t.mass_tolerance << ": sticking-fragmentation transition";
     } else if (grown) {
-      c.broad = BroadClass::sticking;  // MODEL.md §8: the largest fragment grew
+      c.broad = BroadClass::sticking;  // docs/model.md §8: the largest fragment grew
       const double accreted = (m1 - m_t) / m_p;
       if (m2 > 0 && in.power_law.mass_kg > 0 && accreted < t.accretion_fraction) {
         c.guttler = GuttlerType::f3;

@@ -67,7 +67,7 @@ void check_outcome_invariants(const Outcome& o, double initial_mass_kg) {
   check_population(o.power_law, "power_law");
   check_population(o.sub_resolution, "sub_resolution");
 
-  // Mass: MODEL.md §6 populations partition the final particles; removed ones are counted apart.
+  // Mass: docs/model.md §6 populations partition the final particles; removed ones are counted apart.
   CompensatedSum final_mass;
   for (const double m : {o.largest.mass_kg, o.second.mass_kg, o.power_law.mass_kg,
                          o.sub_resolution.mass_kg, o.removed_mass_kg}) {
@@ -142,7 +142,7 @@ void check_outcome_invariants(const Outcome& o, double initial_mass_kg) {
     }
   }
 
-  // Energy (MODEL.md §7): final is the population sum plus removed; dissipated the difference.
+  // Energy (docs/model.md §7): final is the population sum plus removed; dissipated the difference.
   const EnergyBudget& e = o.energy;
   for (const double v : {e.initial_j, e.final_j, e.lab_initial_j, e.lab_final_j, e.removed_j}) {
     if (!std::isfinite(v) || v < 0) violated("an energy is negative or not finite");

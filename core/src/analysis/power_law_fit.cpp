@@ -24,7 +24,7 @@ std::vector<CumulativeMassPoint> cumulative_mass_distribution(
   const double m_pw = total.value();
   CompensatedSum lighter;
   for (std::size_t k = 0; k < ascending.size();) {
-    // MODEL.md §6, m_cum(m_f) = Σ_{m < m_f} m / m_pw: equal masses share one point.
+    // docs/model.md §6, m_cum(m_f) = Σ_{m < m_f} m / m_pw: equal masses share one point.
     points.push_back({ascending[k], lighter.value() / m_pw});
     const double m_f = ascending[k];
     while (k < ascending.size() && ascending[k] == m_f) lighter += ascending[k++];

@@ -262,7 +262,7 @@ void draw_particles(Canvas& canvas, const ParticleSet& particles, double matrix_
     const int r0 = std::max(0, static_cast<int>(std::floor(row_centre - radius)));
     const int r1 = std::min(height - 1, static_cast<int>(std::ceil(row_centre + radius)));
     if (c0 > c1 || r0 > r1) continue;
-    // φ = ρ/ρ_s (MODEL.md §5).
+    // φ = ρ/ρ_s (docs/model.md §5).
     const Rgb colour = filling_factor_colour(particles.density[i] / matrix_density_kgpm3, options);
     for (int row = r0; row <= r1; ++row) {
       const double dy = (row + 0.5 - row_centre) * metres_per_sample;

@@ -198,13 +198,13 @@ void write_h5(const std::string& path, std::uint32_t index, double time_s,
       const auto& values = particles.*stored.member;
       for (std::size_t i = 0; i < n; ++i) buffer[i * columns + stored.column] = values[i];
     }
-    // MODEL.md §2: S is traceless, S_zz = −S_xx − S_yy.
+    // docs/model.md §2: S is traceless, S_zz = −S_xx − S_yy.
     if (name == "deviatoric_stress")
       for (std::size_t i = 0; i < n; ++i) buffer[i * 6 + 5] = -particles.sxx[i] - particles.syy[i];
     write_dataset(group.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, columns,
                   buffer.data(), path);
   }
-  // φ = ρ/ρ_s (MODEL.md §5), stored for viewers; read_snapshot takes φ from density.
+  // φ = ρ/ρ_s (docs/model.md §5), stored for viewers; read_snapshot takes φ from density.
   buffer.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     buffer[i] = particles.density[i] / material.matrix_density_kgpm3;

@@ -8,7 +8,7 @@ namespace {
 
 using P = MaterialParameters;
 
-// MODEL.md §3 table. Ranges are what keeps the model well defined (positive moduli and
+// docs/model.md §3 table. Ranges are what keeps the model well defined (positive moduli and
 // densities, filling factors in (0, 1)), not the calibrated values' uncertainty.
 constexpr std::array<MaterialParameterDeclaration, 12> kDeclarations{{
     {{"bulk_modulus_rbd_pa", "Pa", 0.0, 1e12, false, true, "K0, bulk modulus at φ_RBD"},

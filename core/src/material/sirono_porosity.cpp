@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kLn10 = std::numbers::ln10;
 
-// Σ formula of MODEL.md §3 without the extensions, for φ_min < φ < φ_max.
+// Σ formula of docs/model.md §3 without the extensions, for φ_min < φ < φ_max.
 double compressive_formula(double phi, const MaterialParameters& m) {
   const double u = (m.filling_factor_max - m.filling_factor_min) / (m.filling_factor_max - phi) - 1;
   return m.compressive_mean_pressure_pa * std::pow(u, m.compressive_power * kLn10);
@@ -72,14 +72,14 @@ std::pair<double, double> bracket_first_crossing(F f, double start, double first
 
 }  // namespace
 
-// MODEL.md §3, Σ(φ), with the constant extension below φ_min + ε and Σ = ∞ from φ_max on.
+// docs/model.md §3, Σ(φ), with the constant extension below φ_min + ε and Σ = ∞ from φ_max on.
 double compressive_strength(double phi, const MaterialParameters& m) {
   if (phi >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
   const double floor_phi = m.filling_factor_min + m.compressive_extension_width;
   return compressive_formula(std::max(phi, floor_phi), m);
 }
 
-// d/dφ of MODEL.md §3, Σ(φ).
+// d/dφ of docs/model.md §3, Σ(φ).
 double compressive_strength_slope(double phi, const MaterialParameters& m) {
   if (phi >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
   if (phi <= m.filling_factor_min + m.compressive_extension_width) return 0.0;
@@ -90,27 +90,27 @@ double compressive_strength_slope(double phi, const MaterialParameters& m) {
   return m.compressive_mean_pressure_pa * n * std::pow(u, n - 1) * width / (gap * gap);
 }
 
-// MODEL.md §3, T(φ) = −10^(a + b φ) Pa.
+// docs/model.md §3, T(φ) = −10^(a + b φ) Pa.
 double tensile_strength(double phi, const MaterialParameters& m) {
   return -std::pow(10.0, m.tensile_strength_offset + m.tensile_strength_slope * phi);
 }
 
-// MODEL.md §3, Y(φ) = sqrt(Σ(φ) |T(φ)|).
+// docs/model.md §3, Y(φ) = sqrt(Σ(φ) |T(φ)|).
 double shear_strength(double phi, const MaterialParameters& m) {
   return std::sqrt(compressive_strength(phi, m) * -tensile_strength(phi, m));
 }
 
-// MODEL.md §3, K(φ) = K0 (φ/φ_RBD)^γ.
+// docs/model.md §3, K(φ) = K0 (φ/φ_RBD)^γ.
 double bulk_modulus(double phi, const MaterialParameters& m) {
   return m.bulk_modulus_rbd_pa * std::pow(phi / m.filling_factor_rbd, m.bulk_modulus_exponent);
 }
 
-// MODEL.md §3, μ = (μ/K) K(φ).
+// docs/model.md §3, μ = (μ/K) K(φ).
 double shear_modulus(double phi, const MaterialParameters& m) {
   return m.shear_to_bulk_ratio * bulk_modulus(phi, m);
 }
 
-// MODEL.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1).
+// docs/model.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1).
 double elastic_pressure(double phi, double reference, const MaterialParameters& m) {
   return bulk_modulus(reference, m) * (phi / reference - 1.0);
 }
@@ -123,7 +123,7 @@ double elastic_energy_per_mass(double phi, double reference, const MaterialParam
   return bulk_modulus(reference, m) / m.matrix_density_kgpm3 * bracket;
 }
 
-// MODEL.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′, φc− solves p_el(φ) = T(φ) below it. Both
+// docs/model.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′, φc− solves p_el(φ) = T(φ) below it. Both
 // are recomputed together for every branch.
 PorosityHistory branch_history(double reference, const MaterialParameters& m) {
   PorosityHistory history{reference, std::numeric_limits<double>::infinity(), 0.0};
@@ -154,7 +154,7 @@ PorosityHistory branch_history(double reference, const MaterialParameters& m) {
   return history;
 }
 
-// MODEL.md §3, the implicit reset: K(φ0′)(φ/φ0′ − 1) = p solved for φ0′.
+// docs/model.md §3, the implicit reset: K(φ0′)(φ/φ0′ − 1) = p solved for φ0′.
 double reference_filling_factor_through(double phi, double pressure, const MaterialParameters& m) {
   if (pressure == 0) return phi;
   const double gamma = m.bulk_modulus_exponent;
@@ -176,7 +176,7 @@ double reference_filling_factor_through(double phi, double pressure, const Mater
   return safeguarded_newton(residual, lo, hi, guess);
 }
 
-// MODEL.md §3, the dense end: φ_t solves dΣ/dφ = K(φ0′)/φ0′ on Σ. Below φ_t Σ is the softer of
+// docs/model.md §3, the dense end: φ_t solves dΣ/dφ = K(φ0′)/φ0′ on Σ. Below φ_t Σ is the softer of
 // the two (the trial branch overshoots it: compaction), above it Σ is the stiffer (the trial
 // stays below it: elastic). Where no branch passes through (φ, Σ(φ)) the point is beyond φ_t.
 CompactionLimit compaction_limit(const MaterialParameters& m) {
@@ -201,7 +201,7 @@ CompactionLimit compaction_limit(const MaterialParameters& m) {
   return limit;
 }
 
-// MODEL.md §3, initial state: φ0′ = φ, p = 0.
+// docs/model.md §3, initial state: φ0′ = φ, p = 0.
 PorosityHistory initial_porosity_history(double phi, const MaterialParameters& m) {
   return branch_history(phi, m);
 }
@@ -225,8 +225,8 @@ std::optional<PorosityUpdate> plastic_update(double phi, double pressure, Porosi
 
 }  // namespace
 
-// MODEL.md §3, p(φ) with plastic history (Geretshauser et al. 2011, Eq. 7), with the dense end
-// of MODEL.md §3: compaction ends at φ_t (CompactionLimit).
+// docs/model.md §3, p(φ) with plastic history (Geretshauser et al. 2011, Eq. 7), with the dense end
+// of docs/model.md §3: compaction ends at φ_t (CompactionLimit).
 PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
                                const MaterialParameters& m, const CompactionLimit& limit) {
   std::optional<PorosityUpdate> plastic;

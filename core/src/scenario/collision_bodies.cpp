@@ -29,7 +29,7 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
                  const MaterialParameters& material) {
   const std::size_t first = particles.size();
   particles.resize(first + points.size());
-  const double density = filling_factor * material.matrix_density_kgpm3;  // MODEL.md §5, ρ = φ ρ_s
+  const double density = filling_factor * material.matrix_density_kgpm3;  // docs/model.md §5, ρ = φ ρ_s
   const double mass = density * spacing * spacing * spacing;             // m = φ ρ_s Δx³
   const PorosityHistory history = initial_porosity_history(filling_factor, material);
   const Vec3& w = angular_velocity;

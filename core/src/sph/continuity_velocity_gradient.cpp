@@ -25,7 +25,7 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
   const double* h = p.smoothing_length.data();
   double* gf = w.gradient_factor.data();
   double* tw = w.tensile_weight.data();
-  // MODEL.md §4: the artificial stress compares W(r) with W(Δp) at the particles' current
+  // docs/model.md §4: the artificial stress compares W(r) with W(Δp) at the particles' current
   // spacing Δp = (m/ρ)^(1/3), not the initial Δx: with h fixed, compacted pairs sit closer than
   // Δx, and a weight scaled to Δx grows several-fold and pushes compacted dust apart.
   double* spacing = w.spacing.data();
@@ -56,7 +56,7 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
         const double r2 = ratio * ratio;
         tw[k] = exponent_four ? r2 * r2 : std::pow(ratio, exponent);
       }
-      // MODEL.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij.
+      // docs/model.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij.
       const double c = -(m[j] / rho[j]) * factor;  // (v_i − v_j) carries the sign
       const double dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
       g[0] += c * dvx * dx;
@@ -72,7 +72,7 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
     VelocityGradient& out = w.velocity_gradient[i];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) out.g[a][b] = g[3 * a + b];
-    // MODEL.md §4, continuity: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇_i W_ij = −ρ_i tr(∇v)_i.
+    // docs/model.md §4, continuity: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇_i W_ij = −ρ_i tr(∇v)_i.
     rates.density_rate[i] = -rho[i] * (g[0] + g[4] + g[8]);
   }
 }

@@ -1,4 +1,4 @@
-// The integrator's fast path for the SPH right-hand sides (MODEL.md §4; docs/numerics.md,
+// The integrator's fast path for the SPH right-hand sides (docs/model.md §4; docs/numerics.md,
 // "Throughput"): the same equations as continuity_velocity_gradient.cpp, solid_body_rates.cpp and
 // momentum_equation.cpp, on a HALF Verlet list (each pair once, pairs the skin added beyond the
 // support 2h̄ skipped), with the per-particle fields gathered into one record and, without the
@@ -68,7 +68,7 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_
       const double dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
       PairSums& o = out[j];
       if constexpr (kGradient) {
-        // MODEL.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij; from j's side both
+        // docs/model.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij; from j's side both
         // v_ji and r_ji change sign, so the pair product P is shared and only m/ρ differs.
         const double P[9] = {F * dvx * dx, F * dvx * dy, F * dvx * dz, F * dvy * dx, F * dvy * dy,
                              F * dvy * dz, F * dvz * dx, F * dvz * dy, F * dvz * dz};
@@ -78,7 +78,7 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_
         }
       }
       if constexpr (kMomentum) {
-        // MODEL.md §4, momentum: every pair quantity is symmetric in i and j, the pair force
+        // docs/model.md §4, momentum: every pair quantity is symmetric in i and j, the pair force
         // antisymmetric (j gets −(m_i F)(…)·r_ij where i gets +(m_j F)(…)·r_ij).
         double mu;
         double viscosity =
@@ -207,7 +207,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
-    const double phi = rho / matrix_density;  // MODEL.md §2, φ = ρ/ρ_s
+    const double phi = rho / matrix_density;  // docs/model.md §2, φ = ρ/ρ_s
     const double bulk = bulk_modulus(phi, material);
     const double shear = material.shear_to_bulk_ratio * bulk;  // = shear_modulus(φ), one pow
     w.shear_modulus[i] = shear;
@@ -217,7 +217,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     g.x = p.x[i], g.y = p.y[i], g.z = p.z[i], g.h = p.smoothing_length[i];
     g.vx = p.vx[i], g.vy = p.vy[i], g.vz = p.vz[i];
     g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c;
-    // σ = −p I + S (MODEL.md §2), divided by ρ² for the momentum equation.
+    // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
     const double sxx = p.sxx[i], syy = p.syy[i], szz = -sxx - syy;
     const SymmetricTensor sigma{-p.pressure[i] + sxx, -p.pressure[i] + syy, -p.pressure[i] + szz,
                                 p.sxy[i],           p.sxz[i],           p.syz[i]};
@@ -229,7 +229,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
       r = artificial_stress(sigma, rho, options.tensile_epsilon);
     g.r[0] = r.xx, g.r[1] = r.yy, g.r[2] = r.zz, g.r[3] = r.xy, g.r[4] = r.xz, g.r[5] = r.yz;
     w.has_artificial_stress[i] = r.xx != 0 || r.yy != 0 || r.zz != 0 || r.xy != 0 || r.xz != 0 || r.yz != 0;
-    // MODEL.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
+    // docs/model.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
     g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
   }
 
@@ -240,7 +240,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     else run_pass<K, true, true>(half_list, f, threads, w);
   });
 
-  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (MODEL.md §2, §4).
+  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4).
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const PairSums& s = w.sums[i];
@@ -253,7 +253,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
       rates.sxx_rate[i] = rates.syy_rate[i] = rates.sxy_rate[i] = rates.sxz_rate[i] =
           rates.syz_rate[i] = 0;
     } else {
-      // MODEL.md §4, continuity: dρ_i/dt = −ρ_i tr(∇v)_i.
+      // docs/model.md §4, continuity: dρ_i/dt = −ρ_i tr(∇v)_i.
       rates.density_rate[i] = -p.density[i] * (g.g[0][0] + g.g[1][1] + g.g[2][2]);
       const Deviator dev{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
       const Deviator ds = jaumann_stress_rate(g, dev, w.shear_modulus[i]);

@@ -49,7 +49,7 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
       p.critical_compression[i] = update.history.critical_compression;
       p.critical_tension[i] = update.history.critical_tension;
     }
-    // MODEL.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor.
+    // docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor.
     const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
     const double f =
         von_mises_factor(second_invariant(s), shear_strength(phi, material), radial_return);

@@ -187,7 +187,7 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   Vec3 approach{0, 0, 0};
   {
     const double e0 = restitution(result.initial, {}, {1, 0, 0}, 1.0);  // = −(V_p − V_t)·x̂
-    approach = {e0 > 0 ? -1.0 : 1.0, 0, 0};  // MODEL.md §5: the collision axis is x
+    approach = {e0 > 0 ? -1.0 : 1.0, 0, 0};  // docs/model.md §5: the collision axis is x
   }
   // About 200 restitution samples over the run.
   const double restitution_interval = end / 200;

@@ -59,8 +59,8 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
-    const double phi = rho / matrix_density;  // MODEL.md §2, φ = ρ/ρ_s
-    // The moduli at the particle's current φ (MODEL.md §4, "the particle's current modulus").
+    const double phi = rho / matrix_density;  // docs/model.md §2, φ = ρ/ρ_s
+    // The moduli at the particle's current φ (docs/model.md §4, "the particle's current modulus").
     const double bulk = bulk_modulus(phi, material);
     const double shear = shear_modulus(phi, material);
     rates.sound_speed[i] = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
@@ -83,7 +83,7 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
       rates.sxz_rate[i] = ds.xz;
       rates.syz_rate[i] = ds.yz;
     }
-    // σ = −p I + S (MODEL.md §2), divided by ρ² for the momentum equation.
+    // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
     const SymmetricTensor sigma{-p.pressure[i] + s.xx, -p.pressure[i] + s.yy,
                                 -p.pressure[i] + s.zz(), s.xy, s.xz, s.yz};
     const double inv_rho2 = 1.0 / (rho * rho);

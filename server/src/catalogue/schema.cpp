@@ -231,7 +231,7 @@ INSERT INTO sweep_jobs (sweep_id, job_id, position)
   SELECT sweep_id, id, row_number() OVER (PARTITION BY sweep_id ORDER BY seq) - 1
   FROM jobs WHERE sweep_id IS NOT NULL;
 )sql",
-R"sql(-- Version 3: settled outcomes (MODEL.md §8). An outcome records whether it settled, when, why
+R"sql(-- Version 3: settled outcomes (docs/model.md §8). An outcome records whether it settled, when, why
 -- the run stopped and, when the cap came first, why it had not settled; broad_class gains
 -- UNRESOLVED. SQLite cannot alter a CHECK, so outcomes is rebuilt; fragments and provenance
 -- reference it and are rebuilt with it (foreign keys stay on: children are created against the

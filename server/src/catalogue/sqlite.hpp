@@ -81,7 +81,7 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
-// BEGIN IMMEDIATE ... COMMIT, rolled back if not committed (TOOLCHAIN.md: a deferred write
+// BEGIN IMMEDIATE ... COMMIT, rolled back if not committed (docs/toolchain.md: a deferred write
 // transaction in WAL mode fails at once with "database is locked").
 class WriteTransaction {
  public:

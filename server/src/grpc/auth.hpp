@@ -1,5 +1,5 @@
 #pragma once
-// Bearer-token authentication of fourpopd's API (TOOLCHAIN.md, gRPC behaviour in 1.51).
+// Bearer-token authentication of fourpopd's API (docs/toolchain.md, gRPC behaviour in 1.51).
 //
 // Over plain loopback the handlers check the "authorization: Bearer <token>" metadata themselves
 // (an AuthMetadataProcessor on InsecureServerCredentials aborts the process). Over TLS a

@@ -41,7 +41,7 @@ grpc::Status status(grpc::StatusCode code, const char* what) {
   return {code, bounded_error_message(what)};
 }
 
-// Runs a handler body and maps the domain's exceptions onto status codes (DESIGN.md §4).
+// Runs a handler body and maps the domain's exceptions onto status codes (docs/design.md §7).
 template <typename Body>
 grpc::Status guarded(const char* method, Body&& body) {
   try {

@@ -174,7 +174,7 @@ CollisionSpec from_proto(const v1::CollisionSpec& message) {
   spec.projectile = from_proto(message.projectile());
   spec.velocity_mps = message.velocity_mps();
   spec.impact_parameter_m = message.impact_parameter_m();
-  // Unset means the default (MODEL.md §5: 2.6 mm, the paper's resolution); an explicit 0 is
+  // Unset means the default (docs/model.md §5: 2.6 mm, the paper's resolution); an explicit 0 is
   // kept so that validate_spec refuses it instead of silently running at 2.6 mm.
   if (message.has_lattice_spacing_m()) spec.lattice_spacing_m = message.lattice_spacing_m();
   // Unset: the automatic cap (analysis/settling.hpp, default_end_time_cap_s).
@@ -357,7 +357,7 @@ v1::CollisionSpec spec_from_json(const std::string& json) {
 
 std::string to_json(const google::protobuf::Message& message, bool pretty) {
   google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;  // snake_case, DESIGN.md §3
+  options.preserve_proto_field_names = true;  // snake_case, docs/design.md §6
   options.always_print_primitive_fields = true;  // an absent population prints its zeros
   options.add_whitespace = pretty;
   std::string out;

@@ -1,5 +1,5 @@
 #pragma once
-// The mapping between the v1 protobuf API and the core's plain C++ types (DESIGN.md §1: the
+// The mapping between the v1 protobuf API and the core's plain C++ types (docs/design.md §2: the
 // core never sees protobuf). Shared by the daemon's gRPC adapter and `fourpop run`.
 #include <string>
 
@@ -22,7 +22,7 @@ v1::Outcome to_proto(const Outcome& outcome);
 // field or a value of the wrong type.
 v1::CollisionSpec spec_from_json(const std::string& json);
 
-// Protobuf JSON with snake_case field names (DESIGN.md §3); `pretty` adds indentation.
+// Protobuf JSON with snake_case field names (docs/design.md §6); `pretty` adds indentation.
 std::string to_json(const google::protobuf::Message& message, bool pretty = true);
 
 // The canonical form of a spec, the identity of a run: every default resolved (numerics and the

@@ -1,5 +1,5 @@
 #pragma once
-// The job model of fourpopd (DESIGN.md §3): a collision spec waiting for, running in, or finished
+// The job model of fourpopd (docs/design.md §6): a collision spec waiting for, running in, or finished
 // by a worker. States: QUEUED -> RUNNING -> SUCCEEDED | FAILED | CANCELLED, and RUNNING -> QUEUED
 // when the daemon stops (or restarts after a crash) while the job runs.
 #include <cstdint>
@@ -51,7 +51,7 @@ struct JobEvent {
   std::string reason;
 };
 
-// Domain errors the gRPC adapter maps onto status codes (DESIGN.md §4).
+// Domain errors the gRPC adapter maps onto status codes (docs/design.md §7).
 class NotFound : public std::runtime_error {  // -> NOT_FOUND
  public:
   using std::runtime_error::runtime_error;

@@ -1,5 +1,5 @@
 #pragma once
-// From the final particle state to the four-population outcome (MODEL.md §6–§8): label fragments
+// From the final particle state to the four-population outcome (docs/model.md §6–§8): label fragments
 // (friends_of_friends), sort them into populations (four_populations), fit the power-law
 // population (power_law_fit), account for energy (energy_budget) and mass transfer
 // (mass_transfer), classify (guttler_classes), and check the invariants (outcome_invariants).
@@ -22,10 +22,10 @@ struct AnalysisOptions {
   double linking_length_m = 0;  // friends-of-friends linking length, m (> 0)
   PowerLawFitOptions power_law_fit;
   ClassificationTolerances tolerances;
-  double filling_factor_bin_width = 0.01;  // power-law φ histogram (MODEL.md §6)
+  double filling_factor_bin_width = 0.01;  // power-law φ histogram (docs/model.md §6)
 };
 
-// MODEL.md §6 default: linking_length_factor · h with h the largest smoothing length (h is half
+// docs/model.md §6 default: linking_length_factor · h with h the largest smoothing length (h is half
 // the kernel support, so the default factor 2 links exactly the particles that still interact).
 // Throws SpecError("numerics.linking_length_factor") when the product is not positive.
 double linking_length(const ParticleSet& particles, const Numerics& numerics);

@@ -1,5 +1,5 @@
 #pragma once
-// Energy accounting (MODEL.md §7). Initial: kinetic energy of both bodies at t = 0 (translation
+// Energy accounting (docs/model.md §7). Initial: kinetic energy of both bodies at t = 0 (translation
 // and spin, both carried by the particle velocities). Final: Σ over the four populations of
 // translational + rotational + vibrational energy, plus the removed particles' kinetic energy.
 // Dissipated = initial − final. Reported in the centre-of-mass frame (the one that matters for

@@ -1,5 +1,5 @@
 #pragma once
-// The four populations of MODEL.md §6 (seed §4.2): fragments sorted by mass into the largest
+// The four populations of docs/model.md §6 (seed §4.2): fragments sorted by mass into the largest
 // fragment, the second largest (only if it has more than one SPH particle), the power-law
 // population (every other fragment of >= 2 particles) and the sub-resolution population (every
 // single-particle fragment). Velocities and energies are in a frame given by the caller: the
@@ -36,7 +36,7 @@ struct FragmentProperties {
   std::uint32_t first_particle_id = 0;  // smallest ParticleSet::id among its members (tie-break)
 };
 
-// MODEL.md §6, fragment energies; `frame_velocity_mps` is subtracted from every particle velocity.
+// docs/model.md §6, fragment energies; `frame_velocity_mps` is subtracted from every particle velocity.
 FragmentProperties fragment_properties(const ParticleSet& particles,
                                        std::span<const std::uint32_t> members,
                                        const Vec3& frame_velocity_mps, double matrix_density_kgpm3);

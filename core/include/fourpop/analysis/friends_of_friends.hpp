@@ -1,5 +1,5 @@
 #pragma once
-// The fragment LABELLER (MODEL.md §6): friends-of-friends on particle positions. Two particles
+// The fragment LABELLER (docs/model.md §6): friends-of-friends on particle positions. Two particles
 // closer than the linking length are friends; a fragment is a connected component of the
 // friendship graph. The population classifier (four_populations, guttler_classes) is separate.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The CLASSIFIER (MODEL.md §8; seed §4.3, Table 3): maps the four populations onto the broad
+// The CLASSIFIER (docs/model.md §8; seed §4.3, Table 3): maps the four populations onto the broad
 // classes (STICKING / BOUNCING / FRAGMENTATION) and the Güttler et al. (2010) types. A pure
 // function of the populations, the bodies before the collision and named tolerances; the fragment
 // labeller (friends_of_friends) knows nothing of it.

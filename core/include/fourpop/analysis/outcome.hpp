@@ -1,6 +1,6 @@
 #pragma once
 // The plain C++ form of fourpop.v1.Outcome (proto/fourpop/v1/collision.proto): the
-// four-population record of one collision (MODEL.md §6–§8). Field meanings and units are those
+// four-population record of one collision (docs/model.md §6–§8). Field meanings and units are those
 // of the proto; the daemon and the CLI map this onto the message one to one.
 #include <cstdint>
 #include <map>
@@ -44,7 +44,7 @@ struct FillingFactorHistogram {
   std::vector<double> mass_kg;
 };
 
-// unresolved: the run reached its cap before it settled (MODEL.md §8); populations still hold.
+// unresolved: the run reached its cap before it settled (docs/model.md §8); populations still hold.
 enum class BroadClass { unspecified, sticking, bouncing, fragmentation, unresolved };
 enum class GuttlerType {
   unspecified, s1_s3, s4, b1, b2, f1, f2, f3,
@@ -111,7 +111,7 @@ struct Outcome {
   std::uint64_t final_particles = 0;
   Provenance provenance;
   std::vector<FragmentRecord> fragments;  // fragments of >= 2 particles, by mass, descending
-  // Settling (MODEL.md §8): whether the populations had settled when the run stopped.
+  // Settling (docs/model.md §8): whether the populations had settled when the run stopped.
   bool settled = false;
   double settled_time_s = 0;  // s; 0 when not settled
   StopReason stop_reason = StopReason::unspecified;

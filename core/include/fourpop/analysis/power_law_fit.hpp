@@ -1,5 +1,5 @@
 #pragma once
-// The power-law population's cumulative mass distribution and its fit (MODEL.md §6):
+// The power-law population's cumulative mass distribution and its fit (docs/model.md §6):
 //   m_cum(m_f) = Σ_{m < m_f} m / m_pw,  fitted by  m_cum = (m̂_f / μ_pw)^κ,
 // with m̂_f = m_f / m_pw and μ_pw the most massive member over m_pw. μ_pw is fixed by that
 // definition, so κ is the one free parameter: a least-squares slope through the model's anchor

@@ -1,5 +1,5 @@
 #pragma once
-// Settling detection (MODEL.md §8: an outcome is only an outcome once it has settled). Pure logic
+// Settling detection (docs/model.md §8: an outcome is only an outcome once it has settled). Pure logic
 // on a particle set and the history of earlier checks, so it can be tested on synthetic states;
 // the run loop (sph/simulation.cpp) calls it every `check_interval_s` of simulated time.
 //
@@ -33,7 +33,7 @@ struct SettlingCriteria {
   double linking_length_m = 0;  // friends-of-friends linking length, m
 };
 
-// MODEL.md §3 moduli: c_l = sqrt((K + 4μ/3)/ρ) of a body at rest at its initial filling factor.
+// docs/model.md §3 moduli: c_l = sqrt((K + 4μ/3)/ρ) of a body at rest at its initial filling factor.
 double longitudinal_sound_speed_mps(double filling_factor, const MaterialParameters& m);
 
 // Longitudinal sound crossing time of the larger body's diameter, s (the largest fragment is at

@@ -1,6 +1,6 @@
 #pragma once
 // Second-order kick–drift–kick (velocity Verlet) integrator with one rate evaluation per step and
-// an adaptive, rejectable step (MODEL.md §4; docs/numerics.md). ρ and S are integrated like v:
+// an adaptive, rejectable step (docs/model.md §4; docs/numerics.md). ρ and S are integrated like v:
 //   predicted state  x₁ = x₀ + dt v₀ + dt²/2 a₀,  (v, ρ, S)* = (v, ρ, S)₀ + dt · rate₀
 //   rates at the predicted state  → rate*
 //   corrected state  (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*)

@@ -1,5 +1,5 @@
 #pragma once
-// The adaptive time-step limits (MODEL.md §4; choices in docs/numerics.md).
+// The adaptive time-step limits (docs/model.md §4; choices in docs/numerics.md).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -28,7 +28,7 @@ struct TimeStepLimit {
 
 // Per particle the smallest of
 //   Courant   C h / (c_s + 0.6 (α c_s + β max_j μ_ij))       (Monaghan 1992, viscous signal terms)
-//             c_s = c_l, or on the compaction branch max(c_l, sqrt(dΣ/dρ)) (MODEL.md §4)
+//             c_s = c_l, or on the compaction branch max(c_l, sqrt(dΣ/dρ)) (docs/model.md §4)
 //   force     C sqrt(h / |a|)
 //   density   δ ρ / |dρ/dt|
 //   stress    δ_S (sqrt(3 J2(S)) + Y(φ)) / sqrt(3 J2(dS/dt)) (von Mises measure, floor = strength;
@@ -41,7 +41,7 @@ TimeStepLimit time_step_limit(const ParticleSet& particles, const SphRates& rate
                               const Numerics& numerics, std::span<const std::uint8_t> prescribed,
                               int threads);
 
-// The signal speed of the Courant limit (MODEL.md §4): c_l, or for a particle on the compaction
+// The signal speed of the Courant limit (docs/model.md §4): c_l, or for a particle on the compaction
 // branch (φ at its φc+, below φ_t) the plastic wave speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s) where that
 // is larger. Σ' is bounded there: below φ_t it is less than the slope K(φ0′)/φ0′ of the branch
 // through the point (CompactionLimit), which is what makes the tangent usable.

@@ -1,5 +1,5 @@
 #pragma once
-// The cubic B-spline M4 kernel (Monaghan & Lattanzio 1985), MODEL.md §4. `h` is the smoothing
+// The cubic B-spline M4 kernel (Monaghan & Lattanzio 1985), docs/model.md §4. `h` is the smoothing
 // length, HALF the support: W vanishes for r >= 2h.
 #include <numbers>
 

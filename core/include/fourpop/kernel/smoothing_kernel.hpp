@@ -1,5 +1,5 @@
 #pragma once
-// The kernel of a run is chosen by numerics.kernel (MODEL.md §4). Hot loops are templates over
+// The kernel of a run is chosen by numerics.kernel (docs/model.md §4). Hot loops are templates over
 // the kernel type and are instantiated once per kernel; `with_kernel` makes the run-time choice
 // once per loop, so a pair evaluation is never a virtual call. `SmoothingKernel` is the
 // run-time interface for everything that is not a hot loop (tests, set-up, diagnostics).

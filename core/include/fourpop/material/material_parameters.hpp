@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the calibrated SiO2 porosity model (MODEL.md §3; Geretshauser et al. 2010,
+// Parameters of the calibrated SiO2 porosity model (docs/model.md §3; Geretshauser et al. 2010,
 // Table 1 of the four-population paper). Every parameter is declared once with unit and range in
 // material_parameters.cpp; presets, overrides, validation and provenance all read that table.
 #include <map>

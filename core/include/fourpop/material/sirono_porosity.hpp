@@ -1,28 +1,28 @@
 #pragma once
 // The Sirono-type porosity model with the calibrated strength curves of Geretshauser et al.
-// (2010), MODEL.md §3: strength curves, moduli, the elastic branch with plastic history, and the
+// (2010), docs/model.md §3: strength curves, moduli, the elastic branch with plastic history, and the
 // per-particle pressure update. Pure functions over MaterialParameters.
 #include "fourpop/material/material_parameters.hpp"
 
 namespace fourpop {
 
-// MODEL.md §3, Σ(φ): compressive strength (Pa, positive). Constant below φ_min + ε, +∞ at and
+// docs/model.md §3, Σ(φ): compressive strength (Pa, positive). Constant below φ_min + ε, +∞ at and
 // above φ_max.
 double compressive_strength(double filling_factor, const MaterialParameters& m);
 
 // dΣ/dφ (Pa); 0 on the constant extension, +∞ at and above φ_max.
 double compressive_strength_slope(double filling_factor, const MaterialParameters& m);
 
-// MODEL.md §3, T(φ) = −10^(a + b φ) Pa: tensile strength (negative).
+// docs/model.md §3, T(φ) = −10^(a + b φ) Pa: tensile strength (negative).
 double tensile_strength(double filling_factor, const MaterialParameters& m);
 
-// MODEL.md §3, Y(φ) = sqrt(Σ |T|): shear strength (Pa); +∞ where Σ is.
+// docs/model.md §3, Y(φ) = sqrt(Σ |T|): shear strength (Pa); +∞ where Σ is.
 double shear_strength(double filling_factor, const MaterialParameters& m);
 
-// MODEL.md §3, K(φ) = K0 (φ/φ_RBD)^γ (Pa).
+// docs/model.md §3, K(φ) = K0 (φ/φ_RBD)^γ (Pa).
 double bulk_modulus(double filling_factor, const MaterialParameters& m);
 
-// MODEL.md §3, μ(φ) = (μ/K) K(φ) (Pa).
+// docs/model.md §3, μ(φ) = (μ/K) K(φ) (Pa).
 double shear_modulus(double filling_factor, const MaterialParameters& m);
 
 // The plastic history of one particle: its current elastic branch and where that branch meets
@@ -34,7 +34,7 @@ struct PorosityHistory {
   double critical_tension;          // φc−: p_el(φc−) = T(φc−)
 };
 
-// MODEL.md §3, elastic branch p_el(φ) = K(φ0′) (φ/φ0′ − 1) (Pa).
+// docs/model.md §3, elastic branch p_el(φ) = K(φ0′) (φ/φ0′ − 1) (Pa).
 double elastic_pressure(double filling_factor, double reference_filling_factor,
                         const MaterialParameters& m);
 
@@ -43,17 +43,17 @@ double elastic_pressure(double filling_factor, double reference_filling_factor,
 double elastic_energy_per_mass(double filling_factor, double reference_filling_factor,
                                const MaterialParameters& m);
 
-// φc± of the branch through φ0′ (both recomputed together, MODEL.md §3).
+// φc± of the branch through φ0′ (both recomputed together, docs/model.md §3).
 PorosityHistory branch_history(double reference_filling_factor, const MaterialParameters& m);
 
 // The φ0′ whose branch passes through (φ, p), solving K(φ0′)(φ/φ0′ − 1) = p (the implicit form,
-// MODEL.md §3). Compression (p > 0) gives φ0′ < φ, tension (p < 0) φ0′ > φ. NaN where no branch
+// docs/model.md §3). Compression (p > 0) gives φ0′ < φ, tension (p < 0) φ0′ > φ. NaN where no branch
 // of the family passes through (φ, p): in compression the branches through φ reach at most
 // K(x)/(γ − 1) at x = φ(γ − 1)/γ, and Σ exceeds that close to φ_max.
 double reference_filling_factor_through(double filling_factor, double pressure,
                                         const MaterialParameters& m);
 
-// The dense end of compaction (MODEL.md §3, "the dense end"). Σ diverges at φ_max while every
+// The dense end of compaction (docs/model.md §3, "the dense end"). Σ diverges at φ_max while every
 // elastic branch has a finite slope K(φ0′)/φ0′. Beyond the filling factor φ_t at which Σ becomes
 // stiffer than the branch through (φ_t, Σ(φ_t)) (dΣ/dφ = K(φ0′)/φ0′), an increment of load
 // from a state on Σ gives an elastic trial pressure below Σ: compaction stops there. That branch
@@ -69,7 +69,7 @@ struct CompactionLimit {
 // hundred root solves).
 CompactionLimit compaction_limit(const MaterialParameters& m);
 
-// Initial state of a body at filling factor φ: φ0′ = φ, p = 0 (MODEL.md §3).
+// Initial state of a body at filling factor φ: φ0′ = φ, p = 0 (docs/model.md §3).
 PorosityHistory initial_porosity_history(double filling_factor, const MaterialParameters& m);
 
 enum class PorosityRegime { elastic, plastic_compaction, plastic_expansion };
@@ -80,7 +80,7 @@ struct PorosityUpdate {
   PorosityRegime regime;
 };
 
-// MODEL.md §3, the porosity EOS with history: pressure at φ and the (possibly reset) history.
+// docs/model.md §3, the porosity EOS with history: pressure at φ and the (possibly reset) history.
 // Pure: the caller decides whether to commit the returned history (only on accepted steps).
 // The result of one update equals that of many small ones along a monotone path (a large
 // increment lands where small ones would):

@@ -1,8 +1,9 @@
 #pragma once
-// A neighbour list in compressed-row form. It is a FULL list: j appears in i's row and i in j's.
-// Each particle then accumulates its own sums in a fixed order, so every loop over the list is
-// deterministic for any thread count and needs no atomics; the price is evaluating each pair
-// twice. Built once per step and reused by both SPH loops of that step.
+// A neighbour list in compressed-row form. Built FULL (j in i's row and i in j's: each particle
+// sums its own terms in a fixed order, deterministic for any thread count; the analysis and the
+// readable reference rate functions use it) or HALF (row i holds only j > i: each pair once; the
+// integrator's Verlet list with a skin, kept over several steps, docs/numerics.md). Which one a
+// list is depends on how CellList::neighbours built it.
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -31,7 +31,7 @@ enum class KernelType { cubic_spline, wendland_c2 };
 // scales Π_ij by the mean of |∇·v|/(|∇·v| + |∇×v| + 10⁻⁴ c/h) and so removes it from shear flow.
 enum class ViscositySwitch { none, balsara };
 
-// The von Mises limit on S (MODEL.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on the
+// The von Mises limit on S (docs/model.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on the
 // yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
 // only as dt → 0 and over-corrects at finite steps. Kept for comparison.
 enum class VonMisesRule { radial_return, squared_factor };
@@ -45,7 +45,7 @@ enum class VonMisesRule { radial_return, squared_factor };
 // is an approach) but cannot create energy.
 enum class TensileCorrectionPairs { approaching, all };
 
-// Numerical choices (MODEL.md §4), with their defaults. `smoothing_length_factor` is h/Δx where
+// Numerical choices (docs/model.md §4), with their defaults. `smoothing_length_factor` is h/Δx where
 // h is the smoothing length, HALF the kernel support (support radius = 2h).
 struct Numerics {
   KernelType kernel = KernelType::cubic_spline;

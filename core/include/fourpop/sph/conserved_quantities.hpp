@@ -1,5 +1,5 @@
 #pragma once
-// Totals of a particle set for conservation diagnostics (MODEL.md §9). Sums run in long double
+// Totals of a particle set for conservation diagnostics (docs/model.md §9). Sums run in long double
 // in index order so that the diagnostic's own round-off stays below what it measures.
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Hooke's law with the Jaumann rate and the von Mises limit (MODEL.md §2 and §3; Benz & Asphaug
+// Hooke's law with the Jaumann rate and the von Mises limit (docs/model.md §2 and §3; Benz & Asphaug
 // 1994). The deviator is stored by its five independent components; S_zz = −S_xx − S_yy.
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,7 @@ struct VelocityGradient {
   double g[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
 };
 
-// MODEL.md §2, dS/dt = 2μ(ε̇ − tr ε̇/3 I) + ΩS − SΩ with ε̇ = ½(∇v + ∇vᵀ), Ω = ½(∇v − ∇vᵀ).
+// docs/model.md §2, dS/dt = 2μ(ε̇ − tr ε̇/3 I) + ΩS − SΩ with ε̇ = ½(∇v + ∇vᵀ), Ω = ½(∇v − ∇vᵀ).
 // (Equal to the index form S_αγ R_βγ + S_βγ R_αγ with R = Ω.) The rotation term makes a stress
 // carried by a rigid rotation v = ω × r co-rotate: S(t) = Q S0 Qᵀ with dQ/dt = Ω Q.
 constexpr Deviator jaumann_stress_rate(const VelocityGradient& v, const Deviator& s,
@@ -38,13 +38,13 @@ constexpr Deviator jaumann_stress_rate(const VelocityGradient& v, const Deviator
   return {rate(0, 0), rate(1, 1), rate(0, 1), rate(0, 2), rate(1, 2)};
 }
 
-// J2 = ½ S_αβ S_αβ (Benz & Asphaug 1994; the paper writes S_αβ S_αβ, MODEL.md §3 fixes ½).
+// J2 = ½ S_αβ S_αβ (Benz & Asphaug 1994; the paper writes S_αβ S_αβ, docs/model.md §3 fixes ½).
 constexpr double second_invariant(const Deviator& s) noexcept {
   const double zz = s.zz();
   return 0.5 * (s.xx * s.xx + s.yy * s.yy + zz * zz) + s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
 }
 
-// MODEL.md §3, von Mises: S → f S with the radial return f = min(Y / sqrt(3 J2), 1), which puts
+// docs/model.md §3, von Mises: S → f S with the radial return f = min(Y / sqrt(3 J2), 1), which puts
 // S on the yield surface sqrt(3 J2) = Y at any step size, or the paper's squared factor
 // f = min(Y² / (3 J2), 1) (Benz & Asphaug 1994), its small-step limit, which over-corrects at
 // finite steps (sqrt(3 J2) = 2Y ends at Y/2). An infinite Y (φ >= φ_max) or a zero deviator

@@ -1,5 +1,5 @@
 #pragma once
-// Particle state as structure-of-arrays (DESIGN.md §4): one contiguous array per quantity so the
+// Particle state as structure-of-arrays (docs/design.md §7): one contiguous array per quantity so the
 // hot loops stream and vectorise. The set is kept in spatial (Morton) order; `id` remembers each
 // particle's index at creation.
 #include <array>
@@ -21,7 +21,7 @@ struct ParticleSet {
   std::vector<double> pressure;          // p, Pa
   // Deviatoric stress S (symmetric, traceless: S_zz = −S_xx − S_yy), Pa.
   std::vector<double> sxx, syy, sxy, sxz, syz;
-  // Plastic history of the porosity model (MODEL.md §3): φ0′, φc+, φc−.
+  // Plastic history of the porosity model (docs/model.md §3): φ0′, φc+, φc−.
   std::vector<double> reference_filling_factor, critical_compression, critical_tension;
   std::vector<std::uint8_t> body;  // BodyId of the body the particle came from
   std::vector<std::uint32_t> id;   // index at creation

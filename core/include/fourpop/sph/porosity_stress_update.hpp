@@ -1,5 +1,5 @@
 #pragma once
-// The per-particle material update after each change of ρ and S (MODEL.md §3): pressure from the
+// The per-particle material update after each change of ρ and S (docs/model.md §3): pressure from the
 // porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
 #include <cstdint>
 #include <span>
@@ -48,7 +48,7 @@ double stored_elastic_energy(const ParticleSet& particles, const MaterialParamet
 
 // Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±)
 // is written back only when `commit_history` is true: trial stages of a step pass false, so a
-// rejected or predicted state never changes it (MODEL.md §3).
+// rejected or predicted state never changes it (docs/model.md §3).
 // With `start` and `dissipation` on a committing update, the energy it dissipated is added.
 void update_pressure_and_yield(ParticleSet& particles, const MaterialUpdate& material,
                                std::span<const std::uint8_t> prescribed, bool commit_history,

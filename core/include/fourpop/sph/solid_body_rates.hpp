@@ -1,7 +1,7 @@
 #pragma once
-// The right-hand sides of solid-body SPH (MODEL.md §4): continuity, velocity gradient, Hooke +
+// The right-hand sides of solid-body SPH (docs/model.md §4): continuity, velocity gradient, Hooke +
 // Jaumann stress rate, momentum with artificial viscosity and optional artificial stress.
-// Physics modules read const state and write derivatives (DESIGN.md §4).
+// Physics modules read const state and write derivatives (docs/design.md §7).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -90,7 +90,7 @@ void solid_body_rates(const ParticleSet& particles, const MaterialParameters& ma
                       const SphOptions& options, std::span<const std::uint8_t> prescribed,
                       int threads, SphWorkspace& work, SphRates& rates);
 
-// Loop 1 (MODEL.md §4, continuity and velocity gradient): dρ_i/dt and (∂v/∂x)_i, plus the pair
+// Loop 1 (docs/model.md §4, continuity and velocity gradient): dρ_i/dt and (∂v/∂x)_i, plus the pair
 // kernel cache reused by loop 2. Rows of `prescribed` particles are skipped.
 void continuity_and_velocity_gradient(const ParticleSet& particles, const NeighbourList& list,
                                       const SphOptions& options,
@@ -103,7 +103,7 @@ void stress_rates_and_stress_terms(const ParticleSet& particles, const MaterialP
                                    std::span<const std::uint8_t> prescribed, int threads,
                                    SphWorkspace& work, SphRates& rates);
 
-// Loop 2 (MODEL.md §4, momentum): dv_i/dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j)
+// Loop 2 (docs/model.md §4, momentum): dv_i/dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j)
 // − Π_ij I)·∇_i W_ij. Antisymmetric pair by pair, so linear momentum is conserved to round-off.
 void momentum_equation(const ParticleSet& particles, const NeighbourList& list,
                        const SphOptions& options, std::span<const std::uint8_t> prescribed,
