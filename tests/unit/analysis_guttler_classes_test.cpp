@@ -94,6 +94,19 @@ TEST(GuttlerClasses, BouncingWithMassTransferB2) {
   EXPECT_EQ(o.classification.guttler, GuttlerType::b2) << o.classification.reason;
 }
 
+// Seed §4.2: the projectile sticks but a chip of it flies off (10 particles, 0.8 % of the total
+// mass, a body by the debris tolerance): the target grew, so this is growth with one remaining
+// fragment, S4, not a bounce. Seen in the 17.5 m/s paper collision at Δx = 5.2 mm (docs/physics.md).
+TEST(GuttlerClasses, AGrownTargetWithOneChipLeftIsMassTransferNotBouncing) {
+  auto c = bodies();
+  c.fragment(kTarget, kProjectile - 10, 0.45, {0.01, 0, 0}).fragment(0, 10, 0.50, {-0.5, 0, 0});
+  const Outcome o = analyse(c);
+  EXPECT_NEAR(in_particles(o.largest.mass_kg, c), 1290, 1e-9);
+  EXPECT_NEAR(in_particles(o.second.mass_kg, c), 10, 1e-9);
+  EXPECT_EQ(o.classification.broad, BroadClass::sticking);
+  EXPECT_EQ(o.classification.guttler, GuttlerType::s4) << o.classification.reason;
+}
+
 TEST(GuttlerClasses, FragmentationF1) {
   auto c = bodies();
   // The target breaks: m1 = 0.6 m_t, with a power-law population, singles and removed particles.

@@ -78,6 +78,14 @@ Classification classify_outcome(const ClassificationInput& in, const Classificat
       c.broad = BroadClass::sticking;
       c.guttler = GuttlerType::s1_s3;
       why << "one body remains: hit-and-stick S1-S3 (not separable by outcome)";
+    } else if (grown) {
+      // Seed §4.2: mass moved from the projectile to the target with one fragment remaining is
+      // growth, "S4 with a growing target, but with one remaining fragment"; B2 is the case in
+      // which the largest object loses mass. A chip off a projectile that stuck is no bounce.
+      c.broad = BroadClass::sticking;
+      c.guttler = GuttlerType::s4;
+      why << "one other fragment remains but the largest fragment grew by " << (m1 - m_t) / m_p
+          << " m_p: mass transfer S4 (growth with one remaining fragment, not a bounce)";
     } else if (m1_equals_m_t && m2_equals_m_p) {
       c.broad = BroadClass::bouncing;
       c.guttler = GuttlerType::b1;
