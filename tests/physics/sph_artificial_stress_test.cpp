@@ -107,16 +107,17 @@ TEST(ArtificialStress, PreCompactedBodyUnderTensionStaysTogether) {
 }
 
 // A dust ball in uniform expansion v = ė r goes into tension at once and, past T(φ), expands
-// plastically at p ≈ T: its pairs separate while they are in tension. The Monaghan (2000) pair
-// term is a repulsion there, so applied to every pair it pushes the separating particles apart and
-// does positive work that no term of the model pays for (the model has no internal energy).
-// Applied only where its pair power m_i m_j F w·v_ij is not positive (the default), its work is
-// never positive: the sum over the pairs of non-positive powers, at every evaluation, so the
-// trapezoid over each step cannot be positive either; the bound allows round-off only.
-TEST(ArtificialStress, DoesNoPositiveWorkOnExpandingDustWhereAllPairsWould) {
+// plastically at p = T: its particles separate while they are in tension. There the Monaghan
+// (2000) pair term is a repulsion that pushes them apart and does positive work no term of the
+// model pays for (the model has no internal energy): measured +5.4e-4 J, 7.7 % of the initial
+// kinetic energy in 2 ms. With R = 0 for the particles at T(φ) (the default scope `elastic`)
+// what is left is the work on the particles still elastic in tension, measured +2.5e-5 J (0.35 %).
+// Bounds: the default's work below 1 % of the kinetic energy and below a tenth of the published
+// form's; the published form's above 1 % (the energy source the default removes).
+TEST(ArtificialStress, DoesLittleWorkOnDustFailingInTensionWhereThePublishedFormPumps) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
   const double dx = 0.0026, phi = 0.35, rate = 50.0;  // 1/s: the surface moves out at 1 m/s
-  auto expand = [&](TensileCorrectionPairs pairs) {
+  auto expand = [&](TensileCorrectionScope scope) {
     ParticleSet p;
     append_body(p, lattice_sphere(0.02, dx, kProjectileLatticeOffset), {0, 0, 0}, {0, 0, 0},
                 {0, 0, 0}, phi, dx, 1.2 * dx, BodyId::target, m);
@@ -127,23 +128,23 @@ TEST(ArtificialStress, DoesNoPositiveWorkOnExpandingDustWhereAllPairsWould) {
     }
     Numerics n;
     n.threads = 2;
-    n.tensile_correction_pairs = pairs;
+    n.tensile_correction_scope = scope;
     KickDriftKick stepper(p, m, n);
     const double end = 2e-3;  // s: tension reaches T after ~0.3 ms, then plastic expansion
     while (stepper.time() < end) stepper.step(end - stepper.time());
     const double work = stepper.energy_channels().artificial_stress_work_j;
-    std::printf("%s pairs: %zu particles, %llu steps, artificial stress work %.3e J of %.3e J "
+    std::printf("scope %s: %zu particles, %llu steps, artificial stress work %.3e J of %.3e J "
                 "kinetic, expansion dissipation %.3e J\n",
-                tensile_correction_pairs_name(pairs), p.size(),
+                tensile_correction_scope_name(scope), p.size(),
                 (unsigned long long)stepper.steps(), work, kinetic,
                 stepper.energy_channels().material.expansion_j);
     return std::pair{work, kinetic};
   };
-  const auto [approaching, kinetic] = expand(TensileCorrectionPairs::approaching);
-  EXPECT_LE(approaching, 1e-12 * kinetic);
-  EXPECT_LT(approaching, 0.0);  // it did act: resisting the pairs that approach
-  const auto [all, ignored] = expand(TensileCorrectionPairs::all);
-  EXPECT_GT(all, 1e-3 * kinetic);  // the energy source the default removes
+  const auto [elastic, kinetic] = expand(TensileCorrectionScope::elastic);
+  const auto [all, ignored] = expand(TensileCorrectionScope::all);
+  EXPECT_GT(all, 1e-2 * kinetic);
+  EXPECT_LT(elastic, 1e-2 * kinetic);
+  EXPECT_LT(elastic, 0.1 * all);
 }
 
 }  // namespace

@@ -49,11 +49,8 @@ TEST(Conservation, LinearMomentumToRoundOffInACollision) {
 // The stepper evaluates each pair once (half Verlet list) and each thread accumulates into its
 // own buffer, reduced in thread order: the state after some steps is bit-for-bit the same for a
 // given thread count (two runs on 2 threads). Between 1 and 2 threads only the association of
-// the per-particle sums differs (~1e-16 relative per sum), but the artificial stress acts on a
-// pair only while its power is not positive (TensileCorrectionPairs::approaching), a switch that
-// such a difference can flip for a pair at zero power: after 6 steps the states agree to 6e-10 of
-// each field's scale (3.3e-16 with the term on every pair), so the bound is 1e-8, still far below
-// any physical change.
+// the per-particle sums differs (~1e-16 relative per sum); after 6 steps the states agree to
+// 1e-12 of each field's scale (measured: ≤ 3.3e-16), far below any physical change.
 // (Above KickDriftKick::kSerialBelow particles, so that two threads really run.)
 TEST(Conservation, DeterministicForAGivenThreadCount) {
   CollisionSpec s = small_collision(1);
@@ -82,10 +79,10 @@ TEST(Conservation, DeterministicForAGivenThreadCount) {
     }
     return diff / scale;
   };
-  EXPECT_LT(relative_difference(one.x, two.x), 1e-8);
-  EXPECT_LT(relative_difference(one.vx, two.vx), 1e-8);
-  EXPECT_LT(relative_difference(one.density, two.density), 1e-8);
-  EXPECT_LT(relative_difference(one.sxy, two.sxy), 1e-8);
+  EXPECT_LT(relative_difference(one.x, two.x), 1e-12);
+  EXPECT_LT(relative_difference(one.vx, two.vx), 1e-12);
+  EXPECT_LT(relative_difference(one.density, two.density), 1e-12);
+  EXPECT_LT(relative_difference(one.sxy, two.sxy), 1e-12);
 }
 
 // A spinning sphere (ω = 25 rad/s, rim speed 0.5 m/s) over 5 ms (4.5 sound crossings of the

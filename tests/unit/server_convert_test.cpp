@@ -49,7 +49,7 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
           "velocity_mps": 5, "impact_parameter_m": 0.02, "end_time_s": 0.1,
           "material": {"overrides": {"bulk_modulus_rbd_pa": 5000}},
           "numerics": {"smoothing_length_factor": 1.3, "tensile_correction": false,
-                       "tensile_correction_pairs": "all"}})");
+                       "tensile_correction_scope": "all"}})");
   const CollisionSpec spec = api::from_proto(message);
   EXPECT_DOUBLE_EQ(spec.target.angular_velocity_radps[2], 2.5);
   EXPECT_DOUBLE_EQ(spec.lattice_spacing_m, 0.0026);  // absent -> docs/model.md §5 default
@@ -57,17 +57,17 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
   EXPECT_DOUBLE_EQ(spec.material.overrides.at("bulk_modulus_rbd_pa"), 5000);
   EXPECT_DOUBLE_EQ(spec.numerics.smoothing_length_factor, 1.3);
   EXPECT_FALSE(spec.numerics.tensile_correction);
-  EXPECT_EQ(spec.numerics.tensile_correction_pairs, TensileCorrectionPairs::all);
-  EXPECT_EQ(api::from_proto(v1::CollisionSpec{}).numerics.tensile_correction_pairs,
-            TensileCorrectionPairs::approaching);  // the default
+  EXPECT_EQ(spec.numerics.tensile_correction_scope, TensileCorrectionScope::all);
+  EXPECT_EQ(api::from_proto(v1::CollisionSpec{}).numerics.tensile_correction_scope,
+            TensileCorrectionScope::elastic);  // the default
   v1::CollisionSpec unknown = message;
-  unknown.mutable_numerics()->set_tensile_correction_pairs("some");
+  unknown.mutable_numerics()->set_tensile_correction_scope("some");
   try {
     api::from_proto(unknown);
-    ADD_FAILURE() << "an unknown tensile_correction_pairs was accepted";
+    ADD_FAILURE() << "an unknown tensile_correction_scope was accepted";
   } catch (const SpecError& e) {
-    EXPECT_EQ(e.field(), "numerics.tensile_correction_pairs");
-    EXPECT_NE(std::string(e.what()).find("approaching, all"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "numerics.tensile_correction_scope");
+    EXPECT_NE(std::string(e.what()).find("elastic, all"), std::string::npos) << e.what();
   }
   EXPECT_DOUBLE_EQ(spec.numerics.courant_factor, Numerics{}.courant_factor);
 

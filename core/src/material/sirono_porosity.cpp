@@ -95,6 +95,11 @@ double tensile_strength(double phi, const MaterialParameters& m) {
   return -std::pow(10.0, m.tensile_strength_offset + m.tensile_strength_slope * phi);
 }
 
+bool at_tensile_yield(double pressure, double filling_factor, const MaterialParameters& m) {
+  const double t = tensile_strength(filling_factor, m);  // < 0
+  return pressure <= t * (1 - 1e-9);
+}
+
 // docs/model.md §3, Y(φ) = sqrt(Σ(φ) |T(φ)|).
 double shear_strength(double phi, const MaterialParameters& m) {
   return std::sqrt(compressive_strength(phi, m) * -tensile_strength(phi, m));

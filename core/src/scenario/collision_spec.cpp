@@ -215,19 +215,19 @@ VonMisesRule von_mises_rule_from_name(const std::string& name) {
                   "unknown rule '" + name + "' (allowed: radial_return, squared_factor)");
 }
 
-const char* tensile_correction_pairs_name(TensileCorrectionPairs pairs) {
+const char* tensile_correction_scope_name(TensileCorrectionScope pairs) {
   switch (pairs) {
-    case TensileCorrectionPairs::approaching: return "approaching";
-    case TensileCorrectionPairs::all: return "all";
+    case TensileCorrectionScope::all: return "all";
+    case TensileCorrectionScope::elastic: return "elastic";
   }
   return "unknown";
 }
 
-TensileCorrectionPairs tensile_correction_pairs_from_name(const std::string& name) {
-  if (name == "approaching") return TensileCorrectionPairs::approaching;
-  if (name == "all") return TensileCorrectionPairs::all;
-  throw SpecError("numerics.tensile_correction_pairs",
-                  "unknown choice '" + name + "' (allowed: approaching, all)");
+TensileCorrectionScope tensile_correction_scope_from_name(const std::string& name) {
+  if (name == "all") return TensileCorrectionScope::all;
+  if (name == "elastic") return TensileCorrectionScope::elastic;
+  throw SpecError("numerics.tensile_correction_scope",
+                  "unknown choice '" + name + "' (allowed: elastic, all)");
 }
 
 }  // namespace fourpop

@@ -25,7 +25,6 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
   const double* gf = w.gradient_factor.data();
   const double* tw = w.tensile_weight.data();
   const bool balsara = options.balsara_switch;
-  const bool approaching_only = options.tensile_approaching_only;
   const double* vf = w.viscosity_factor.data();
   const SymmetricTensor* a = w.stress_over_rho2.data();  // σ/ρ²
   const SymmetricTensor* R = w.artificial_stress.data();
@@ -72,14 +71,9 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
         const double qxx = f * (ri.xx + rj.xx), qyy = f * (ri.yy + rj.yy);
         const double qzz = f * (ri.zz + rj.zz), qxy = f * (ri.xy + rj.xy);
         const double qxz = f * (ri.xz + rj.xz), qyz = f * (ri.yz + rj.yz);
-        const double wx = qxx * dx + qxy * dy + qxz * dz;
-        const double wy = qxy * dx + qyy * dy + qyz * dz;
-        const double wz = qxz * dx + qyz * dy + qzz * dz;
-        if (!approaching_only || artificial_stress_does_no_work(gf[k], wx, wy, wz, dvx, dvy, dvz)) {
-          vx_tens += s * wx;
-          vy_tens += s * wy;
-          vz_tens += s * wz;
-        }
+        vx_tens += s * (qxx * dx + qxy * dy + qxz * dz);
+        vy_tens += s * (qxy * dx + qyy * dy + qyz * dz);
+        vz_tens += s * (qxz * dx + qyz * dy + qzz * dz);
       }
       vx_visc -= s * viscosity * dx;
       vy_visc -= s * viscosity * dy;

@@ -31,7 +31,7 @@ bool certainly_not_tensile(const SymmetricTensor& s) {
 }
 
 struct Flags {
-  bool tensile, exponent_four, balsara, tensile_approaching_only;
+  bool tensile, exponent_four, balsara;
   double exponent, alpha, beta, half_support;
 };
 
@@ -44,7 +44,6 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_
   const bool exponent_four = f.exponent_four;
   const double exponent = f.exponent, alpha = f.alpha, beta = f.beta;
   const double half_support = f.half_support;
-  const bool approaching_only = f.tensile_approaching_only;
   const std::uint64_t* offsets = list.offsets.data();
   const std::uint32_t* neighbours = list.neighbours.data();
   for (std::size_t i = begin; i < end; ++i) {
@@ -108,10 +107,8 @@ void pair_pass(const NeighbourList& list, const PairInput* in, const std::uint8_
           const double wx = qxx * dx + qxy * dy + qxz * dz;
           const double wy = qxy * dx + qyy * dy + qyz * dz;
           const double wz = qxz * dx + qyz * dy + qzz * dz;
-          if (!approaching_only || artificial_stress_does_no_work(F, wx, wy, wz, dvx, dvy, dvz)) {
-            own.at[0] += si * wx, own.at[1] += si * wy, own.at[2] += si * wz;
-            o.at[0] -= sj * wx, o.at[1] -= sj * wy, o.at[2] -= sj * wz;
-          }
+          own.at[0] += si * wx, own.at[1] += si * wy, own.at[2] += si * wz;
+          o.at[0] -= sj * wx, o.at[1] -= sj * wy, o.at[2] -= sj * wz;
         }
         const double vi = si * viscosity, vj = sj * viscosity;
         own.av[0] -= vi * dx, own.av[1] -= vi * dy, own.av[2] -= vi * dz;
@@ -194,7 +191,6 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
   const Flags f{options.tensile_correction && options.tensile_epsilon > 0,
                 options.tensile_exponent == 4.0,
                 options.balsara_switch,
-                options.tensile_approaching_only,
                 options.tensile_exponent,
                 options.viscosity_alpha,
                 options.viscosity_beta,
@@ -225,7 +221,9 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     g.s[0] = sigma.xx * inv_rho2, g.s[1] = sigma.yy * inv_rho2, g.s[2] = sigma.zz * inv_rho2;
     g.s[3] = sigma.xy * inv_rho2, g.s[4] = sigma.xz * inv_rho2, g.s[5] = sigma.yz * inv_rho2;
     SymmetricTensor r{};
-    if (f.tensile && !certainly_not_tensile(sigma))
+    if (f.tensile && !certainly_not_tensile(sigma) &&
+        !(options.tensile_scope == TensileCorrectionScope::elastic &&
+          at_tensile_yield(p.pressure[i], phi, material)))
       r = artificial_stress(sigma, rho, options.tensile_epsilon);
     g.r[0] = r.xx, g.r[1] = r.yy, g.r[2] = r.zz, g.r[3] = r.xy, g.r[4] = r.xz, g.r[5] = r.yz;
     w.has_artificial_stress[i] = r.xx != 0 || r.yy != 0 || r.zz != 0 || r.xy != 0 || r.xz != 0 || r.yz != 0;

@@ -84,9 +84,9 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
                                   ", n = " + number(n.tensile_exponent) +
                                   ", W(Δp) at the pair-mean current spacing Δp = (m/ρ)^(1/3), " +
-                                  (n.tensile_correction_pairs == TensileCorrectionPairs::approaching
-                                       ? "on pairs where it does no positive work (F_ij v_ij·w_ij <= 0)"
-                                       : "on all pairs")
+                                  (n.tensile_correction_scope == TensileCorrectionScope::elastic
+                                       ? "R = 0 for particles failing in tension (p at T(φ))"
+                                       : "on every particle in tension")
                             : "off"},
       {"stress_rate", "Hooke + Jaumann, dS/dt = 2μ(ε̇ − tr ε̇/3) + ΩS − SΩ, Ω = ½(∇v − ∇vᵀ)"},
       {"moduli", "K(φ) and μ(φ) at the particle's current φ = ρ/ρ_s for stress rate and c_l"},

@@ -18,7 +18,7 @@ SphOptions SphOptions::from(const Numerics& n) {
   o.tensile_correction = n.tensile_correction;
   o.tensile_epsilon = n.tensile_epsilon;
   o.tensile_exponent = n.tensile_exponent;
-  o.tensile_approaching_only = n.tensile_correction_pairs == TensileCorrectionPairs::approaching;
+  o.tensile_scope = n.tensile_correction_scope;
   return o;
 }
 
@@ -89,7 +89,12 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     const double inv_rho2 = 1.0 / (rho * rho);
     w.stress_over_rho2[i] = {sigma.xx * inv_rho2, sigma.yy * inv_rho2, sigma.zz * inv_rho2,
                              sigma.xy * inv_rho2, sigma.xz * inv_rho2, sigma.yz * inv_rho2};
-    if (tensile) w.artificial_stress[i] = artificial_stress(sigma, rho, options.tensile_epsilon);
+    if (tensile)
+      w.artificial_stress[i] =
+          options.tensile_scope == TensileCorrectionScope::elastic &&
+                  at_tensile_yield(p.pressure[i], rho / material.matrix_density_kgpm3, material)
+              ? SymmetricTensor{}
+              : artificial_stress(sigma, rho, options.tensile_epsilon);
   }
 }
 

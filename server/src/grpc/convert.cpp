@@ -41,8 +41,8 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_viscosity_alpha()) out.viscosity_alpha = n.viscosity_alpha();
   if (n.has_viscosity_beta()) out.viscosity_beta = n.viscosity_beta();
   if (n.has_tensile_correction()) out.tensile_correction = n.tensile_correction();
-  if (n.has_tensile_correction_pairs())
-    out.tensile_correction_pairs = tensile_correction_pairs_from_name(n.tensile_correction_pairs());
+  if (n.has_tensile_correction_scope())
+    out.tensile_correction_scope = tensile_correction_scope_from_name(n.tensile_correction_scope());
   if (n.has_tensile_epsilon()) out.tensile_epsilon = n.tensile_epsilon();
   if (n.has_tensile_exponent()) out.tensile_exponent = n.tensile_exponent();
   if (n.has_courant_factor()) out.courant_factor = n.courant_factor();
@@ -71,7 +71,7 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_viscosity_alpha(n.viscosity_alpha);
   out->set_viscosity_beta(n.viscosity_beta);
   out->set_tensile_correction(n.tensile_correction);
-  out->set_tensile_correction_pairs(tensile_correction_pairs_name(n.tensile_correction_pairs));
+  out->set_tensile_correction_scope(tensile_correction_scope_name(n.tensile_correction_scope));
   out->set_tensile_epsilon(n.tensile_epsilon);
   out->set_tensile_exponent(n.tensile_exponent);
   out->set_courant_factor(n.courant_factor);

@@ -15,6 +15,9 @@ double compressive_strength_slope(double filling_factor, const MaterialParameter
 
 // docs/model.md §3, T(φ) = −10^(a + b φ) Pa: tensile strength (negative).
 double tensile_strength(double filling_factor, const MaterialParameters& m);
+// Whether a committed state lies on the tension branch p = T(φ) (failing in tension, plastic
+// expansion; docs/model.md §3), to a relative 1e-9 for the round-off of the reset.
+bool at_tensile_yield(double pressure, double filling_factor, const MaterialParameters& m);
 
 // docs/model.md §3, Y(φ) = sqrt(Σ |T|): shear strength (Pa); +∞ where Σ is.
 double shear_strength(double filling_factor, const MaterialParameters& m);

@@ -36,14 +36,14 @@ enum class ViscositySwitch { none, balsara };
 // only as dt → 0 and over-corrects at finite steps. Kept for comparison.
 enum class VonMisesRule { radial_return, squared_factor };
 
-// Which pairs the artificial stress acts on. Monaghan (2000) applies it to every pair; its pair
-// force depends on the stress, not on a potential, and the model has no internal energy to pay
-// for its work, so on a separating pair in tension it pushes the particles apart with energy no
-// term of the model supplies (docs/physics.md). `approaching` applies it only where it does no
-// positive work on the pair's relative motion, F_ij v_ij·(f^n (R_i + R_j) r_ij) <= 0, as the
-// artificial viscosity acts only on approaching pairs: it still stops tensile clumping (which
-// is an approach) but cannot create energy.
-enum class TensileCorrectionPairs { approaching, all };
+// Where the artificial stress acts. Monaghan (2000) applies it to every particle in tension; its
+// pair force depends on the stress, not on a potential, and the model has no internal energy to
+// pay for its work, so where particles come apart in tension it pushes them apart with energy no
+// term of the model supplies (docs/physics.md). `elastic` sets R = 0 for the particles that are
+// failing in tension (p at T(φ), on the expansion branch of docs/model.md §3): they separate by
+// the model's own law, while elastic material keeps the published correction (the rubber rings
+// are unchanged to the last bit).
+enum class TensileCorrectionScope { elastic, all };
 
 // Numerical choices (docs/model.md §4), with their defaults. `smoothing_length_factor` is h/Δx where
 // h is the smoothing length, HALF the kernel support (support radius = 2h).
@@ -56,7 +56,7 @@ struct Numerics {
   bool tensile_correction = true;        // Monaghan (2000) artificial stress
   double tensile_epsilon = 0.25;         // 1
   double tensile_exponent = 4.0;         // 1
-  TensileCorrectionPairs tensile_correction_pairs = TensileCorrectionPairs::approaching;
+  TensileCorrectionScope tensile_correction_scope = TensileCorrectionScope::elastic;
   double courant_factor = 0.3;           // 1
   double removal_radius_m = 20.0;        // m
   double linking_length_factor = 2.0;    // friends-of-friends linking length / h, 1
@@ -121,8 +121,8 @@ ViscositySwitch viscosity_switch_from_name(const std::string& name);
 const char* von_mises_rule_name(VonMisesRule rule);
 // Throws SpecError("numerics.von_mises_rule") naming the allowed values.
 VonMisesRule von_mises_rule_from_name(const std::string& name);
-const char* tensile_correction_pairs_name(TensileCorrectionPairs pairs);
-// Throws SpecError("numerics.tensile_correction_pairs") naming the allowed values.
-TensileCorrectionPairs tensile_correction_pairs_from_name(const std::string& name);
+const char* tensile_correction_scope_name(TensileCorrectionScope pairs);
+// Throws SpecError("numerics.tensile_correction_scope") naming the allowed values.
+TensileCorrectionScope tensile_correction_scope_from_name(const std::string& name);
 
 }  // namespace fourpop

@@ -14,13 +14,4 @@ struct SymmetricTensor {
 // R for a particle with stress σ (Pa) and density ρ; ε is numerics.tensile_epsilon.
 SymmetricTensor artificial_stress(const SymmetricTensor& stress, double density, double epsilon);
 
-// Whether the pair term acts with numerics.tensile_correction_pairs = approaching. The term
-// gives i the acceleration m_j F w and j the opposite one m_i F w, with w = f^n (R_i + R_j) r_ij
-// and ∇_i W_ij = F r_ij, so its power on the pair is m_i m_j F w·v_ij: it acts where that is not
-// positive (TensileCorrectionPairs in collision_spec.hpp says why).
-inline bool artificial_stress_does_no_work(double F, double wx, double wy, double wz, double dvx,
-                                           double dvy, double dvz) {
-  return F * (wx * dvx + wy * dvy + wz * dvz) <= 0;
-}
-
 }  // namespace fourpop

@@ -23,7 +23,7 @@ struct SphOptions {
   bool tensile_correction = true;
   double tensile_epsilon = 0.25;
   double tensile_exponent = 4.0;
-  bool tensile_approaching_only = true;  // TensileCorrectionPairs::approaching
+  TensileCorrectionScope tensile_scope = TensileCorrectionScope::elastic;
   static SphOptions from(const Numerics& numerics);
 };
 
