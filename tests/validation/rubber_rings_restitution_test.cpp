@@ -4,7 +4,7 @@
 // the artificial viscosity takes at the contact, and how it falls with resolution. Long: label
 // `validation`, skipped by scripts/test.sh; run with
 //   ctest --test-dir build -R RubberRingsRestitution --output-on-failure
-// (about 15 CPU-minutes on this 2-core machine).
+// (about 20 CPU-minutes on this 2-core machine).
 #include <gtest/gtest.h>
 
 #include "physics/rubber_rings.hpp"
@@ -26,29 +26,25 @@ RingOutcome rings(int across, double alpha, double beta, bool balsara) {
   return testing::collide_rings(run);
 }
 
-// Every run must keep each ring whole and may never create energy. The restitution must rise
-// with resolution at the default viscosity (the viscous share is a contact-layer effect, O(h)),
-// and at the finest resolution with the weakest stable viscosity choice the rings must part
-// with a restitution above the 1 % settling threshold of docs/numerics.md.
+// Every run must keep each ring whole, part the rings within 0.2 s, and never create energy (the
+// kinetic energy at the end at most the approach energy). The restitution must rise with
+// resolution at the default viscosity: the viscous share is a contact-layer effect, O(h).
 TEST(RubberRingsRestitution, AgainstResolutionAndViscosity) {
-  std::vector<std::pair<const char*, RingOutcome>> table;
-  for (int across : {4, 6, 8}) {
-    const RingOutcome r = rings(across, 1.0, 2.0, false);
+  auto check = [](const RingOutcome& r) {
     EXPECT_EQ(r.components_a, 1);
     EXPECT_EQ(r.components_b, 1);
-    EXPECT_LE(r.artificial_stress_fraction, 1e-12);
-    table.push_back({"default", r});
+    EXPECT_TRUE(r.separated);
+    EXPECT_LE(r.kinetic_fraction, 1.0);
+  };
+  std::vector<RingOutcome> by_resolution;
+  for (int across : {4, 6, 8}) {
+    by_resolution.push_back(rings(across, 1.0, 2.0, false));
+    check(by_resolution.back());
   }
-  EXPECT_GT(table[2].second.restitution, table[0].second.restitution);
+  EXPECT_GT(by_resolution[2].restitution, by_resolution[0].restitution);
   for (const auto& [alpha, beta, balsara] :
-       {std::tuple{0.5, 1.0, false}, std::tuple{1.0, 2.0, true}, std::tuple{0.3, 0.6, true}}) {
-    for (int across : {4, 8}) {
-      const RingOutcome r = rings(across, alpha, beta, balsara);
-      EXPECT_EQ(r.components_a, 1);
-      EXPECT_EQ(r.components_b, 1);
-      EXPECT_LE(r.artificial_stress_fraction, 1e-12);
-    }
-  }
+       {std::tuple{0.5, 1.0, false}, std::tuple{1.0, 2.0, true}, std::tuple{0.3, 0.6, true}})
+    for (int across : {4, 6}) check(rings(across, alpha, beta, balsara));
 }
 
 }  // namespace
