@@ -13,7 +13,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "client_process_support.hpp"
+#include "support/process.hpp"
 #include "fourpop/v1/collision.pb.h"
 
 namespace {

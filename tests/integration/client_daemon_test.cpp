@@ -3,97 +3,61 @@
 // not-found / usage / unauthenticated exit codes.
 #include <gtest/gtest.h>
 #include <google/protobuf/util/json_util.h>
-#include <netinet/in.h>
-#include <signal.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "client_process_support.hpp"
 #include "fourpop/v1/collision.pb.h"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using fourpop::testing::DaemonProcess;
+using fourpop::testing::lines_of;
 using fourpop::testing::Process;
+using fourpop::testing::run_in;
 using fourpop::testing::slurp;
+using fourpop::testing::TempDir;
 using fourpop::testing::unused_port;
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
-}
 
 class ClientDaemon : public ::testing::Test {
  protected:
   void SetUp() override {
     const fs::path daemon = FOURPOP_BIN_DIR "/fourpopd";
-    if (!fs::exists(daemon)) GTEST_SKIP() << "fourpopd is not built in " FOURPOP_BIN_DIR;
-    dir_ = fs::temp_directory_path() / ("fourpop_client_daemon_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    {
-      std::ofstream token(dir_ / "token");
-      token << "e2e-secret-token\n";
-    }
+    ASSERT_TRUE(fs::exists(daemon)) << "fourpopd is not built in " FOURPOP_BIN_DIR;
+    dir_ = std::make_unique<TempDir>();
+    std::ofstream(dir_->file("token")) << "e2e-secret-token\n";
     address_ = "127.0.0.1:" + std::to_string(unused_port());
-    const std::string log = (dir_ / "fourpopd.log").string();
-    daemon_ = fork();
-    if (daemon_ == 0) {
-      const std::string db = (dir_ / "fourpop.db").string();
-      const std::string token = (dir_ / "token").string();
-      freopen(log.c_str(), "w", stdout);
-      freopen(log.c_str(), "a", stderr);
-      execl(daemon.c_str(), "fourpopd", "--listen", address_.c_str(), "--db", db.c_str(),
-            "--workers", "1", "--threads-per-job", "1", "--auth-token-file", token.c_str(),
-            static_cast<char*>(nullptr));
-      _exit(127);
-    }
     // Ready when the health check answers (the daemon opens the catalogue first).
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (fourpop("--timeout 2 health").code == 0) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    FAIL() << "fourpopd did not become healthy at " << address_ << ":\n" << slurp(log);
+    const std::string failed = daemon_.start(
+        daemon,
+        {"--listen", address_, "--db", "fourpop.db", "--workers", "1", "--threads-per-job", "1",
+         "--auth-token-file", "token"},
+        dir_->path(), dir_->path() / "fourpopd.log",
+        [this] { return fourpop("--timeout 2 health").code == 0; });
+    ASSERT_TRUE(failed.empty()) << failed;
   }
 
   void TearDown() override {
-    if (daemon_ > 0) {
-      kill(daemon_, SIGTERM);
-      int status = 0;
-      waitpid(daemon_, &status, 0);
-      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-          << "fourpopd did not stop cleanly:\n" << slurp(dir_ / "fourpopd.log");
+    if (daemon_.running()) {
+      EXPECT_TRUE(daemon_.stop()) << "fourpopd did not stop cleanly:\n" << daemon_.log();
     }
-    if (!dir_.empty()) fs::remove_all(dir_);
   }
 
   // `fourpop --server ADDR --token-file TOKEN ARGS`
   Process fourpop(const std::string& args, bool with_token = true, int limit_s = 120) {
-    const fs::path out = dir_ / "out", err = dir_ / "err";
-    const std::string command =
-        "timeout " + std::to_string(limit_s) + " " FOURPOP_BIN_DIR "/fourpop --server " +
-        address_ + (with_token ? " --token-file " + (dir_ / "token").string() : std::string()) +
-        " " + args + " </dev/null >" + out.string() + " 2>" + err.string();
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    return run_in(dir_->path(), "timeout " + std::to_string(limit_s) + " " FOURPOP_BIN_DIR
+                                "/fourpop --server " + address_ +
+                                (with_token ? " --token-file token" : "") + " " + args);
   }
 
-  fs::path dir_;
+  std::unique_ptr<TempDir> dir_;
   std::string address_;
-  pid_t daemon_ = -1;
+  DaemonProcess daemon_;
 };
 
 // About 500 particles for 2 ms of simulated time: seconds of compute.
@@ -149,7 +113,7 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
   EXPECT_NE(by_class.out.find(job), std::string::npos) << by_class.out << by_class.err;
   EXPECT_EQ(fourpop("query --filter no_such_column=1:2").code, 2);
 
-  const fs::path csv = dir_ / "export.csv";
+  const fs::path csv = dir_->path() / "export.csv";
   const auto exported = fourpop("export --output " + csv.string());
   ASSERT_EQ(exported.code, 0) << exported.err;
   const auto csv_lines = lines_of(slurp(csv));

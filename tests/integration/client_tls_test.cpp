@@ -6,26 +6,25 @@
 // run in a temporary directory on a free port, so the documented example is the tested one.
 #include <gtest/gtest.h>
 #include <google/protobuf/util/json_util.h>
-#include <signal.h>
-#include <stdlib.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <filesystem>
-#include <sstream>
+#include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "client_process_support.hpp"
 #include "fourpop/v1/collision.pb.h"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using fourpop::testing::contains;
+using fourpop::testing::DaemonProcess;
+using fourpop::testing::lines_of;
 using fourpop::testing::Process;
+using fourpop::testing::run_in;
 using fourpop::testing::slurp;
+using fourpop::testing::TempDir;
 using fourpop::testing::unused_port;
 
 // docs/deploy.md "## TLS", worked example, verbatim: the CA, the server's key and certificate
@@ -51,79 +50,34 @@ const std::string kMakeOtherCa =
 const std::string kTiny =
     "--target-radius 0.03 --projectile-radius 0.015 --velocity 1 --spacing 0.005 --end-time 0.002";
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 class ClientTls : public ::testing::Test {
  protected:
   void SetUp() override {
     const fs::path daemon = FOURPOP_BIN_DIR "/fourpopd";
     ASSERT_TRUE(fs::exists(daemon)) << "fourpopd is not built in " FOURPOP_BIN_DIR;
-    std::string pattern = (fs::temp_directory_path() / "fourpop_client_tls_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    temp_ = std::make_unique<TempDir>();
+    dir_ = temp_->path();
     // openssl is a test dependency (scripts/setup-deps.sh installs it): a missing tool fails.
     for (const auto& step : kMakeCredentials) ASSERT_EQ(shell(step), 0) << step << ":\n" << log();
     ASSERT_EQ(shell(kMakeOtherCa), 0) << kMakeOtherCa << ":\n" << log();
 
     port_ = std::to_string(unused_port());
     address_ = "127.0.0.1:" + port_;
-    const std::string daemon_log = (dir_ / "fourpopd.log").string();
-    daemon_ = fork();
-    if (daemon_ == 0) {
-      // Relative paths, as in docs/deploy.md: the daemon runs in the credentials' directory.
-      if (chdir(dir_.c_str()) != 0) _exit(127);
-      freopen(daemon_log.c_str(), "w", stdout);
-      freopen(daemon_log.c_str(), "a", stderr);
-      execl(daemon.c_str(), "fourpopd", "--listen", address_.c_str(), "--db", "fourpop.db",
-            "--workers", "1", "--threads-per-job", "1", "--auth-token-file", "token",
-            "--tls-cert", "server.crt", "--tls-key", "server.key", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    ASSERT_GT(daemon_, 0);
-    // Ready when a trusting client's health check answers; a daemon that exits (a refused
-    // certificate or key) fails at once instead of after the deadline.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (trusting("--timeout 2 health").code == 0) return;
-      int status = 0;
-      if (waitpid(daemon_, &status, WNOHANG) == daemon_) {
-        daemon_ = -1;
-        FAIL() << "fourpopd exited during start-up:\n" << slurp(daemon_log);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    FAIL() << "fourpopd did not answer a TLS health check at " << address_ << ":\n"
-           << slurp(daemon_log);
+    // Relative paths, as in docs/deploy.md: the daemon runs in the credentials' directory. Ready
+    // when a trusting client's health check answers.
+    const std::string failed = daemon_.start(
+        daemon,
+        {"--listen", address_, "--db", "fourpop.db", "--workers", "1", "--threads-per-job", "1",
+         "--auth-token-file", "token", "--tls-cert", "server.crt", "--tls-key", "server.key"},
+        dir_, dir_ / "fourpopd.log", [this] { return trusting("--timeout 2 health").code == 0; },
+        std::chrono::seconds(20));
+    ASSERT_TRUE(failed.empty()) << failed;
   }
 
   void TearDown() override {
-    if (daemon_ > 0) {
-      kill(daemon_, SIGTERM);
-      // Bounded: a daemon stuck in shutdown fails this test instead of stalling the suite.
-      int status = 0;
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-      while (waitpid(daemon_, &status, WNOHANG) != daemon_) {
-        if (std::chrono::steady_clock::now() > deadline) {
-          kill(daemon_, SIGKILL);
-          waitpid(daemon_, &status, 0);
-          break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-          << "fourpopd did not stop cleanly:\n" << slurp(dir_ / "fourpopd.log");
+    if (daemon_.running()) {
+      EXPECT_TRUE(daemon_.stop()) << "fourpopd did not stop cleanly:\n" << daemon_.log();
     }
-    if (!dir_.empty()) fs::remove_all(dir_);
   }
 
   // `cd DIR && (COMMAND)`, its output appended to DIR/setup.log; the exit code. The subshell
@@ -140,11 +94,8 @@ class ClientTls : public ::testing::Test {
   // GRPC_DEFAULT_SSL_ROOTS_FILE_PATH replaces gRPC's default roots; unset, "no --ca-cert"
   // means the roots gRPC finds on the machine, whatever the caller's environment says.
   Process fourpop(const std::string& args) {
-    const std::string command = "cd '" + dir_.string() +
-                                "' && env -u GRPC_DEFAULT_SSL_ROOTS_FILE_PATH timeout 60 "
-                                FOURPOP_BIN_DIR "/fourpop " + args + " </dev/null >out 2>err";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "out"), slurp(dir_ / "err")};
+    return run_in(dir_, "env -u GRPC_DEFAULT_SSL_ROOTS_FILE_PATH timeout 60 " FOURPOP_BIN_DIR
+                        "/fourpop " + args);
   }
   // The documented client: TLS, trusting the test CA, with the token.
   Process trusting(const std::string& args) {
@@ -165,9 +116,10 @@ class ClientTls : public ::testing::Test {
     EXPECT_EQ(lines_of(listed.out).size(), 1u) << listed.out;  // header only: no job
   }
 
+  std::unique_ptr<TempDir> temp_;
   fs::path dir_;
   std::string port_, address_;
-  pid_t daemon_ = -1;
+  DaemonProcess daemon_;
 };
 
 TEST_F(ClientTls, TrustingTheCaSubmitsWaitsAndFindsTheOutcomeInTheCatalogue) {

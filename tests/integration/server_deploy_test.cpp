@@ -37,11 +37,14 @@
 #include <thread>
 #include <vector>
 
+#include "support/temp_dir.hpp"
+
 namespace fourpop {
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using testing::TempDir;
 using Environment = std::map<std::string, std::string>;
 using google::protobuf::Value;
 
@@ -112,25 +115,6 @@ std::string join(const std::vector<std::string>& words) {
 }
 
 // ---- processes -------------------------------------------------------------------------------
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fourpop-deploy-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // Forks and execs argv with stdout and stderr in files. env == nullopt inherits this process's
 // environment; otherwise the child gets exactly `env`, as a container or a unit would.

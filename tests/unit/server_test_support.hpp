@@ -13,28 +13,9 @@
 
 #include "fourpop/analysis/outcome.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fourpop::testing {
-
-// A directory under the system temp dir, removed with everything in it at scope end.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device seed;
-    path_ = std::filesystem::temp_directory_path() /
-            ("fourpop-test-" + std::to_string(::getpid()) + "-" + std::to_string(seed()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // A collision small enough to run in well under a second once the core is there: 1.5 cm
 // projectile onto a 3 cm target on a 5 mm lattice (~600 particles), a few ms of simulated time.
