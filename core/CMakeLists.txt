@@ -13,3 +13,8 @@ if(FOURPOP_WITH_OPENMP)
 endif()
 # The hot loops are written to vectorise; let the compiler use the build machine's vector units
 # only when asked (a catalogue built on one machine must run on another).
+set(FOURPOP_TARGET_ARCH "" CACHE STRING
+    "Instruction set for the core, passed as -march= (e.g. x86-64-v3 for AVX2 + FMA); empty = the compiler's default (x86-64, SSE2)")
+if(FOURPOP_TARGET_ARCH)
+  target_compile_options(fourpop_core PRIVATE -march=${FOURPOP_TARGET_ARCH})
+endif()
