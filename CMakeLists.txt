@@ -50,9 +50,14 @@ target_compile_options(fourpop_warnings INTERFACE -Wall -Wextra -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(fourpop_warnings INTERFACE -Wno-restrict)
 endif()
+# Sanitizers as a target of their own: the core links it PUBLIC, so every library, executable and
+# test built on the core gets the flags (the generated protobuf code links it through
+# fourpop_proto too), and nothing else in the build changes with the option.
+add_library(fourpop_sanitizers INTERFACE)
 if(FOURPOP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  target_compile_options(fourpop_sanitizers INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer)
+  target_link_options(fourpop_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
 
 add_subdirectory(proto)

@@ -3,7 +3,7 @@
 file(GLOB FOURPOP_PROTO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fourpop/v1/*.proto)
 add_library(fourpop_proto STATIC ${FOURPOP_PROTO_FILES})
 add_library(fourpop::proto ALIAS fourpop_proto)
-target_link_libraries(fourpop_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_link_libraries(fourpop_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ fourpop_sanitizers)
 target_include_directories(fourpop_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 protobuf_generate(TARGET fourpop_proto LANGUAGE cpp
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}

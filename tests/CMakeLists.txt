@@ -1,27 +1,40 @@
 include(GoogleTest)
 
+# What each test executable links, declared per file (tests/<label>/<name>.cpp): the physics
+# core alone unless listed here, so the core's tests never wait for gRPC code. A test that uses a
+# library directly (Eigen, gRPC) declares it, rather than relying on the core's private links.
+set(fourpop_test_links_server
+  integration/server_api_test integration/server_daemon_process_test
+  integration/server_deploy_test integration/server_hardening_test
+  unit/server_catalogue_test unit/server_convert_test unit/server_job_progress_test
+  unit/server_job_service_test unit/server_spec_json_test)
+set(fourpop_test_links_client
+  integration/client_cli_test integration/client_daemon_test integration/client_tls_test
+  unit/client_format_test unit/client_fuzz_properties_test unit/client_input_hardening_test
+  unit/client_options_test)
+set(fourpop_test_links_eigen unit/sph_jaumann_rotation_test)
+
 # Every tests/<label>/*_test.cpp is one executable whose tests carry the directory's ctest label.
-# The file name's prefix picks what it links: server_* the server library, client_* the CLI
-# library, proto_* the generated API, anything else the physics core alone (so the core's tests
-# never wait for gRPC code).
 function(fourpop_add_test_dir label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*_test.cpp)
   foreach(source IN LISTS sources)
     get_filename_component(name ${source} NAME_WE)
     set(target ${label}_${name})
     add_executable(${target} ${source})
-    if(name MATCHES "^server_")
+    target_link_libraries(${target} PRIVATE fourpop::core)
+    if("${label}/${name}" IN_LIST fourpop_test_links_server)
       target_link_libraries(${target} PRIVATE fourpop::server)
-    elseif(name MATCHES "^client_")
-      target_link_libraries(${target} PRIVATE fourpop::client fourpop::server)
-    elseif(name MATCHES "^proto_")
-      target_link_libraries(${target} PRIVATE fourpop::proto)
-    else()
-      target_link_libraries(${target} PRIVATE fourpop::core)
+    endif()
+    if("${label}/${name}" IN_LIST fourpop_test_links_client)
+      target_link_libraries(${target} PRIVATE fourpop::client)
+    endif()
+    if("${label}/${name}" IN_LIST fourpop_test_links_eigen)
+      target_link_libraries(${target} PRIVATE Eigen3::Eigen)
     endif()
     target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main GTest::gmock fourpop_warnings)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${target} PRIVATE
+      FOURPOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FOURPOP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       FOURPOP_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
     if(name MATCHES "fuzz")

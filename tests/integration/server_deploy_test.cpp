@@ -51,7 +51,7 @@ using google::protobuf::Value;
 constexpr int kDeployedPort = 50051;  // the port every deploy file uses; mapped onto a free one
 
 fs::path repo_root() {
-  return fs::weakly_canonical(fs::path(FOURPOP_TEST_DATA_DIR) / ".." / "..");
+  return fs::path(FOURPOP_SOURCE_DIR);
 }
 fs::path bin_dir() {
   return fs::path(FOURPOP_BIN_DIR);

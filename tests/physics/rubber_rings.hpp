@@ -70,6 +70,7 @@ inline int components(const ParticleSet& p, const NeighbourList& list, std::uint
 
 struct RingRun {
   int across = 4;          // particles across the ring's 1 cm width and thickness (Δx = 1 cm/across)
+  double smoothing_length_factor = 1.2;  // h/Δx
   Numerics numerics;       // threads 2 unless set
   double time_limit = 0.09;        // s
   bool stop_after_reversal = true;  // stop 5 ms after ring A turned round; else 5 ms after separation
@@ -87,7 +88,9 @@ inline RingOutcome collide_rings(const RingRun& run) {
     for (int j = -n; j < n; ++j)
       for (int k = 0; k < run.across; ++k) {
         const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, r = std::hypot(x, y);
-        if (r >= r_in && r <= r_out) ring.push_back({x, y, (k - 0.5 * (run.across - 1)) * dx}), outermost = std::max(outermost, r);
+        if (r < r_in || r > r_out) continue;
+        ring.push_back({x, y, (k - 0.5 * (run.across - 1)) * dx});
+        outermost = std::max(outermost, r);
       }
   const double c = std::sqrt((1.334e5 + 4.0 / 3.0 * 0.5 * 1.334e5) / (phi * 2000.0));
   const double speed = 0.059 * c;
@@ -96,9 +99,10 @@ inline RingOutcome collide_rings(const RingRun& run) {
   std::vector<Vec3> a = ring, b = ring;
   for (Vec3& q : a) q[0] -= half_gap;
   for (Vec3& q : b) q[0] += half_gap;
-  append_body(p, a, {-half_gap, 0, 0}, {speed, 0, 0}, {0, 0, 0}, phi, dx, 1.2 * dx,
+  const double h = run.smoothing_length_factor * dx;
+  append_body(p, a, {-half_gap, 0, 0}, {speed, 0, 0}, {0, 0, 0}, phi, dx, h,
               BodyId::target, m);
-  append_body(p, b, {half_gap, 0, 0}, {-speed, 0, 0}, {0, 0, 0}, phi, dx, 1.2 * dx,
+  append_body(p, b, {half_gap, 0, 0}, {-speed, 0, 0}, {0, 0, 0}, phi, dx, h,
               BodyId::projectile, m);
   Numerics numerics = run.numerics;
   if (numerics.threads == 0) numerics.threads = 2;
@@ -156,11 +160,13 @@ inline RingOutcome collide_rings(const RingRun& run) {
   out.particles = p.size();
   std::printf("%d across, α %g β %g%s, tensile correction %s: touched %d separated %d (at %.1f "
               "ms), end %.1f ms, components %d/%d, restitution %.3f, viscous %.3f and artificial "
-              "stress %+.3f of the kinetic energy (stress work %+.3f, kinetic left %.3f, stored %+.3f), max |Δρ/ρ| %.3f, %zu particles, %llu steps\n",
+              "stress %+.3f of the kinetic energy (stress work %+.3f, kinetic left %.3f, stored "
+              "%+.3f), max |Δρ/ρ| %.3f, %zu particles, %llu steps\n",
               run.across, numerics.viscosity_alpha, numerics.viscosity_beta,
               numerics.viscosity_switch == ViscositySwitch::balsara ? " Balsara" : "",
-              numerics.tensile_correction ? tensile_correction_scope_name(numerics.tensile_correction_scope)
-                                          : "off",
+              numerics.tensile_correction
+                  ? tensile_correction_scope_name(numerics.tensile_correction_scope)
+                  : "off",
               out.touched, out.separated, out.separated_at * 1e3, out.time * 1e3, out.components_a,
               out.components_b, out.restitution, out.viscous_fraction,
               out.artificial_stress_fraction, out.stress_work_fraction, out.kinetic_fraction,

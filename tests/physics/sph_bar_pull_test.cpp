@@ -109,7 +109,8 @@ Pull pull_bar(double tensile_strength_offset, double end_speed) {
       break;
     }
   }
-  std::printf("end speed %.1f m/s, T offset %.1f: peak tension %.1f Pa, first yield at %.2f ms, separated at %.2f ms, "
+  std::printf("end speed %.1f m/s, T offset %.1f: peak tension %.1f Pa, first yield at %.2f ms, "
+              "separated at %.2f ms, "
               "at x = %.1f mm, %llu steps\n",
               end_speed, tensile_strength_offset, out.peak_tension, out.yield_time * 1e3,
               out.separated_at * 1e3, out.gap_at * 1e3, (unsigned long long)stepper.steps());

@@ -215,8 +215,8 @@ VonMisesRule von_mises_rule_from_name(const std::string& name) {
                   "unknown rule '" + name + "' (allowed: radial_return, squared_factor)");
 }
 
-const char* tensile_correction_scope_name(TensileCorrectionScope pairs) {
-  switch (pairs) {
+const char* tensile_correction_scope_name(TensileCorrectionScope scope) {
+  switch (scope) {
     case TensileCorrectionScope::all: return "all";
     case TensileCorrectionScope::elastic: return "elastic";
   }

@@ -121,7 +121,7 @@ ViscositySwitch viscosity_switch_from_name(const std::string& name);
 const char* von_mises_rule_name(VonMisesRule rule);
 // Throws SpecError("numerics.von_mises_rule") naming the allowed values.
 VonMisesRule von_mises_rule_from_name(const std::string& name);
-const char* tensile_correction_scope_name(TensileCorrectionScope pairs);
+const char* tensile_correction_scope_name(TensileCorrectionScope scope);
 // Throws SpecError("numerics.tensile_correction_scope") naming the allowed values.
 TensileCorrectionScope tensile_correction_scope_from_name(const std::string& name);
 
