@@ -1,7 +1,6 @@
 #include "cli.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <vector>
 
@@ -21,10 +20,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
             bool out_is_tty, bool err_is_tty, Interrupts* interrupts) {
   Context context{ConnectionOptions{}, "", Streams{out, err, out_is_tty, err_is_tty}, interrupts};
 
-  CLI::App app{"fourpop: run porous-aggregate collisions (SPH, four-population model) and query "
-               "the fourpopd catalogue.\nExit codes: 0 ok, 1 failure, 2 usage, 3 not found, "
-               "4 unauthenticated, 5 server unavailable, 6 cancelled.",
-               "fourpop"};
+  CLI::App app{
+      "fourpop: run porous-aggregate collisions (SPH, four-population model) and query "
+      "the fourpopd catalogue.\nExit codes: 0 ok, 1 failure, 2 usage, 3 not found, "
+      "4 unauthenticated, 5 server unavailable, 6 cancelled.",
+      "fourpop"};
   // Global flags may also follow the subcommand (`fourpop show J --format json`).
   app.fallthrough();
   app.require_subcommand(1);
@@ -44,13 +44,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--format", context.format_name, "output format")
       ->check(CLI::IsMember({"table", "json", "jsonl", "csv"}));
 
-  std::vector<Command> commands{
-      add_submit_command(app, context), add_sweep_command(app, context),
-      add_status_command(app, context), add_watch_command(app, context),
-      add_cancel_command(app, context), add_list_command(app, context),
-      add_show_command(app, context),   add_query_command(app, context),
-      add_export_command(app, context), add_health_command(app, context),
-      add_run_command(app, context),    add_render_command(app, context)};
+  std::vector<Command> commands{add_submit_command(app, context), add_sweep_command(app, context),
+                                add_status_command(app, context), add_watch_command(app, context),
+                                add_cancel_command(app, context), add_list_command(app, context),
+                                add_show_command(app, context),   add_query_command(app, context),
+                                add_export_command(app, context), add_health_command(app, context),
+                                add_run_command(app, context),    add_render_command(app, context)};
 
   try {
     app.parse(argc, argv);

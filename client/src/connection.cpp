@@ -85,13 +85,12 @@ std::string describe_status(const grpc::Status& status, const std::string& serve
       break;
     }
     case grpc::StatusCode::DEADLINE_EXCEEDED:
-      message << "cannot reach fourpopd at " << server << ": no answer to " << action
-              << " within " << timeout_s << " s (raise --timeout for a slow server)";
+      message << "cannot reach fourpopd at " << server << ": no answer to " << action << " within "
+              << timeout_s << " s (raise --timeout for a slow server)";
       break;
     case grpc::StatusCode::UNAUTHENTICATED:
     case grpc::StatusCode::PERMISSION_DENIED:
-      message << "fourpopd at " << server << " refused " << action << ": "
-              << status.error_message()
+      message << "fourpopd at " << server << " refused " << action << ": " << status.error_message()
               << " (pass a token with --token, --token-file or $FOURPOP_TOKEN)";
       break;
     case grpc::StatusCode::INVALID_ARGUMENT:

@@ -18,8 +18,8 @@ struct ConnectionOptions {
   std::string token;                    // bearer token ($FOURPOP_TOKEN); never logged
   std::string token_file;               // file whose first line is the token
   bool tls = false;
-  std::string ca_cert;                  // PEM file of the roots to trust with --tls
-  double timeout_s = 10.0;              // deadline of every unary call, s
+  std::string ca_cert;      // PEM file of the roots to trust with --tls
+  double timeout_s = 10.0;  // deadline of every unary call, s
 };
 
 // The token to send: --token / $FOURPOP_TOKEN, else the first line of --token-file (trimmed).

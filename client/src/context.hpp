@@ -11,15 +11,15 @@
 namespace fourpop::client {
 
 struct Streams {
-  std::ostream& out;     // data
-  std::ostream& err;     // messages and progress
+  std::ostream& out;  // data
+  std::ostream& err;  // messages and progress
   bool out_is_tty = false;
   bool err_is_tty = false;
 };
 
 struct Context {
   ConnectionOptions connection;
-  std::string format_name;       // --format as given; empty = the command's default
+  std::string format_name;  // --format as given; empty = the command's default
   Streams streams;
   Interrupts* interrupts = nullptr;  // null in tests that never signal
 

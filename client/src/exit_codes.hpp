@@ -1,5 +1,6 @@
 #pragma once
-// The CLI's exit codes (docs/design.md §6) and how gRPC statuses and CLI11 parse errors map onto them.
+// The CLI's exit codes (docs/design.md §6) and how gRPC statuses and CLI11 parse errors map onto
+// them.
 #include <grpcpp/support/status.h>
 
 #include <stdexcept>
@@ -10,14 +11,16 @@ namespace fourpop::client {
 enum class ExitCode : int {
   ok = 0,
   failure = 1,
-  usage = 2,            // bad command line or invalid spec
+  usage = 2,  // bad command line or invalid spec
   not_found = 3,
   unauthenticated = 4,  // missing or wrong token, or permission denied
   unavailable = 5,      // the server cannot be reached or did not answer in time
   cancelled = 6,        // the job was cancelled, or the user interrupted the command
 };
 
-inline int as_int(ExitCode code) { return static_cast<int>(code); }
+inline int as_int(ExitCode code) {
+  return static_cast<int>(code);
+}
 
 // INVALID_ARGUMENT is the daemon refusing a spec or a request: a usage error like a bad flag.
 ExitCode exit_code_for(grpc::StatusCode code);

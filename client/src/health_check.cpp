@@ -27,10 +27,14 @@ bool read_varint(const std::string& in, std::size_t& at, std::uint64_t& value) {
 
 const char* serving_status_name(ServingStatus status) {
   switch (status) {
-    case ServingStatus::unknown: return "UNKNOWN";
-    case ServingStatus::serving: return "SERVING";
-    case ServingStatus::not_serving: return "NOT_SERVING";
-    case ServingStatus::service_unknown: return "SERVICE_UNKNOWN";
+    case ServingStatus::unknown:
+      return "UNKNOWN";
+    case ServingStatus::serving:
+      return "SERVING";
+    case ServingStatus::not_serving:
+      return "NOT_SERVING";
+    case ServingStatus::service_unknown:
+      return "SERVICE_UNKNOWN";
   }
   return "UNKNOWN";
 }
@@ -38,7 +42,7 @@ const char* serving_status_name(ServingStatus status) {
 std::string encode_health_request(const std::string& service) {
   std::string bytes;
   if (service.empty()) return bytes;  // proto3 leaves an empty string out
-  bytes += static_cast<char>(0x0A);  // field 1, length-delimited
+  bytes += static_cast<char>(0x0A);   // field 1, length-delimited
   append_varint(bytes, service.size());
   return bytes + service;
 }

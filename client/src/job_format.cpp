@@ -81,11 +81,25 @@ void print_jobs_table(std::ostream& out, const std::vector<v1::Job>& jobs) {
 }
 
 std::vector<std::string> job_csv_header() {
-  return {"job_id",         "state",          "priority",          "sweep_id",
-          "target_radius_m", "target_filling_factor", "projectile_radius_m",
-          "projectile_filling_factor", "velocity_mps", "impact_parameter_m",
-          "lattice_spacing_m", "end_time_s", "simulated_time_s", "fraction", "created_at",
-          "started_at", "finished_at", "attempts", "error"};
+  return {"job_id",
+          "state",
+          "priority",
+          "sweep_id",
+          "target_radius_m",
+          "target_filling_factor",
+          "projectile_radius_m",
+          "projectile_filling_factor",
+          "velocity_mps",
+          "impact_parameter_m",
+          "lattice_spacing_m",
+          "end_time_s",
+          "simulated_time_s",
+          "fraction",
+          "created_at",
+          "started_at",
+          "finished_at",
+          "attempts",
+          "error"};
 }
 
 std::vector<std::string> job_csv_row(const v1::Job& job) {
@@ -113,9 +127,15 @@ std::vector<std::string> job_csv_row(const v1::Job& job) {
 
 void print_job(std::ostream& out, const v1::Job& job, Format format) {
   switch (format) {
-    case Format::table: print_job_table(out, job); break;
-    case Format::json: out << json_text(job, true) << '\n'; break;
-    case Format::jsonl: out << json_text(job, false) << '\n'; break;
+    case Format::table:
+      print_job_table(out, job);
+      break;
+    case Format::json:
+      out << json_text(job, true) << '\n';
+      break;
+    case Format::jsonl:
+      out << json_text(job, false) << '\n';
+      break;
     case Format::csv:
       write_csv_row(out, job_csv_header());
       write_csv_row(out, job_csv_row(job));
@@ -125,7 +145,9 @@ void print_job(std::ostream& out, const v1::Job& job, Format format) {
 
 void print_jobs(std::ostream& out, const std::vector<v1::Job>& jobs, Format format) {
   switch (format) {
-    case Format::table: print_jobs_table(out, jobs); break;
+    case Format::table:
+      print_jobs_table(out, jobs);
+      break;
     case Format::json: {
       // One JSON array of Job objects, so `--format json` stays one parseable document.
       out << "[";
@@ -148,8 +170,7 @@ std::string progress_bar(const v1::Progress& p, std::size_t bar_width) {
   const double fraction = fraction_of(p);
   const auto filled = static_cast<std::size_t>(fraction * double(bar_width));
   std::string bar = "[";
-  for (std::size_t i = 0; i < bar_width; ++i)
-    bar += i < filled ? '=' : (i == filled ? '>' : ' ');
+  for (std::size_t i = 0; i < bar_width; ++i) bar += i < filled ? '=' : (i == filled ? '>' : ' ');
   bar += "] " + percent(fraction) + "  t " + readable(p.simulated_time_s()) + "/" +
          readable(p.end_time_s()) + " s  step " + std::to_string(p.step()) + "  " +
          std::to_string(p.particles()) + " particles";

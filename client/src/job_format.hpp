@@ -26,7 +26,8 @@ std::vector<std::string> job_csv_row(const v1::Job& job);
 void print_job(std::ostream& out, const v1::Job& job, Format format);
 void print_jobs(std::ostream& out, const std::vector<v1::Job>& jobs, Format format);
 
-// Live bar for a terminal: "[=====>    ]  45.2%  t 0.36/0.8 s  step 1234  289680 particles  ETA 2m03s".
+// Live bar for a terminal: "[=====>    ]  45.2%  t 0.36/0.8 s  step 1234  289680 particles  ETA
+// 2m03s".
 std::string progress_bar(const v1::Progress& progress, std::size_t bar_width = 30);
 // Plain line for a log: "job J RUNNING 45.2% t=0.36/0.8 s step=1234 particles=289680 eta=123s".
 std::string progress_line(const v1::Job& job);

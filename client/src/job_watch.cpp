@@ -77,9 +77,9 @@ v1::Job follow_job(Connection& connection, const Context& context, const std::st
   printer.finish();
 
   if (context.interrupts && context.interrupts->interrupted())
-    throw CommandError(ExitCode::cancelled,
-                       "stopped watching; job " + job_id + " keeps running on the server (" +
-                           "`fourpop cancel " + job_id + "` cancels it)");
+    throw CommandError(ExitCode::cancelled, "stopped watching; job " + job_id +
+                                                " keeps running on the server (" +
+                                                "`fourpop cancel " + job_id + "` cancels it)");
   if (received && is_finished(job.state())) return job;
   if (!status.ok()) {
     if (received && (status.error_code() == grpc::StatusCode::UNAVAILABLE ||
@@ -110,13 +110,15 @@ v1::Job follow_job(Connection& connection, const Context& context, const std::st
 
 void require_success(const v1::Job& job) {
   switch (job.state()) {
-    case v1::SUCCEEDED: return;
-    case v1::CANCELLED: throw CommandError(ExitCode::cancelled, "job " + job.id() + " was cancelled");
+    case v1::SUCCEEDED:
+      return;
+    case v1::CANCELLED:
+      throw CommandError(ExitCode::cancelled, "job " + job.id() + " was cancelled");
     case v1::FAILED:
       throw CommandError(ExitCode::failure, "job " + job.id() + " failed: " + job.error());
     default:
-      throw CommandError(ExitCode::failure, "job " + job.id() + " is " +
-                                                v1::JobState_Name(job.state()));
+      throw CommandError(ExitCode::failure,
+                         "job " + job.id() + " is " + v1::JobState_Name(job.state()));
   }
 }
 

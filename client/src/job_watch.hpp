@@ -9,8 +9,8 @@
 namespace fourpop::client {
 
 struct WatchDisplay {
-  std::ostream& stream;  // where progress goes
-  bool live = false;     // a terminal: one redrawn bar; otherwise plain lines
+  std::ostream& stream;     // where progress goes
+  bool live = false;        // a terminal: one redrawn bar; otherwise plain lines
   bool json_lines = false;  // every update as one line of Job JSON (watch --format json/jsonl)
 };
 

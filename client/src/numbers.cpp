@@ -8,7 +8,9 @@
 namespace fourpop::client {
 namespace {
 
-bool digit(char c) { return c >= '0' && c <= '9'; }
+bool digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 }  // namespace
 
@@ -83,16 +85,16 @@ CLI::Validator decimal_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         std::size_t i = text.empty() || (text[0] != '+' && text[0] != '-') ? 0 : 1;
-        const bool digits = i < text.size() &&
-                            text.find_first_not_of("0123456789", i) == std::string::npos;
+        const bool digits =
+            i < text.size() && text.find_first_not_of("0123456789", i) == std::string::npos;
         if (digits) {
           // CLI11 converts with base 0: "010" would be 8. Leading zeros go, so it reads as 10.
           const std::size_t first = text.find_first_not_of('0', i);
           text.erase(i, (first == std::string::npos ? text.size() - 1 : first) - i);
           return {};
         }
-        return "'" + shorten_for_message(text) + "' " + (text.empty() ? "is empty" : "is not a decimal integer") +
-               " (e.g. 4)";
+        return "'" + shorten_for_message(text) + "' " +
+               (text.empty() ? "is empty" : "is not a decimal integer") + " (e.g. 4)";
       },
       "INTEGER");
 }

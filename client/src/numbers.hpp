@@ -4,7 +4,6 @@
 // an empty string and trailing characters are refused naming the flag; so is a value that does
 // not fit a double (1e999).
 #include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 #include <string_view>

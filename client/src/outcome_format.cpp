@@ -8,7 +8,9 @@
 namespace fourpop::client {
 namespace {
 
-std::string count(std::uint64_t n) { return std::to_string(n); }
+std::string count(std::uint64_t n) {
+  return std::to_string(n);
+}
 
 struct NamedPopulation {
   const char* name;
@@ -22,13 +24,20 @@ std::vector<NamedPopulation> populations(const v1::Outcome& o) {
           {"sub_resolution", o.sub_resolution()}};
 }
 
-const char* const kPopulationColumns[] = {
-    "mass_kg", "particles", "fragments", "filling_factor_mean", "filling_factor_min",
-    "filling_factor_max", "translational_energy_j", "rotational_energy_j",
-    "vibrational_energy_j", "speed_mps", "radius_m", "projectile_fraction"};
+const char* const kPopulationColumns[] = {"mass_kg",
+                                          "particles",
+                                          "fragments",
+                                          "filling_factor_mean",
+                                          "filling_factor_min",
+                                          "filling_factor_max",
+                                          "translational_energy_j",
+                                          "rotational_energy_j",
+                                          "vibrational_energy_j",
+                                          "speed_mps",
+                                          "radius_m",
+                                          "projectile_fraction"};
 
-std::vector<std::string> population_cells(const v1::Population& p,
-                                          std::string (*number)(double)) {
+std::vector<std::string> population_cells(const v1::Population& p, std::string (*number)(double)) {
   return {number(p.mass_kg()),
           count(p.particles()),
           count(p.fragments()),
@@ -47,13 +56,13 @@ std::vector<std::string> population_cells(const v1::Population& p,
 
 std::string describe_spec(const v1::CollisionSpec& s) {
   std::ostringstream line;
-  line << "target r = " << readable(s.target().radius_m()) << " m, φ = "
-       << readable(s.target().filling_factor()) << "; projectile r = "
-       << readable(s.projectile().radius_m()) << " m, φ = "
-       << readable(s.projectile().filling_factor()) << "; v0 = " << readable(s.velocity_mps())
+  line << "target r = " << readable(s.target().radius_m())
+       << " m, φ = " << readable(s.target().filling_factor())
+       << "; projectile r = " << readable(s.projectile().radius_m())
+       << " m, φ = " << readable(s.projectile().filling_factor())
+       << "; v0 = " << readable(s.velocity_mps())
        << " m/s, b = " << readable(s.impact_parameter_m())
-       << " m, Δx = " << readable(s.lattice_spacing_m())
-       << " m, end time "
+       << " m, Δx = " << readable(s.lattice_spacing_m()) << " m, end time "
        << (s.has_end_time_s() ? readable(s.end_time_s()) + " s" : std::string("auto"));
   return line.str();
 }
@@ -78,9 +87,10 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << "  Güttler: " << v1::GuttlerType_Name(c.guttler())
       << (c.transition() ? " (within tolerance of a class boundary)" : "") << '\n'
       << "  tolerances: relative mass " << readable(c.mass_tolerance()) << ", ejected particles < "
-      << c.max_ejected_particles() << ", debris mass fraction " << readable(c.debris_mass_tolerance())
-      << ",\n              erosion mass fraction " << readable(c.erosion_mass_fraction())
-      << ", accretion fraction " << readable(c.accretion_fraction()) << '\n';
+      << c.max_ejected_particles() << ", debris mass fraction "
+      << readable(c.debris_mass_tolerance()) << ",\n              erosion mass fraction "
+      << readable(c.erosion_mass_fraction()) << ", accretion fraction "
+      << readable(c.accretion_fraction()) << '\n';
   if (!c.reason().empty()) out << "  reason:  " << c.reason() << '\n';
 
   out << "\nsettling\n  settled: ";
@@ -95,9 +105,8 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
   out << "\npower-law fit  m_cum(m_f) = (m_f/μ_pw)^κ\n";
   if (fit.valid()) {
     out << "  κ = " << readable(fit.kappa()) << ", μ_pw = " << readable(fit.mu_pw())
-        << ", R² = " << readable(fit.r_squared()) << ", " << fit.fit_points()
-        << " fragments in [" << readable(fit.fit_min_mass_kg()) << ", "
-        << readable(fit.fit_max_mass_kg()) << "] kg\n";
+        << ", R² = " << readable(fit.r_squared()) << ", " << fit.fit_points() << " fragments in ["
+        << readable(fit.fit_min_mass_kg()) << ", " << readable(fit.fit_max_mass_kg()) << "] kg\n";
   } else {
     out << "  no fit (" << fit.fragment_masses_kg_size()
         << " power-law fragments, too few to fit)\n";
@@ -123,8 +132,8 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
   out << "\ninitial bodies\n"
       << "  target:     " << readable(i.target_mass_kg()) << " kg, " << i.target_particles()
       << " particles\n"
-      << "  projectile: " << readable(i.projectile_mass_kg()) << " kg, "
-      << i.projectile_particles() << " particles\n";
+      << "  projectile: " << readable(i.projectile_mass_kg()) << " kg, " << i.projectile_particles()
+      << " particles\n";
 
   const auto& d = o.diagnostics();
   out << "\ndiagnostics\n"
@@ -140,7 +149,7 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << readable(d.mean_courant_time_step_s()) << " s); steps set by";
   // std::map order: the limiters alphabetically, so the line is the same for the same run.
   const std::map<std::string, std::uint64_t> limiters(d.steps_by_limiter().begin(),
-                                                       d.steps_by_limiter().end());
+                                                      d.steps_by_limiter().end());
   for (const auto& [limiter, steps] : limiters) out << " " << limiter << " " << steps;
   out << "\n"
       << "  energy (J): viscous " << readable(d.viscous_dissipation_j()) << ", shear plastic "
@@ -154,8 +163,8 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
 
   const auto& p = o.provenance();
   if (!p.code_version().empty() || !p.created_at().empty()) {
-    out << "\nprovenance\n  code " << p.code_version() << ", material "
-        << p.material().preset() << ", created " << p.created_at() << '\n';
+    out << "\nprovenance\n  code " << p.code_version() << ", material " << p.material().preset()
+        << ", created " << p.created_at() << '\n';
   }
 }
 
@@ -173,15 +182,40 @@ std::vector<std::string> outcome_csv_header() {
   for (const char* population : {"largest", "second", "power_law", "sub_resolution"})
     for (const char* column : kPopulationColumns)
       header.push_back(std::string(population) + "_" + column);
-  for (const char* column :
-       {"kappa", "mu_pw", "fit_r_squared", "fit_points", "fit_valid", "broad", "guttler",
-        "transition", "initial_energy_j", "final_energy_j", "dissipated_energy_j",
-        "lab_initial_energy_j", "lab_final_energy_j", "lab_dissipated_energy_j",
-        "removed_mass_kg", "projectile_mass_in_largest_kg", "target_mass_in_second_kg",
-        "target_mass_kg", "projectile_mass_kg", "target_particles", "projectile_particles",
-        "steps", "simulated_time_s", "wall_time_s", "final_particles",
-        "linear_momentum_error", "angular_momentum_error", "code_version", "created_at",
-        "settled", "settled_time_s", "stop_reason", "not_settled_reason", "end_time_cap_s"})
+  for (const char* column : {"kappa",
+                             "mu_pw",
+                             "fit_r_squared",
+                             "fit_points",
+                             "fit_valid",
+                             "broad",
+                             "guttler",
+                             "transition",
+                             "initial_energy_j",
+                             "final_energy_j",
+                             "dissipated_energy_j",
+                             "lab_initial_energy_j",
+                             "lab_final_energy_j",
+                             "lab_dissipated_energy_j",
+                             "removed_mass_kg",
+                             "projectile_mass_in_largest_kg",
+                             "target_mass_in_second_kg",
+                             "target_mass_kg",
+                             "projectile_mass_kg",
+                             "target_particles",
+                             "projectile_particles",
+                             "steps",
+                             "simulated_time_s",
+                             "wall_time_s",
+                             "final_particles",
+                             "linear_momentum_error",
+                             "angular_momentum_error",
+                             "code_version",
+                             "created_at",
+                             "settled",
+                             "settled_time_s",
+                             "stop_reason",
+                             "not_settled_reason",
+                             "end_time_cap_s"})
     header.push_back(column);
   return header;
 }
@@ -206,21 +240,40 @@ std::vector<std::string> outcome_csv_row(const v1::Outcome& o) {
   const auto& t = o.mass_transfer();
   const auto& i = o.initial();
   const auto& d = o.diagnostics();
-  for (auto& cell : std::vector<std::string>{
-           exact(fit.kappa()), exact(fit.mu_pw()), exact(fit.r_squared()),
-           count(fit.fit_points()), fit.valid() ? "true" : "false",
-           v1::BroadClass_Name(c.broad()), v1::GuttlerType_Name(c.guttler()),
-           c.transition() ? "true" : "false", exact(e.initial_j()), exact(e.final_j()),
-           exact(e.dissipated_j()), exact(e.lab_initial_j()), exact(e.lab_final_j()),
-           exact(e.lab_dissipated_j()), exact(o.removed_mass_kg()),
-           exact(t.projectile_mass_in_largest_kg()), exact(t.target_mass_in_second_kg()),
-           exact(i.target_mass_kg()), exact(i.projectile_mass_kg()), count(i.target_particles()),
-           count(i.projectile_particles()), count(d.steps()), exact(d.simulated_time_s()),
-           exact(d.wall_time_s()), count(d.particles()), exact(d.linear_momentum_error()),
-           exact(d.angular_momentum_error()), o.provenance().code_version(),
-           o.provenance().created_at(), o.settled() ? "true" : "false",
-           exact(o.settled_time_s()), v1::StopReason_Name(o.stop_reason()),
-           v1::NotSettledReason_Name(o.not_settled_reason()), exact(o.end_time_cap_s())})
+  for (auto& cell : std::vector<std::string>{exact(fit.kappa()),
+                                             exact(fit.mu_pw()),
+                                             exact(fit.r_squared()),
+                                             count(fit.fit_points()),
+                                             fit.valid() ? "true" : "false",
+                                             v1::BroadClass_Name(c.broad()),
+                                             v1::GuttlerType_Name(c.guttler()),
+                                             c.transition() ? "true" : "false",
+                                             exact(e.initial_j()),
+                                             exact(e.final_j()),
+                                             exact(e.dissipated_j()),
+                                             exact(e.lab_initial_j()),
+                                             exact(e.lab_final_j()),
+                                             exact(e.lab_dissipated_j()),
+                                             exact(o.removed_mass_kg()),
+                                             exact(t.projectile_mass_in_largest_kg()),
+                                             exact(t.target_mass_in_second_kg()),
+                                             exact(i.target_mass_kg()),
+                                             exact(i.projectile_mass_kg()),
+                                             count(i.target_particles()),
+                                             count(i.projectile_particles()),
+                                             count(d.steps()),
+                                             exact(d.simulated_time_s()),
+                                             exact(d.wall_time_s()),
+                                             count(d.particles()),
+                                             exact(d.linear_momentum_error()),
+                                             exact(d.angular_momentum_error()),
+                                             o.provenance().code_version(),
+                                             o.provenance().created_at(),
+                                             o.settled() ? "true" : "false",
+                                             exact(o.settled_time_s()),
+                                             v1::StopReason_Name(o.stop_reason()),
+                                             v1::NotSettledReason_Name(o.not_settled_reason()),
+                                             exact(o.end_time_cap_s())})
     row.push_back(std::move(cell));
   return row;
 }
@@ -233,9 +286,15 @@ std::string json_text(const google::protobuf::Message& message, bool pretty) {
 
 void print_outcome(std::ostream& out, const v1::Outcome& outcome, Format format) {
   switch (format) {
-    case Format::table: print_outcome_table(out, outcome); break;
-    case Format::json: out << json_text(outcome, true) << '\n'; break;
-    case Format::jsonl: out << json_text(outcome, false) << '\n'; break;
+    case Format::table:
+      print_outcome_table(out, outcome);
+      break;
+    case Format::json:
+      out << json_text(outcome, true) << '\n';
+      break;
+    case Format::jsonl:
+      out << json_text(outcome, false) << '\n';
+      break;
     case Format::csv:
       write_csv_row(out, outcome_csv_header());
       write_csv_row(out, outcome_csv_row(outcome));

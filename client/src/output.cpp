@@ -20,10 +20,14 @@ Format parse_format(const std::string& name) {
 
 const char* format_name(Format format) {
   switch (format) {
-    case Format::table: return "table";
-    case Format::json: return "json";
-    case Format::jsonl: return "jsonl";
-    case Format::csv: return "csv";
+    case Format::table:
+      return "table";
+    case Format::json:
+      return "json";
+    case Format::jsonl:
+      return "jsonl";
+    case Format::csv:
+      return "csv";
   }
   return "table";
 }
@@ -62,8 +66,9 @@ void write_csv_row(std::ostream& out, const std::vector<std::string>& cells) {
 
 std::size_t display_width(const std::string& text) {
   // Count code points: continuation bytes (10xxxxxx) do not start a character.
-  return static_cast<std::size_t>(std::count_if(
-      text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  }));
 }
 
 TextTable::TextTable(std::vector<std::string> header, std::vector<bool> right_aligned)

@@ -42,7 +42,8 @@ Bound parse_bound(const std::string& text, bool is_min, double& value, std::stri
 }
 
 std::string enum_key(std::string text) {
-  for (char& c : text) c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  for (char& c : text)
+    c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return text;
 }
 
@@ -105,16 +106,24 @@ v1::RangeFilter parse_filter(const std::string& text) {
   if (high.find(':') != std::string::npos) throw usage();
   if (!low.empty()) {
     switch (parse_bound(low, true, value, why)) {
-      case Bound::value: filter.set_min(value); break;
-      case Bound::open: break;
-      case Bound::bad: throw bad_bound("MIN", why);
+      case Bound::value:
+        filter.set_min(value);
+        break;
+      case Bound::open:
+        break;
+      case Bound::bad:
+        throw bad_bound("MIN", why);
     }
   }
   if (!high.empty()) {
     switch (parse_bound(high, false, value, why)) {
-      case Bound::value: filter.set_max(value); break;
-      case Bound::open: break;
-      case Bound::bad: throw bad_bound("MAX", why);
+      case Bound::value:
+        filter.set_max(value);
+        break;
+      case Bound::open:
+        break;
+      case Bound::bad:
+        throw bad_bound("MAX", why);
     }
   }
   if (filter.has_min() && filter.has_max() && filter.min() > filter.max())
@@ -136,15 +145,19 @@ void add_query_flags(CLI::App& command, QueryFlags& flags) {
   command.add_option("--filter", flags.filters,
                      "FIELD=MIN:MAX inclusive range on a catalogue column, open ends allowed "
                      "(e.g. velocity_mps=1:10, largest_mass_kg=0.5:); repeatable");
-  command.add_option("--class", flags.broad, "broad class: STICKING, BOUNCING, FRAGMENTATION, UNRESOLVED (repeatable)")
+  command
+      .add_option("--class", flags.broad,
+                  "broad class: STICKING, BOUNCING, FRAGMENTATION, UNRESOLVED (repeatable)")
       ->delimiter(',');
-  command.add_option("--guttler", flags.guttler,
-                     "Güttler type: S1_S3, S4, B1, B2, F1, F2, F3, STICKING_FRAGMENTATION_TRANSITION, "
-                     "BOUNCING_FRAGMENTATION_TRANSITION (repeatable)")
+  command
+      .add_option("--guttler", flags.guttler,
+                  "Güttler type: S1_S3, S4, B1, B2, F1, F2, F3, STICKING_FRAGMENTATION_TRANSITION, "
+                  "BOUNCING_FRAGMENTATION_TRANSITION (repeatable)")
       ->delimiter(',');
   command.add_option("--state", flags.states, "job states (default SUCCEEDED; repeatable)")
       ->delimiter(',');
-  command.add_option("--order-by", flags.order_by, "catalogue column to sort by (default submission order)");
+  command.add_option("--order-by", flags.order_by,
+                     "catalogue column to sort by (default submission order)");
   command.add_flag("--desc", flags.descending, "sort descending");
 }
 

@@ -2,7 +2,6 @@
 // Catalogue query flags shared by `query` and `export`: --filter FIELD=MIN:MAX, --class,
 // --guttler, --state, --order-by, --desc.
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

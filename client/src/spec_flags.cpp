@@ -1,14 +1,14 @@
 #include "spec_flags.hpp"
 
-#include "connection.hpp"
-#include "exit_codes.hpp"
-#include "grpc/convert.hpp"
-#include "numbers.hpp"
-
 #include <sys/stat.h>
 
 #include <fstream>
 #include <sstream>
+
+#include "connection.hpp"
+#include "exit_codes.hpp"
+#include "grpc/convert.hpp"
+#include "numbers.hpp"
 
 namespace fourpop::client {
 
@@ -19,8 +19,9 @@ std::string read_spec_file(const std::string& path) {
   if (::stat(path.c_str(), &info) != 0)
     throw CommandError(ExitCode::usage, "cannot read spec file '" + path + "'");
   if (!S_ISREG(info.st_mode))
-    throw CommandError(ExitCode::usage,
-                       "spec file '" + path + "' is not a regular file (a device, FIFO or directory)");
+    throw CommandError(
+        ExitCode::usage,
+        "spec file '" + path + "' is not a regular file (a device, FIFO or directory)");
   const auto too_large = [&](const std::string& size) {
     return CommandError(ExitCode::usage, "spec file '" + path + "' is " + size +
                                              "; a spec file may have at most " +
@@ -39,26 +40,31 @@ std::string read_spec_file(const std::string& path) {
 }
 
 void add_spec_flags(CLI::App& command, SpecFlags& flags) {
-  command.add_option("--spec", flags.spec_file,
-                     "spec file: protobuf JSON of fourpop.v1.CollisionSpec (flags override it)")
+  command
+      .add_option("--spec", flags.spec_file,
+                  "spec file: protobuf JSON of fourpop.v1.CollisionSpec (flags override it)")
       ->check(CLI::ExistingFile);
   command.add_option("--target-radius", flags.target_radius_m, "target radius r_t, m")
       ->check(decimal_number());
   command.add_option("--projectile-radius", flags.projectile_radius_m, "projectile radius r_p, m")
       ->check(decimal_number());
-  command.add_option("--target-phi", flags.target_filling_factor,
-                     "target filling factor φ_t (default 0.35 without --spec)")
+  command
+      .add_option("--target-phi", flags.target_filling_factor,
+                  "target filling factor φ_t (default 0.35 without --spec)")
       ->check(decimal_number());
-  command.add_option("--projectile-phi", flags.projectile_filling_factor,
-                     "projectile filling factor φ_p (default 0.35 without --spec)")
+  command
+      .add_option("--projectile-phi", flags.projectile_filling_factor,
+                  "projectile filling factor φ_p (default 0.35 without --spec)")
       ->check(decimal_number());
   command.add_option("--velocity", flags.velocity_mps, "relative speed v0, m/s")
       ->check(decimal_number());
-  command.add_option("--impact-parameter", flags.impact_parameter_m,
-                     "impact parameter b (offset along y), m")
+  command
+      .add_option("--impact-parameter", flags.impact_parameter_m,
+                  "impact parameter b (offset along y), m")
       ->check(decimal_number());
-  command.add_option("--spacing", flags.lattice_spacing_m,
-                     "lattice spacing Δx, m (default 0.0026 without --spec)")
+  command
+      .add_option("--spacing", flags.lattice_spacing_m,
+                  "lattice spacing Δx, m (default 0.0026 without --spec)")
       ->check(decimal_number());
   command.add_option("--end-time", flags.end_time_s, "simulated end time, s")
       ->check(decimal_number());
@@ -80,8 +86,7 @@ void apply_spec_flags(const SpecFlags& flags, v1::CollisionSpec& spec) {
   if (flags.impact_parameter_m) spec.set_impact_parameter_m(*flags.impact_parameter_m);
   if (flags.lattice_spacing_m) {
     // An explicit 0 is not "the default": refuse it here as the daemon would.
-    if (!(*flags.lattice_spacing_m > 0))
-    {
+    if (!(*flags.lattice_spacing_m > 0)) {
       std::ostringstream message;
       message << "--spacing: value " << *flags.lattice_spacing_m
               << " is not a lattice spacing; give Δx > 0 in m (e.g. 0.0026) or leave the flag "
@@ -95,8 +100,9 @@ void apply_spec_flags(const SpecFlags& flags, v1::CollisionSpec& spec) {
   for (const auto& assignment : flags.material_overrides) {
     const auto equals = assignment.find('=');
     if (equals == std::string::npos || equals == 0)
-      throw CommandError(ExitCode::usage, "--material-override '" + assignment +
-                                              "' is not NAME=VALUE (e.g. bulk_modulus_rbd_pa=4500)");
+      throw CommandError(ExitCode::usage,
+                         "--material-override '" + assignment +
+                             "' is not NAME=VALUE (e.g. bulk_modulus_rbd_pa=4500)");
     const std::string name = assignment.substr(0, equals);
     (*spec.mutable_material()->mutable_overrides())[name] =
         parse_decimal_or_throw(assignment.substr(equals + 1), "--material-override " + name);

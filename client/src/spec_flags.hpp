@@ -2,7 +2,6 @@
 // A collision spec from the command line: a spec file (protobuf JSON of
 // fourpop.v1.CollisionSpec) and flags that override its fields. Shared by run, submit, sweep.
 #include <CLI/CLI.hpp>
-
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,8 +25,8 @@ struct SpecFlags {
   std::vector<std::string> material_overrides;  // NAME=VALUE, value in the parameter's SI unit
 };
 
-// Without --spec, the base spec has the paper's reference filling factor (docs/model.md §1) for both
-// bodies and the default lattice spacing; radii, speed and end time must then come from flags.
+// Without --spec, the base spec has the paper's reference filling factor (docs/model.md §1) for
+// both bodies and the default lattice spacing; radii, speed and end time must then come from flags.
 inline constexpr double kDefaultFillingFactor = 0.35;
 inline constexpr double kDefaultLatticeSpacing_m = 0.0026;
 

@@ -30,9 +30,8 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
   const SimulationResult result = simulate(spec, progress, stop);
 
   AnalysisOptions options;
-  options.linking_length_m = linking_length(result.particles.size() > 0 ? result.particles
-                                                                         : result.initial,
-                                            spec.numerics);
+  options.linking_length_m = linking_length(
+      result.particles.size() > 0 ? result.particles : result.initial, spec.numerics);
   Outcome outcome = analyse_collision(result, options);  // checks the invariants
   outcome.spec = spec;
 
@@ -42,7 +41,8 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
   provenance.material = material_to_map(result.material);
   provenance.numerics = spec.numerics;
   provenance.choices = numerics_choices(spec.numerics);
-  provenance.choices.merge(analysis_choices(options));  // disjoint names: "analysis.*", "classification.*"
+  provenance.choices.merge(
+      analysis_choices(options));  // disjoint names: "analysis.*", "classification.*"
   const SettlingCriteria& c = result.settling.criteria;
   std::ostringstream resolved;
   resolved.precision(6);

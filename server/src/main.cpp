@@ -5,7 +5,6 @@
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
 // start (a missing or unreadable token, certificate or key file included: those files are read
 // at start, not checked by the flag parser), 2 for a usage error.
-#include "fourpop/version.hpp"
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -19,6 +18,7 @@
 
 #include "catalogue/catalogue.hpp"
 #include "catalogue/schema.hpp"
+#include "fourpop/version.hpp"
 #include "grpc/auth.hpp"
 #include "grpc/collision_service.hpp"
 #include "job/core_runner.hpp"
@@ -73,8 +73,8 @@ int run(const DaemonFlags& flags) {
   options.threads_per_job = flags.threads_per_job;
   options.max_particles = flags.max_particles;
   options.max_queued = flags.max_queued;
-  options.data_dir = flags.data_dir.empty() ? std::string()
-                                            : std::filesystem::absolute(flags.data_dir).string();
+  options.data_dir =
+      flags.data_dir.empty() ? std::string() : std::filesystem::absolute(flags.data_dir).string();
   server::JobService jobs(catalogue, server::core_collision_runner(), options);
 
   server::ApiServerOptions api;
@@ -105,15 +105,22 @@ int main(int argc, char** argv) {
   CLI::App app{"fourpopd: the fourpop collision job daemon (gRPC, SQLite catalogue, worker pool)"};
   DaemonFlags flags;
   app.add_option("--listen", flags.listen, "address:port to serve on")
-      ->envname("FOURPOPD_LISTEN")->capture_default_str();
+      ->envname("FOURPOPD_LISTEN")
+      ->capture_default_str();
   app.add_option("--db", flags.db, "SQLite catalogue file (created if missing)")
-      ->envname("FOURPOPD_DB")->capture_default_str();
+      ->envname("FOURPOPD_DB")
+      ->capture_default_str();
   app.add_option("--workers", flags.workers, "jobs run at once")
-      ->envname("FOURPOPD_WORKERS")->check(CLI::Range(1u, 256u))->capture_default_str();
+      ->envname("FOURPOPD_WORKERS")
+      ->check(CLI::Range(1u, 256u))
+      ->capture_default_str();
   app.add_option("--threads-per-job", flags.threads_per_job,
                  "threads of a job whose spec does not set numerics.threads (0 = all cores)")
-      ->envname("FOURPOPD_THREADS_PER_JOB")->check(CLI::Range(0u, 1024u))->capture_default_str();
-  app.add_option("--data-dir", flags.data_dir, "directory for job snapshots (none: snapshots refused)")
+      ->envname("FOURPOPD_THREADS_PER_JOB")
+      ->check(CLI::Range(0u, 1024u))
+      ->capture_default_str();
+  app.add_option("--data-dir", flags.data_dir,
+                 "directory for job snapshots (none: snapshots refused)")
       ->envname("FOURPOPD_DATA_DIR");
   app.add_option("--auth-token-file", flags.auth_token_file,
                  "file holding the bearer token clients must send (required off loopback)")
@@ -129,9 +136,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-particles", flags.max_particles,
                  "largest job accepted, in particles (more is RESOURCE_EXHAUSTED)")
       ->envname("FOURPOPD_MAX_PARTICLES")
-      ->check(CLI::Range(std::uint64_t{1}, fourpop::kMaxParticlesPerRun))->capture_default_str();
-  app.add_option("--max-queued", flags.max_queued, "QUEUED jobs accepted (more is RESOURCE_EXHAUSTED)")
-      ->envname("FOURPOPD_MAX_QUEUED")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
+      ->check(CLI::Range(std::uint64_t{1}, fourpop::kMaxParticlesPerRun))
+      ->capture_default_str();
+  app.add_option("--max-queued", flags.max_queued,
+                 "QUEUED jobs accepted (more is RESOURCE_EXHAUSTED)")
+      ->envname("FOURPOPD_MAX_QUEUED")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
       ->capture_default_str();
   try {
     app.parse(argc, argv);

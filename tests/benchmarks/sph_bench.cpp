@@ -9,8 +9,8 @@
 
 #include "fourpop/integrate/kick_drift_kick.hpp"
 #include "fourpop/kernel/smoothing_kernel.hpp"
-#include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
 #include "fourpop/sph/simulation.hpp"
 
@@ -129,11 +129,11 @@ void BM_PaperResolutionStep(benchmark::State& state) {
   const double n = double(bodies.particles.size());
   const double steps = double(stepper.steps() - steps_before);
   state.counters["particles"] = n;
-  state.counters["ms_per_step"] = 1e3 * (stepper.phase_times().total_s() - before.total_s()) / steps;
+  state.counters["ms_per_step"] =
+      1e3 * (stepper.phase_times().total_s() - before.total_s()) / steps;
   state.counters["peak_rss_MB"] = peak_resident_bytes() / 1e6;
   state.counters["bytes_per_particle"] = (peak_resident_bytes() - before_stepper) / n;
-  state.counters["list_entries_per_particle"] =
-      double(stepper.neighbour_list().interactions()) / n;
+  state.counters["list_entries_per_particle"] = double(stepper.neighbour_list().interactions()) / n;
 }
 
 BENCHMARK(BM_PaperResolutionStep)->Unit(benchmark::kMillisecond)->Iterations(3);

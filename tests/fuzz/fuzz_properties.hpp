@@ -65,7 +65,8 @@ inline std::string check_spec_json(std::string_view input) {
   try {
     const CollisionSpec spec = api::from_proto(message);
     validate_spec(spec, 200'000);
-    if (estimated_particle_count(spec) > 200'000) return "validate_spec let too many particles through";
+    if (estimated_particle_count(spec) > 200'000)
+      return "validate_spec let too many particles through";
     if (api::canonical_spec_json(spec).empty()) return "empty canonical form";
   } catch (const SpecError& e) {
     if (e.field().empty()) return "SpecError without a field: " + std::string(e.what());
@@ -94,7 +95,8 @@ inline std::string check_filter(std::string_view input, catalogue::Catalogue* ca
     return "the filter's field is not the text before '='";
   if (filter.has_min() && !std::isfinite(filter.min())) return "non-finite MIN accepted";
   if (filter.has_max() && !std::isfinite(filter.max())) return "non-finite MAX accepted";
-  if (filter.has_min() && filter.has_max() && filter.min() > filter.max()) return "MIN above MAX accepted";
+  if (filter.has_min() && filter.has_max() && filter.min() > filter.max())
+    return "MIN above MAX accepted";
   if (!catalogue) return {};
   catalogue::CatalogueQuery query;
   catalogue::RangeCondition range{filter.field(), std::nullopt, std::nullopt};
@@ -113,7 +115,8 @@ inline std::string check_filter(std::string_view input, catalogue::Catalogue* ca
 // The daemon's side alone: any field name and any doubles (NaN and ±inf included) are answered
 // or refused with InvalidArgument.
 inline std::string check_catalogue_range(const std::string& field, std::optional<double> min,
-                                         std::optional<double> max, catalogue::Catalogue& catalogue) {
+                                         std::optional<double> max,
+                                         catalogue::Catalogue& catalogue) {
   catalogue::CatalogueQuery query;
   query.ranges.push_back({field, min, max});
   try {

@@ -24,7 +24,9 @@ class Mutator {
     return input;
   }
 
-  std::size_t pick(std::size_t n) { return n == 0 ? 0 : std::uniform_int_distribution<std::size_t>(0, n - 1)(random_); }
+  std::size_t pick(std::size_t n) {
+    return n == 0 ? 0 : std::uniform_int_distribution<std::size_t>(0, n - 1)(random_);
+  }
 
  private:
   void mutate(std::string& s) {
@@ -33,7 +35,8 @@ class Mutator {
         if (!s.empty()) s[pick(s.size())] = static_cast<char>(pick(256));
         break;
       case 1:  // insert a byte
-        s.insert(s.begin() + static_cast<std::ptrdiff_t>(pick(s.size() + 1)), static_cast<char>(pick(256)));
+        s.insert(s.begin() + static_cast<std::ptrdiff_t>(pick(s.size() + 1)),
+                 static_cast<char>(pick(256)));
         break;
       case 2: {  // delete a range
         if (s.empty()) break;
@@ -75,21 +78,92 @@ class Mutator {
 
 // The tokens the targets care about (also tests/fuzz/*.dict for libFuzzer).
 inline std::vector<std::string> spec_json_dictionary() {
-  return {"{", "}", "[", "]", ",", ":", "\"", ",}", ",]", "NaN", "\"NaN\"", "Infinity",
-          "\"-Infinity\"", "1e999", "-1e999", "1e-999", "0x10", "-0", "01", "null", "true",
-          "\\u0000", "\\ud800", "\"target\"", "\"projectile\"", "\"radius_m\"", "\"radiusM\"",
-          "\"filling_factor\"", "\"velocity_mps\"", "\"velocityMps\"", "\"impact_parameter_m\"",
-          "\"lattice_spacing_m\"", "\"end_time_s\"", "\"material\"", "\"preset\"",
-          "\"overrides\"", "\"numerics\"", "\"kernel\"", "\"threads\"", "\"snapshots\"",
-          "\"count\"", "\"directory\"", "\"angular_velocity_radps\"", "\"x\"",
-          "\"courant_factor\"", "\"wendland_c2\"", "\"bulk_modulus_rbd_pa\"", "4294967296",
-          "-1", "0", "0.0026", "1e-6", "100"};
+  return {"{",
+          "}",
+          "[",
+          "]",
+          ",",
+          ":",
+          "\"",
+          ",}",
+          ",]",
+          "NaN",
+          "\"NaN\"",
+          "Infinity",
+          "\"-Infinity\"",
+          "1e999",
+          "-1e999",
+          "1e-999",
+          "0x10",
+          "-0",
+          "01",
+          "null",
+          "true",
+          "\\u0000",
+          "\\ud800",
+          "\"target\"",
+          "\"projectile\"",
+          "\"radius_m\"",
+          "\"radiusM\"",
+          "\"filling_factor\"",
+          "\"velocity_mps\"",
+          "\"velocityMps\"",
+          "\"impact_parameter_m\"",
+          "\"lattice_spacing_m\"",
+          "\"end_time_s\"",
+          "\"material\"",
+          "\"preset\"",
+          "\"overrides\"",
+          "\"numerics\"",
+          "\"kernel\"",
+          "\"threads\"",
+          "\"snapshots\"",
+          "\"count\"",
+          "\"directory\"",
+          "\"angular_velocity_radps\"",
+          "\"x\"",
+          "\"courant_factor\"",
+          "\"wendland_c2\"",
+          "\"bulk_modulus_rbd_pa\"",
+          "4294967296",
+          "-1",
+          "0",
+          "0.0026",
+          "1e-6",
+          "100"};
 }
 
 inline std::vector<std::string> filter_dictionary() {
-  return {"=", ":", "inf", "-inf", "+inf", "Infinity", "nan", "NaN", "-nan", "0x10", "1e999",
-          "1e-999", "-", "+", ".", "e", "E", "velocity_mps", "largest_mass_kg", "kappa",
-          "target_radius_m", "priority", "' OR 1=1 --", "\"", ";", " ", "\t", "0", "-0", "5"};
+  return {"=",
+          ":",
+          "inf",
+          "-inf",
+          "+inf",
+          "Infinity",
+          "nan",
+          "NaN",
+          "-nan",
+          "0x10",
+          "1e999",
+          "1e-999",
+          "-",
+          "+",
+          ".",
+          "e",
+          "E",
+          "velocity_mps",
+          "largest_mass_kg",
+          "kappa",
+          "target_radius_m",
+          "priority",
+          "' OR 1=1 --",
+          "\"",
+          ";",
+          " ",
+          "\t",
+          "0",
+          "-0",
+          "5"};
 }
 
 }  // namespace fourpop::fuzz

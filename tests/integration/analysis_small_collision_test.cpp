@@ -32,15 +32,16 @@ CollisionSpec small_spec() {
 TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
   const CollisionSpec spec = small_spec();
   int progress_calls = 0;
-  const Outcome o =
-      run_collision(spec, [&](const SimulationProgress&) { ++progress_calls; }, std::stop_token{});
+  const Outcome o = run_collision(
+      spec, [&](const SimulationProgress&) { ++progress_calls; }, std::stop_token{});
 
   const double m_t = o.initial.target_mass_kg, m_p = o.initial.projectile_mass_kg;
   // Masses of the lattice spheres: N φ ρ_s Δx³, N near the sphere volume over Δx³; at 3–4
   // spacings per radius the lattice count scatters by ~3/(r/Δx) ≈ 25 % around it.
   const double cell_mass = 0.35 * 2000 * std::pow(kDx, 3);
   EXPECT_NEAR(m_t, static_cast<double>(o.initial.target_particles) * cell_mass, 1e-12 * m_t);
-  const double sphere_t = 4.18879 * std::pow(kRt / kDx, 3), sphere_p = 4.18879 * std::pow(kRp / kDx, 3);
+  const double sphere_t = 4.18879 * std::pow(kRt / kDx, 3),
+               sphere_p = 4.18879 * std::pow(kRp / kDx, 3);
   EXPECT_NEAR(static_cast<double>(o.initial.target_particles), sphere_t, 0.25 * sphere_t);
   EXPECT_NEAR(static_cast<double>(o.initial.projectile_particles), sphere_p, 0.25 * sphere_p);
   EXPECT_EQ(o.final_particles + o.diagnostics.removed_particles,
@@ -60,8 +61,8 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
   // the largest fragment and keeps at least its mass minus a few per cent.
   EXPECT_GE(o.largest.mass_kg, 0.9 * m_t);
   EXPECT_GE(o.largest.filling_factor_mean, 0.35 * (1 - 1e-3));
-  // 1.5 ms is far too short for the contact to end (docs/model.md §8): the outcome is UNRESOLVED, with
-  // no Güttler type, and the reason says why and what the populations read as at the cap.
+  // 1.5 ms is far too short for the contact to end (docs/model.md §8): the outcome is UNRESOLVED,
+  // with no Güttler type, and the reason says why and what the populations read as at the cap.
   EXPECT_FALSE(o.settled);
   EXPECT_EQ(o.stop_reason, StopReason::cap_reached);
   EXPECT_EQ(o.classification.broad, BroadClass::unresolved);
@@ -71,8 +72,8 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
 
   // Provenance.
   EXPECT_FALSE(o.provenance.code_version.empty());
-  EXPECT_TRUE(std::regex_match(o.provenance.created_at,
-                               std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+  EXPECT_TRUE(
+      std::regex_match(o.provenance.created_at, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
       << o.provenance.created_at;
   EXPECT_EQ(o.provenance.material.at("matrix_density_kgpm3"), 2000);
   EXPECT_TRUE(o.provenance.choices.count("analysis.frame"));
@@ -80,13 +81,14 @@ TEST(AnalysisSmallCollision, OutcomeOfARealRunIsConsistent) {
   EXPECT_TRUE(o.provenance.choices.count("kernel"));
   EXPECT_EQ(o.spec.velocity_mps, kV0);
   EXPECT_GT(progress_calls, 0);
-  std::printf("outcome: %s / %s; m1/m_t = %.4f, m2/m_p = %.4f, m_pw = %.3g kg, m_sr = %.3g kg, "
-              "E0 = %.4g J, Ediss = %.4g J, steps %llu, wall %.2f s\n  reason: %s\n",
-              broad_class_name(o.classification.broad), guttler_type_name(o.classification.guttler),
-              o.largest.mass_kg / m_t, o.second.mass_kg / m_p, o.power_law.mass_kg,
-              o.sub_resolution.mass_kg, o.energy.initial_j, o.energy.dissipated_j,
-              static_cast<unsigned long long>(o.diagnostics.steps), o.diagnostics.wall_time_s,
-              o.classification.reason.c_str());
+  std::printf(
+      "outcome: %s / %s; m1/m_t = %.4f, m2/m_p = %.4f, m_pw = %.3g kg, m_sr = %.3g kg, "
+      "E0 = %.4g J, Ediss = %.4g J, steps %llu, wall %.2f s\n  reason: %s\n",
+      broad_class_name(o.classification.broad), guttler_type_name(o.classification.guttler),
+      o.largest.mass_kg / m_t, o.second.mass_kg / m_p, o.power_law.mass_kg,
+      o.sub_resolution.mass_kg, o.energy.initial_j, o.energy.dissipated_j,
+      static_cast<unsigned long long>(o.diagnostics.steps), o.diagnostics.wall_time_s,
+      o.classification.reason.c_str());
 }
 
 TEST(AnalysisSmallCollision, RemovedParticlesAreAccounted) {

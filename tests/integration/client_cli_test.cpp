@@ -1,5 +1,6 @@
 // The `fourpop` binary as a process: help for every command, the exit code and message when
 // the server is down, an invalid spec for `run`, and a real tiny local run in both formats.
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -11,10 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include <google/protobuf/util/json_util.h>
-
-#include "support/process.hpp"
 #include "fourpop/v1/collision.pb.h"
+#include "support/process.hpp"
 
 namespace {
 
@@ -26,12 +25,13 @@ using fourpop::testing::unused_port;
 // Runs `fourpop ARGS` through the shell (stdin closed) with a wall-clock limit.
 Process fourpop(const std::string& args, int limit_s = 60) {
   static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() /
-                       ("fourpop_client_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("fourpop_client_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
   fs::create_directories(dir);
-  const std::string command = "timeout " + std::to_string(limit_s) + " " FOURPOP_BIN_DIR "/fourpop " +
-                              args + " </dev/null >" + (dir / "out").string() + " 2>" +
-                              (dir / "err").string();
+  const std::string command = "timeout " + std::to_string(limit_s) +
+                              " " FOURPOP_BIN_DIR "/fourpop " + args + " </dev/null >" +
+                              (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   Process result;
   result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -67,8 +67,8 @@ TEST(ClientCli, UsageErrorsExitTwo) {
 
 TEST(ClientCli, ServerDownExitsFiveNamingTheAddress) {
   const std::string address = "127.0.0.1:" + std::to_string(unused_port());
-  for (const char* command : {"health", "list", "status some-job", "show some-job",
-                              "query", "watch some-job"}) {
+  for (const char* command :
+       {"health", "list", "status some-job", "show some-job", "query", "watch some-job"}) {
     const auto result = fourpop("--server " + address + " --timeout 5 " + command);
     EXPECT_EQ(result.code, 5) << command << ": " << result.err;
     EXPECT_NE(result.err.find("cannot reach fourpopd at " + address + ": "), std::string::npos)
@@ -76,8 +76,9 @@ TEST(ClientCli, ServerDownExitsFiveNamingTheAddress) {
     EXPECT_TRUE(result.out.empty()) << result.out;
   }
   // $FOURPOP_SERVER is the default address.
-  const auto env = std::system(("FOURPOP_SERVER=" + address + " timeout 30 " FOURPOP_BIN_DIR
-                                "/fourpop health >/dev/null 2>&1").c_str());
+  const auto env = std::system(("FOURPOP_SERVER=" + address +
+                                " timeout 30 " FOURPOP_BIN_DIR "/fourpop health >/dev/null 2>&1")
+                                   .c_str());
   EXPECT_EQ(WEXITSTATUS(env), 5);
 }
 
@@ -97,15 +98,38 @@ TEST(ClientCli, InvalidRunSpecExitsTwoNamingFieldAndRange) {
 TEST(ClientCli, TinyLocalRunPrintsTheOutcomeInBothFormats) {
   const auto json = fourpop("--format json " + kTinyRun, 120);
   ASSERT_EQ(json.code, 0) << json.err;
-  for (const char* field :
-       {"\"largest\"", "\"second\"", "\"power_law\"", "\"sub_resolution\"", "\"mass_kg\"",
-        "\"particles\"", "\"fragments\"", "\"filling_factor_mean\"", "\"filling_factor_min\"",
-        "\"filling_factor_max\"", "\"translational_energy_j\"", "\"rotational_energy_j\"",
-        "\"vibrational_energy_j\"", "\"speed_mps\"", "\"radius_m\"", "\"projectile_fraction\"",
-        "\"power_law_fit\"", "\"kappa\"", "\"mu_pw\"", "\"classification\"", "\"broad\"",
-        "\"guttler\"", "\"energy\"", "\"initial_j\"", "\"final_j\"", "\"dissipated_j\"",
-        "\"removed_mass_kg\"", "\"mass_transfer\"", "\"initial\"", "\"diagnostics\"",
-        "\"provenance\"", "\"code_version\""})
+  for (const char* field : {"\"largest\"",
+                            "\"second\"",
+                            "\"power_law\"",
+                            "\"sub_resolution\"",
+                            "\"mass_kg\"",
+                            "\"particles\"",
+                            "\"fragments\"",
+                            "\"filling_factor_mean\"",
+                            "\"filling_factor_min\"",
+                            "\"filling_factor_max\"",
+                            "\"translational_energy_j\"",
+                            "\"rotational_energy_j\"",
+                            "\"vibrational_energy_j\"",
+                            "\"speed_mps\"",
+                            "\"radius_m\"",
+                            "\"projectile_fraction\"",
+                            "\"power_law_fit\"",
+                            "\"kappa\"",
+                            "\"mu_pw\"",
+                            "\"classification\"",
+                            "\"broad\"",
+                            "\"guttler\"",
+                            "\"energy\"",
+                            "\"initial_j\"",
+                            "\"final_j\"",
+                            "\"dissipated_j\"",
+                            "\"removed_mass_kg\"",
+                            "\"mass_transfer\"",
+                            "\"initial\"",
+                            "\"diagnostics\"",
+                            "\"provenance\"",
+                            "\"code_version\""})
     EXPECT_NE(json.out.find(field), std::string::npos) << field;
   // It is protobuf JSON of fourpop.v1.Outcome: it parses back, and the run is the one asked for.
   fourpop::v1::Outcome outcome;
@@ -123,13 +147,15 @@ TEST(ClientCli, TinyLocalRunPrintsTheOutcomeInBothFormats) {
               1e-12 * total);
   EXPECT_NE(outcome.classification().broad(), fourpop::v1::BROAD_CLASS_UNSPECIFIED);
 
-  const fs::path snapshots = fs::temp_directory_path() / ("fourpop_client_snapshots_" + std::to_string(getpid()));
+  const fs::path snapshots =
+      fs::temp_directory_path() / ("fourpop_client_snapshots_" + std::to_string(getpid()));
   fs::remove_all(snapshots);
-  const auto table = fourpop(kTinyRun + " --snapshots " + snapshots.string() + " --snapshot-count 2", 120);
+  const auto table =
+      fourpop(kTinyRun + " --snapshots " + snapshots.string() + " --snapshot-count 2", 120);
   ASSERT_EQ(table.code, 0) << table.err;
-  for (const char* text : {"largest", "second", "power_law", "sub_resolution", "classification",
-                           "broad:", "Güttler:", "power-law fit", "energy budget", "mass transfer",
-                           "diagnostics"})
+  for (const char* text :
+       {"largest", "second", "power_law", "sub_resolution", "classification",
+        "broad:", "Güttler:", "power-law fit", "energy budget", "mass transfer", "diagnostics"})
     EXPECT_NE(table.out.find(text), std::string::npos) << text << "\n" << table.out;
   // Not a terminal: progress comes as whole lines, never a redrawn bar.
   EXPECT_EQ(table.err.find('\r'), std::string::npos) << table.err;
@@ -145,7 +171,10 @@ TEST(ClientCli, TinyLocalRunPrintsTheOutcomeInBothFormats) {
   EXPECT_EQ(render.code, 0) << render.err;
   ASSERT_TRUE(fs::exists(png));
   EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
-  EXPECT_EQ(fourpop("render " + last.string() + " --output " + png.string() + " --phi-range 0.6:0.1").code, 2);
+  EXPECT_EQ(
+      fourpop("render " + last.string() + " --output " + png.string() + " --phi-range 0.6:0.1")
+          .code,
+      2);
   fs::remove_all(snapshots);
 }
 

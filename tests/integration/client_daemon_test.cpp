@@ -1,8 +1,8 @@
 // End to end: a real fourpopd on a free loopback port with a temporary catalogue, driven only by
 // the `fourpop` binary: submit --wait, status, show, list, query, export, cancel, watch, the
 // not-found / usage / unauthenticated exit codes.
-#include <gtest/gtest.h>
 #include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
 
 #include <fstream>
 #include <memory>
@@ -33,12 +33,12 @@ class ClientDaemon : public ::testing::Test {
     std::ofstream(dir_->file("token")) << "e2e-secret-token\n";
     address_ = "127.0.0.1:" + std::to_string(unused_port());
     // Ready when the health check answers (the daemon opens the catalogue first).
-    const std::string failed = daemon_.start(
-        daemon,
-        {"--listen", address_, "--db", "fourpop.db", "--workers", "1", "--threads-per-job", "1",
-         "--auth-token-file", "token"},
-        dir_->path(), dir_->path() / "fourpopd.log",
-        [this] { return fourpop("--timeout 2 health").code == 0; });
+    const std::string failed =
+        daemon_.start(daemon,
+                      {"--listen", address_, "--db", "fourpop.db", "--workers", "1",
+                       "--threads-per-job", "1", "--auth-token-file", "token"},
+                      dir_->path(), dir_->path() / "fourpopd.log",
+                      [this] { return fourpop("--timeout 2 health").code == 0; });
     ASSERT_TRUE(failed.empty()) << failed;
   }
 
@@ -50,9 +50,9 @@ class ClientDaemon : public ::testing::Test {
 
   // `fourpop --server ADDR --token-file TOKEN ARGS`
   Process fourpop(const std::string& args, bool with_token = true, int limit_s = 120) {
-    return run_in(dir_->path(), "timeout " + std::to_string(limit_s) + " " FOURPOP_BIN_DIR
-                                "/fourpop --server " + address_ +
-                                (with_token ? " --token-file token" : "") + " " + args);
+    return run_in(dir_->path(), "timeout " + std::to_string(limit_s) +
+                                    " " FOURPOP_BIN_DIR "/fourpop --server " + address_ +
+                                    (with_token ? " --token-file token" : "") + " " + args);
   }
 
   std::unique_ptr<TempDir> dir_;
@@ -92,7 +92,8 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
   // The same spec again is the same run: the daemon returns the existing job.
   const auto duplicate = fourpop("submit --format json " + kTiny);
   EXPECT_EQ(duplicate.code, 0) << duplicate.err;
-  EXPECT_NE(duplicate.err.find("already submitted: job " + job), std::string::npos) << duplicate.err;
+  EXPECT_NE(duplicate.err.find("already submitted: job " + job), std::string::npos)
+      << duplicate.err;
 
   const auto listed = fourpop("list --format csv");
   ASSERT_EQ(listed.code, 0) << listed.err;
@@ -108,8 +109,8 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
   const auto miss = fourpop("query --filter velocity_mps=5: --format csv");
   ASSERT_EQ(miss.code, 0) << miss.err;
   EXPECT_EQ(lines_of(miss.out).size(), 1u) << miss.out;  // header only
-  const auto by_class = fourpop("query --class " +
-                                fourpop::v1::BroadClass_Name(outcome.classification().broad()));
+  const auto by_class =
+      fourpop("query --class " + fourpop::v1::BroadClass_Name(outcome.classification().broad()));
   EXPECT_NE(by_class.out.find(job), std::string::npos) << by_class.out << by_class.err;
   EXPECT_EQ(fourpop("query --filter no_such_column=1:2").code, 2);
 
@@ -123,7 +124,8 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
   ASSERT_EQ(jsonl.code, 0) << jsonl.err;
   ASSERT_EQ(lines_of(jsonl.out).size(), 1u);
   fourpop::v1::Outcome exported_outcome;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(lines_of(jsonl.out)[0], &exported_outcome).ok());
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(lines_of(jsonl.out)[0], &exported_outcome).ok());
   EXPECT_EQ(exported_outcome.job_id(), job);
 
   EXPECT_EQ(fourpop("show no-such-job").code, 3);
@@ -132,8 +134,9 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
 
 TEST_F(ClientDaemon, CancelAQueuedOrRunningJob) {
   // Long enough (5 s simulated) that it is still queued or running when cancelled.
-  const auto submitted = fourpop("submit --format json --target-radius 0.03 --projectile-radius "
-                                 "0.015 --velocity 1 --spacing 0.005 --end-time 5");
+  const auto submitted = fourpop(
+      "submit --format json --target-radius 0.03 --projectile-radius "
+      "0.015 --velocity 1 --spacing 0.005 --end-time 5");
   ASSERT_EQ(submitted.code, 0) << submitted.err;
   const auto start = submitted.out.find("\"id\": \"");
   ASSERT_NE(start, std::string::npos) << submitted.out;

@@ -4,8 +4,8 @@
 // system roots, one trusting another CA and a plaintext one are refused with exit code 5 before
 // anything reaches the daemon. The commands are the worked example of docs/deploy.md, "## TLS",
 // run in a temporary directory on a free port, so the documented example is the tested one.
-#include <gtest/gtest.h>
 #include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
 
 #include <memory>
 #include <string>
@@ -95,7 +95,8 @@ class ClientTls : public ::testing::Test {
   // means the roots gRPC finds on the machine, whatever the caller's environment says.
   Process fourpop(const std::string& args) {
     return run_in(dir_, "env -u GRPC_DEFAULT_SSL_ROOTS_FILE_PATH timeout 60 " FOURPOP_BIN_DIR
-                        "/fourpop " + args);
+                        "/fourpop " +
+                            args);
   }
   // The documented client: TLS, trusting the test CA, with the token.
   Process trusting(const std::string& args) {
@@ -124,7 +125,8 @@ class ClientTls : public ::testing::Test {
 
 TEST_F(ClientTls, TrustingTheCaSubmitsWaitsAndFindsTheOutcomeInTheCatalogue) {
   EXPECT_TRUE(contains(slurp(dir_ / "fourpopd.log"), "(port " + port_ + ", TLS,"))
-      << "the daemon does not say it serves TLS:\n" << slurp(dir_ / "fourpopd.log");
+      << "the daemon does not say it serves TLS:\n"
+      << slurp(dir_ / "fourpopd.log");
 
   const auto submitted = trusting("submit --wait --format json " + kTiny);
   ASSERT_EQ(submitted.code, 0) << submitted.err;

@@ -89,7 +89,8 @@ class Client {
     if (!token_.empty()) context->AddMetadata("authorization", "Bearer " + token_);
     return context;
   }
-  grpc::Status submit(const v1::CollisionSpec& spec, v1::SubmitCollisionResponse& response, int priority = 0) {
+  grpc::Status submit(const v1::CollisionSpec& spec, v1::SubmitCollisionResponse& response,
+                      int priority = 0) {
     v1::SubmitCollisionRequest request;
     *request.mutable_spec() = spec;
     request.set_priority(priority);
@@ -136,7 +137,8 @@ grpc::Status health_check(const std::shared_ptr<grpc::Channel>& channel, bool& s
   std::vector<grpc::Slice> slices;
   response.Dump(&slices);
   std::string bytes;
-  for (const auto& slice : slices) bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
+  for (const auto& slice : slices)
+    bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
   serving = bytes == std::string("\x08\x01", 2);
   return status;
 }
@@ -181,7 +183,8 @@ TEST(ServerApi, SubmitRunsTheRealCoreAndTheOutcomeIsQueryable) {
   const double total = outcome.largest().mass_kg() + outcome.second().mass_kg() +
                        outcome.power_law().mass_kg() + outcome.sub_resolution().mass_kg() +
                        outcome.removed_mass_kg();
-  const double initial = outcome.initial().target_mass_kg() + outcome.initial().projectile_mass_kg();
+  const double initial =
+      outcome.initial().target_mass_kg() + outcome.initial().projectile_mass_kg();
   EXPECT_GT(initial, 0.0);
   EXPECT_NEAR(total, initial, 1e-9 * initial);
   EXPECT_EQ(outcome.diagnostics().threads(), 1u);  // --threads-per-job applied
@@ -296,15 +299,21 @@ TEST(ServerApi, EveryInvalidSpecFieldIsRefusedNamingTheField) {
       {"target.radius_m", [](auto& s) { s.mutable_target()->set_radius_m(-0.03); }},
       {"target.filling_factor", [](auto& s) { s.mutable_target()->set_filling_factor(0.7); }},
       {"projectile.radius_m", [](auto& s) { s.mutable_projectile()->set_radius_m(0.0); }},
-      {"projectile.filling_factor", [](auto& s) { s.mutable_projectile()->set_filling_factor(0.0); }},
+      {"projectile.filling_factor",
+       [](auto& s) { s.mutable_projectile()->set_filling_factor(0.0); }},
       {"velocity_mps", [](auto& s) { s.set_velocity_mps(-1.0); }},
       {"impact_parameter_m", [](auto& s) { s.set_impact_parameter_m(0.5); }},
-      {"lattice_spacing_m", [](auto& s) { s.set_lattice_spacing_m(-0.001); }},  // 0 means the default
+      {"lattice_spacing_m",
+       [](auto& s) { s.set_lattice_spacing_m(-0.001); }},  // 0 means the default
       {"end_time_s", [](auto& s) { s.set_end_time_s(0.0); }},
       {"numerics.courant_factor", [](auto& s) { s.mutable_numerics()->set_courant_factor(3.0); }},
       {"numerics.kernel", [](auto& s) { s.mutable_numerics()->set_kernel("gaussian"); }},
       {"material.preset", [](auto& s) { s.mutable_material()->set_preset("cheese"); }},
-      {"snapshots.directory", [](auto& s) { s.mutable_snapshots()->set_directory("/etc"); s.mutable_snapshots()->set_count(2); }},
+      {"snapshots.directory",
+       [](auto& s) {
+         s.mutable_snapshots()->set_directory("/etc");
+         s.mutable_snapshots()->set_count(2);
+       }},
   };
   for (const auto& c : cases) {
     auto spec = tiny_message();
@@ -329,7 +338,8 @@ TEST(ServerApi, BearerTokenIsRequiredExceptForTheHealthService) {
   Daemon daemon(dir.file("c.db"), std::string("s3cret-token"));
   v1::SubmitCollisionResponse response;
   Client anonymous(daemon.address());
-  EXPECT_EQ(anonymous.submit(tiny_message(), response).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(anonymous.submit(tiny_message(), response).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
   Client wrong(daemon.address(), "s3cret-tokem");
   EXPECT_EQ(wrong.submit(tiny_message(), response).error_code(), grpc::StatusCode::UNAUTHENTICATED);
   v1::ListJobsResponse listed;
@@ -349,8 +359,8 @@ TEST(ServerApi, TlsWithBearerTokenProcessor) {
   const std::string cert = dir.file("cert.pem"), key = dir.file("key.pem");
   const std::string command =
       "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
-      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " + key + " -out " + cert +
-      " >/dev/null 2>&1";
+      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
+      key + " -out " + cert + " >/dev/null 2>&1";
   if (std::system(command.c_str()) != 0) GTEST_SKIP() << "openssl is not available";
   catalogue::Catalogue catalogue(dir.file("c.db"));
   JobService jobs(catalogue, core_collision_runner(), {});
@@ -373,7 +383,8 @@ TEST(ServerApi, TlsWithBearerTokenProcessor) {
   {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + 10s);
-    EXPECT_EQ(stub->ListJobs(&context, {}, &listed).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_EQ(stub->ListJobs(&context, {}, &listed).error_code(),
+              grpc::StatusCode::UNAUTHENTICATED);
   }
   {
     grpc::ClientContext context;
@@ -425,7 +436,8 @@ TEST(ServerApi, SixteenConcurrentClientsSubmitAndQueryWithoutErrors) {
         query.add_states(v1::RUNNING);
         query.add_states(v1::SUCCEEDED);
         v1::QueryCatalogueResponse found;
-        if (status.ok()) status = client.stub().QueryCatalogue(client.context().get(), query, &found);
+        if (status.ok())
+          status = client.stub().QueryCatalogue(client.context().get(), query, &found);
         v1::ListJobsResponse listed;
         if (status.ok()) status = client.stub().ListJobs(client.context().get(), {}, &listed);
         if (!status.ok()) {

@@ -2,14 +2,13 @@
 // finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
 // into the queue and exits 0; a usage error exits 2.
 #include <arpa/inet.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <grpcpp/grpcpp.h>
-#include <gtest/gtest.h>
 
 #include "catalogue/catalogue.hpp"
 #include "fourpop/v1/service.grpc.pb.h"
@@ -39,9 +38,16 @@ class DaemonProcess {
  public:
   DaemonProcess(const std::string& db, int port, std::vector<std::string> extra = {}) {
     std::vector<std::string> args{std::string(FOURPOP_BIN_DIR) + "/fourpopd",
-                                  "--listen", "127.0.0.1:" + std::to_string(port),
-                                  "--db", db, "--workers", "1", "--threads-per-job", "1",
-                                  "--log-level", "warn"};
+                                  "--listen",
+                                  "127.0.0.1:" + std::to_string(port),
+                                  "--db",
+                                  db,
+                                  "--workers",
+                                  "1",
+                                  "--threads-per-job",
+                                  "1",
+                                  "--log-level",
+                                  "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {
@@ -95,12 +101,14 @@ class Api {
             "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()))) {}
   // Waits until the daemon answers a call.
   bool wait_up(std::chrono::seconds timeout = 30s) {
-    return eventually([&] {
-      grpc::ClientContext context;
-      context.set_deadline(std::chrono::system_clock::now() + 500ms);
-      v1::ListJobsResponse listed;
-      return stub_->ListJobs(&context, {}, &listed).ok();
-    }, timeout);
+    return eventually(
+        [&] {
+          grpc::ClientContext context;
+          context.set_deadline(std::chrono::system_clock::now() + 500ms);
+          v1::ListJobsResponse listed;
+          return stub_->ListJobs(&context, {}, &listed).ok();
+        },
+        timeout);
   }
   std::string submit(const CollisionSpec& spec) {
     grpc::ClientContext context;
@@ -155,8 +163,9 @@ TEST(ServerDaemonProcess, KillNineWhileRunningThenRestartFinishesTheJobExactlyOn
   DaemonProcess daemon(db, port);
   Api api(port);
   ASSERT_TRUE(api.wait_up());
-  ASSERT_TRUE(eventually([&] { return api.state(running) == v1::SUCCEEDED && api.state(queued) == v1::SUCCEEDED; },
-                         180s));
+  ASSERT_TRUE(eventually(
+      [&] { return api.state(running) == v1::SUCCEEDED && api.state(queued) == v1::SUCCEEDED; },
+      180s));
   EXPECT_EQ(daemon.terminate(), 0);
   catalogue::Catalogue catalogue(db);
   const Job job = catalogue.get_job(running);

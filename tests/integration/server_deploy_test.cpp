@@ -577,12 +577,12 @@ std::optional<std::string> daemon_help() {
   return help.out;
 }
 
-#define REQUIRE_REAL_DAEMON()                                                                    \
-  do {                                                                                           \
-    const auto help = daemon_help();                                                             \
-    if (!help || help->find("--listen") == std::string::npos)                                    \
+#define REQUIRE_REAL_DAEMON()                                                          \
+  do {                                                                                 \
+    const auto help = daemon_help();                                                   \
+    if (!help || help->find("--listen") == std::string::npos)                          \
       GTEST_SKIP() << "build/bin/fourpopd is still the placeholder without --listen; " \
-                      "the daemon replay needs the real daemon";                                 \
+                      "the daemon replay needs the real daemon";                       \
   } while (false)
 
 // The calls every route must answer the same way: health without a token (what the probes

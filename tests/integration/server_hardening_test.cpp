@@ -1,7 +1,7 @@
-// Input edges and the audit trail against a real gRPC server in this process: refused authentication leaves an audit
-// line (peer, method, reason, never the token), rate-limited; a 20 KB name comes back as a short
-// INVALID_ARGUMENT naming the field; a message above the 4 MiB receive limit is refused naming
-// the limit; a NaN filter bound is refused and ±inf is an open end.
+// Input edges and the audit trail against a real gRPC server in this process: refused
+// authentication leaves an audit line (peer, method, reason, never the token), rate-limited; a 20
+// KB name comes back as a short INVALID_ARGUMENT naming the field; a message above the 4 MiB
+// receive limit is refused naming the limit; a NaN filter bound is refused and ±inf is an open end.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -94,7 +94,8 @@ TEST(ServerHardening, RefusedAuthenticationIsLoggedWithPeerMethodAndReasonButNev
   auto api = stub(daemon.address());
   LogCapture log;
   v1::ListJobsResponse listed;
-  EXPECT_EQ(api->ListJobs(context().get(), {}, &listed).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(api->ListJobs(context().get(), {}, &listed).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
   v1::Job job;
   v1::GetJobRequest get;
   get.set_job_id("x");
@@ -106,8 +107,11 @@ TEST(ServerHardening, RefusedAuthenticationIsLoggedWithPeerMethodAndReasonButNev
 
   const std::string text = log.text();
   EXPECT_TRUE(contains(text, "authentication refused: peer ipv4:127.0.0.1:")) << text;
-  EXPECT_TRUE(contains(text, "/fourpop.v1.CollisionService/ListJobs: no 'authorization' metadata")) << text;
-  EXPECT_TRUE(contains(text, "/fourpop.v1.CollisionService/GetJob: the bearer token is not accepted")) << text;
+  EXPECT_TRUE(contains(text, "/fourpop.v1.CollisionService/ListJobs: no 'authorization' metadata"))
+      << text;
+  EXPECT_TRUE(
+      contains(text, "/fourpop.v1.CollisionService/GetJob: the bearer token is not accepted"))
+      << text;
   EXPECT_TRUE(contains(text, "is not 'Bearer <token>'")) << text;
   EXPECT_FALSE(contains(text, token)) << text;
   EXPECT_FALSE(contains(text, "guessed-token-also-secret")) << text;
@@ -118,7 +122,8 @@ TEST(ServerHardening, TheRefusalLogIsRateLimitedAndCountsWhatItDidNotPrint) {
   std::vector<std::string> lines;
   AuthRefusalLog log(3, 10s, [&](const std::string& line) { lines.push_back(line); });
   const auto t0 = AuthRefusalLog::Clock::time_point{} + 1h;
-  for (int i = 0; i < 50; ++i) log.refused("ipv4:10.0.0.1:4000", "/m", "no 'authorization' metadata", t0 + 1ms * i);
+  for (int i = 0; i < 50; ++i)
+    log.refused("ipv4:10.0.0.1:4000", "/m", "no 'authorization' metadata", t0 + 1ms * i);
   EXPECT_EQ(lines.size(), 3u);
   log.refused("ipv4:10.0.0.1:4000", "/m", "the bearer token is not accepted", t0 + 11s);
   ASSERT_EQ(lines.size(), 5u);
@@ -127,7 +132,8 @@ TEST(ServerHardening, TheRefusalLogIsRateLimitedAndCountsWhatItDidNotPrint) {
   EXPECT_EQ(log.total(), 51u);
   // Control characters and megabytes from the network never reach the log as they are.
   lines.clear();
-  log.refused(std::string("ipv4:1.2.3.4:5\n") + std::string(100000, 'p'), "/m\x1b[31m", "why", t0 + 30s);
+  log.refused(std::string("ipv4:1.2.3.4:5\n") + std::string(100000, 'p'), "/m\x1b[31m", "why",
+              t0 + 30s);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_LT(lines[0].size(), 400u);
   EXPECT_FALSE(contains(lines[0], "\n"));
@@ -158,7 +164,8 @@ TEST(ServerHardening, AHugeNameIsRefusedWithAShortMessageNamingTheField) {
   v1::QueryCatalogueResponse found;
   status = api->QueryCatalogue(context().get(), query, &found);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_EQ(status.error_message().rfind("filters[0].field: ", 0), 0u) << status.error_message().substr(0, 80);
+  EXPECT_EQ(status.error_message().rfind("filters[0].field: ", 0), 0u)
+      << status.error_message().substr(0, 80);
   EXPECT_LE(status.error_message().size(), kMaxErrorMessageBytes);
 }
 

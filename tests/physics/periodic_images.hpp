@@ -11,7 +11,7 @@
 namespace fourpop::testing {
 
 struct PeriodicImages {
-  std::size_t first_image = 0;       // images are particles first_image .. size()
+  std::size_t first_image = 0;        // images are particles first_image .. size()
   std::vector<std::uint32_t> source;  // image k copies particle source[k]
   std::vector<std::array<double, 3>> shift;
 

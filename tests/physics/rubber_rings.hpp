@@ -32,10 +32,10 @@ struct RingOutcome {
   double velocity_a = 0, velocity_b = 0;  // centre-of-mass x velocities at the end
   bool touched = false, separated = false;
   double max_strain = 0;
-  double separated_at = -1;   // s
-  double restitution = 0;     // (v_b − v_a)/(2 v0) at the end: > 0 receding
+  double separated_at = -1;  // s
+  double restitution = 0;    // (v_b − v_a)/(2 v0) at the end: > 0 receding
   double viscous_fraction = 0, artificial_stress_fraction = 0;  // works / initial kinetic energy
-  double time = 0;            // s, at the end
+  double time = 0;                                              // s, at the end
   // At the end, over the initial kinetic energy: kinetic (all motion), stored elastic energy
   // gained, work of the stress terms.
   double kinetic_fraction = 0, stored_fraction = 0, stress_work_fraction = 0;
@@ -69,11 +69,12 @@ inline int components(const ParticleSet& p, const NeighbourList& list, std::uint
 }
 
 struct RingRun {
-  int across = 4;          // particles across the ring's 1 cm width and thickness (Δx = 1 cm/across)
+  int across = 4;  // particles across the ring's 1 cm width and thickness (Δx = 1 cm/across)
   double smoothing_length_factor = 1.2;  // h/Δx
-  Numerics numerics;       // threads 2 unless set
-  double time_limit = 0.09;        // s
-  bool stop_after_reversal = true;  // stop 5 ms after ring A turned round; else 5 ms after separation
+  Numerics numerics;                     // threads 2 unless set
+  double time_limit = 0.09;              // s
+  bool stop_after_reversal =
+      true;  // stop 5 ms after ring A turned round; else 5 ms after separation
 };
 
 // Two annular discs (r 3–4 cm, 1 cm thick; at 4 across Δx = 2.5 mm, 1,400 particles each)
@@ -100,10 +101,8 @@ inline RingOutcome collide_rings(const RingRun& run) {
   for (Vec3& q : a) q[0] -= half_gap;
   for (Vec3& q : b) q[0] += half_gap;
   const double h = run.smoothing_length_factor * dx;
-  append_body(p, a, {-half_gap, 0, 0}, {speed, 0, 0}, {0, 0, 0}, phi, dx, h,
-              BodyId::target, m);
-  append_body(p, b, {half_gap, 0, 0}, {-speed, 0, 0}, {0, 0, 0}, phi, dx, h,
-              BodyId::projectile, m);
+  append_body(p, a, {-half_gap, 0, 0}, {speed, 0, 0}, {0, 0, 0}, phi, dx, h, BodyId::target, m);
+  append_body(p, b, {half_gap, 0, 0}, {-speed, 0, 0}, {0, 0, 0}, phi, dx, h, BodyId::projectile, m);
   Numerics numerics = run.numerics;
   if (numerics.threads == 0) numerics.threads = 2;
   KickDriftKick stepper(p, m, numerics);
@@ -123,9 +122,11 @@ inline RingOutcome collide_rings(const RingRun& run) {
           contact = true;
           break;
         }
-    for (double rho : p.density) out.max_strain = std::max(out.max_strain, std::abs(rho / 700.0 - 1));
+    for (double rho : p.density)
+      out.max_strain = std::max(out.max_strain, std::abs(rho / 700.0 - 1));
     if (contact) out.touched = true;
-    if (out.touched && !contact && !out.separated) out.separated = true, out.separated_at = stepper.time();
+    if (out.touched && !contact && !out.separated)
+      out.separated = true, out.separated_at = stepper.time();
     // Stop 5 ms after ring A's centre of mass turned round (the rebound).
     double momentum = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -139,8 +140,10 @@ inline RingOutcome collide_rings(const RingRun& run) {
   out.components_b = components(p, stepper.neighbour_list(), std::uint8_t(BodyId::projectile));
   double ma = 0, mb = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.body[i] == std::uint8_t(BodyId::target)) out.velocity_a += p.mass[i] * p.vx[i], ma += p.mass[i];
-    else out.velocity_b += p.mass[i] * p.vx[i], mb += p.mass[i];
+    if (p.body[i] == std::uint8_t(BodyId::target))
+      out.velocity_a += p.mass[i] * p.vx[i], ma += p.mass[i];
+    else
+      out.velocity_b += p.mass[i] * p.vx[i], mb += p.mass[i];
   out.velocity_a /= ma;
   out.velocity_b /= mb;
   out.restitution = (out.velocity_b - out.velocity_a) / (2 * speed);
@@ -158,20 +161,19 @@ inline RingOutcome collide_rings(const RingRun& run) {
   }
   out.steps = stepper.steps();
   out.particles = p.size();
-  std::printf("%d across, α %g β %g%s, tensile correction %s: touched %d separated %d (at %.1f "
-              "ms), end %.1f ms, components %d/%d, restitution %.3f, viscous %.3f and artificial "
-              "stress %+.3f of the kinetic energy (stress work %+.3f, kinetic left %.3f, stored "
-              "%+.3f), max |Δρ/ρ| %.3f, %zu particles, %llu steps\n",
-              run.across, numerics.viscosity_alpha, numerics.viscosity_beta,
-              numerics.viscosity_switch == ViscositySwitch::balsara ? " Balsara" : "",
-              numerics.tensile_correction
-                  ? tensile_correction_scope_name(numerics.tensile_correction_scope)
-                  : "off",
-              out.touched, out.separated, out.separated_at * 1e3, out.time * 1e3, out.components_a,
-              out.components_b, out.restitution, out.viscous_fraction,
-              out.artificial_stress_fraction, out.stress_work_fraction, out.kinetic_fraction,
-              out.stored_fraction, out.max_strain, p.size(),
-              (unsigned long long)out.steps);
+  std::printf(
+      "%d across, α %g β %g%s, tensile correction %s: touched %d separated %d (at %.1f "
+      "ms), end %.1f ms, components %d/%d, restitution %.3f, viscous %.3f and artificial "
+      "stress %+.3f of the kinetic energy (stress work %+.3f, kinetic left %.3f, stored "
+      "%+.3f), max |Δρ/ρ| %.3f, %zu particles, %llu steps\n",
+      run.across, numerics.viscosity_alpha, numerics.viscosity_beta,
+      numerics.viscosity_switch == ViscositySwitch::balsara ? " Balsara" : "",
+      numerics.tensile_correction ? tensile_correction_scope_name(numerics.tensile_correction_scope)
+                                  : "off",
+      out.touched, out.separated, out.separated_at * 1e3, out.time * 1e3, out.components_a,
+      out.components_b, out.restitution, out.viscous_fraction, out.artificial_stress_fraction,
+      out.stress_work_fraction, out.kinetic_fraction, out.stored_fraction, out.max_strain, p.size(),
+      (unsigned long long)out.steps);
   return out;
 }
 

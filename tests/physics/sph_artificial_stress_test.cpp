@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "fourpop/integrate/kick_drift_kick.hpp"
-#include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
 
 namespace fourpop {
@@ -25,8 +25,8 @@ TEST(ArtificialStress, WeightIsOneAtTheCurrentSpacingOfACompactedLattice) {
   for (double phi : {0.35, 0.5}) {
     const double spacing = dx * std::cbrt(0.35 / phi);
     ParticleSet p;
-    append_body(p, lattice_sphere(0.012, spacing, kProjectileLatticeOffset), {0, 0, 0},
-                {0, 0, 0}, {0, 0, 0}, phi, spacing, 1.2 * dx, BodyId::target, m);
+    append_body(p, lattice_sphere(0.012, spacing, kProjectileLatticeOffset), {0, 0, 0}, {0, 0, 0},
+                {0, 0, 0}, phi, spacing, 1.2 * dx, BodyId::target, m);
     CellList cells;
     NeighbourList list;
     cells.build(p.x, p.y, p.z, 2 * 1.2 * dx);
@@ -94,13 +94,14 @@ TEST(ArtificialStress, PreCompactedBodyUnderTensionStaysTogether) {
   }
   double max_displacement = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    max_displacement = std::max(max_displacement, std::hypot(p.x[i] - start.x[i],
-                                                             p.y[i] - start.y[i],
-                                                             p.z[i] - start.z[i]));
-  std::printf("%zu particles, %llu steps: max kinetic %.3e J of %.3e J stored, max displacement "
-              "%.3f spacings\n",
-              p.size(), (unsigned long long)stepper.steps(), max_kinetic, stored,
-              max_displacement / spacing);
+    max_displacement =
+        std::max(max_displacement,
+                 std::hypot(p.x[i] - start.x[i], p.y[i] - start.y[i], p.z[i] - start.z[i]));
+  std::printf(
+      "%zu particles, %llu steps: max kinetic %.3e J of %.3e J stored, max displacement "
+      "%.3f spacings\n",
+      p.size(), (unsigned long long)stepper.steps(), max_kinetic, stored,
+      max_displacement / spacing);
   EXPECT_GT(max_kinetic, 0.0);  // the tension did act
   EXPECT_LT(max_kinetic, 1.1 * stored);
   EXPECT_LT(max_displacement, 0.1 * spacing);
@@ -133,11 +134,11 @@ TEST(ArtificialStress, DoesLittleWorkOnDustFailingInTensionWhereThePublishedForm
     const double end = 2e-3;  // s: tension reaches T after ~0.3 ms, then plastic expansion
     while (stepper.time() < end) stepper.step(end - stepper.time());
     const double work = stepper.energy_channels().artificial_stress_work_j;
-    std::printf("scope %s: %zu particles, %llu steps, artificial stress work %.3e J of %.3e J "
-                "kinetic, expansion dissipation %.3e J\n",
-                tensile_correction_scope_name(scope), p.size(),
-                (unsigned long long)stepper.steps(), work, kinetic,
-                stepper.energy_channels().material.expansion_j);
+    std::printf(
+        "scope %s: %zu particles, %llu steps, artificial stress work %.3e J of %.3e J "
+        "kinetic, expansion dissipation %.3e J\n",
+        tensile_correction_scope_name(scope), p.size(), (unsigned long long)stepper.steps(), work,
+        kinetic, stepper.energy_channels().material.expansion_j);
     return std::pair{work, kinetic};
   };
   const auto [elastic, kinetic] = expand(TensileCorrectionScope::elastic);

@@ -33,8 +33,8 @@ struct Pull {
 // plastically at p = T(φ).
 Pull pull_bar(double tensile_strength_offset, double end_speed) {
   MaterialParameters m = material_preset(kDefaultMaterialPreset);
-  apply_material_overrides(m, {{"shear_to_bulk_ratio", 0.0},
-                               {"tensile_strength_offset", tensile_strength_offset}});
+  apply_material_overrides(
+      m, {{"shear_to_bulk_ratio", 0.0}, {"tensile_strength_offset", tensile_strength_offset}});
   const double dx = 0.002, phi0 = 0.35;
   const int nx = 50, ny = 4;
   const double half_length = 0.5 * nx * dx, rate = end_speed / half_length;
@@ -101,19 +101,20 @@ Pull pull_bar(double tensile_strength_offset, double end_speed) {
     if (++step % 10 == 0 && pieces() > 1) {
       out.separated_at = stepper.time();
       std::vector<double> x(std::size_t(nx), 0.0);
-      for (std::size_t i = 0; i < real; ++i)
-        x[(i - 0) / per_layer] += p.x[i] / double(per_layer);
+      for (std::size_t i = 0; i < real; ++i) x[(i - 0) / per_layer] += p.x[i] / double(per_layer);
       double widest = 0;
       for (std::size_t l = 1; l < x.size(); ++l)
-        if (x[l] - x[l - 1] > widest) widest = x[l] - x[l - 1], out.gap_at = 0.5 * (x[l] + x[l - 1]);
+        if (x[l] - x[l - 1] > widest)
+          widest = x[l] - x[l - 1], out.gap_at = 0.5 * (x[l] + x[l - 1]);
       break;
     }
   }
-  std::printf("end speed %.1f m/s, T offset %.1f: peak tension %.1f Pa, first yield at %.2f ms, "
-              "separated at %.2f ms, "
-              "at x = %.1f mm, %llu steps\n",
-              end_speed, tensile_strength_offset, out.peak_tension, out.yield_time * 1e3,
-              out.separated_at * 1e3, out.gap_at * 1e3, (unsigned long long)stepper.steps());
+  std::printf(
+      "end speed %.1f m/s, T offset %.1f: peak tension %.1f Pa, first yield at %.2f ms, "
+      "separated at %.2f ms, "
+      "at x = %.1f mm, %llu steps\n",
+      end_speed, tensile_strength_offset, out.peak_tension, out.yield_time * 1e3,
+      out.separated_at * 1e3, out.gap_at * 1e3, (unsigned long long)stepper.steps());
   return out;
 }
 

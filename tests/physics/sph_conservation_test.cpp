@@ -13,7 +13,9 @@
 namespace fourpop {
 namespace {
 
-double norm(const Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+double norm(const Vec3& a) {
+  return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
 
 CollisionSpec small_collision(std::uint32_t threads) {
   CollisionSpec s;

@@ -31,7 +31,8 @@ double wave_speed_ratio(bool tensile_correction) {
   std::vector<Vec3> points;
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < ny; ++k) points.push_back({(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx});
+      for (int k = 0; k < ny; ++k)
+        points.push_back({(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx});
   ParticleSet p;
   append_body(p, points, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, phi, dx, 1.2 * dx, BodyId::target, m);
   const double amplitude = 1e-3, wave_number = 2 * std::numbers::pi / length;
@@ -71,13 +72,17 @@ double wave_speed_ratio(bool tensile_correction) {
   EXPECT_EQ(crossings.size(), 2u);
   if (crossings.size() != 2) return 0;
   const double measured = length / (2 * (crossings[1] - crossings[0]));
-  std::printf("tensile correction %s: c_l expected %.4f m/s, measured %.4f m/s (%+.3f %%), %llu "
-              "steps\n", tensile_correction ? "on" : "off", c, measured, 100 * (measured / c - 1),
-              (unsigned long long)stepper.steps());
+  std::printf(
+      "tensile correction %s: c_l expected %.4f m/s, measured %.4f m/s (%+.3f %%), %llu "
+      "steps\n",
+      tensile_correction ? "on" : "off", c, measured, 100 * (measured / c - 1),
+      (unsigned long long)stepper.steps());
   return measured / c;
 }
 
-TEST(ElasticWave, LongitudinalSpeedIsCl) { EXPECT_NEAR(wave_speed_ratio(false), 1.0, 0.035); }
+TEST(ElasticWave, LongitudinalSpeedIsCl) {
+  EXPECT_NEAR(wave_speed_ratio(false), 1.0, 0.035);
+}
 
 TEST(ElasticWave, LongitudinalSpeedWithArtificialStress) {
   EXPECT_NEAR(wave_speed_ratio(true), 1.0, 0.06);

@@ -75,9 +75,8 @@ TEST(EnergyChannels, BudgetClosesAndItsErrorConvergesWithTheStep) {
   // The sum of the parts is the whole, to round-off: the identity of SimulationDiagnostics.
   const double parts = coarse.kinetic1 + d.viscous_dissipation_j + d.stored_elastic_energy_j +
                        d.compaction_dissipation_j + d.expansion_dissipation_j +
-                       d.von_mises_dissipation_j + d.elastic_residual_j +
-                       d.stress_work_residual_j - d.artificial_stress_work_j +
-                       d.energy_budget_error_j;
+                       d.von_mises_dissipation_j + d.elastic_residual_j + d.stress_work_residual_j -
+                       d.artificial_stress_work_j + d.energy_budget_error_j;
   EXPECT_NEAR(parts, coarse.kinetic0, 1e-9 * coarse.kinetic0);
   // A head-on collision starts at e = −1.
   ASSERT_FALSE(d.restitution_history.empty());

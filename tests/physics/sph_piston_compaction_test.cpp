@@ -38,10 +38,12 @@ TEST(PistonCompaction, FrontObeysJumpConditions) {
   std::vector<Vec3> column, piston;
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < ny; ++k) column.push_back({(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx});
+      for (int k = 0; k < ny; ++k)
+        column.push_back({(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx});
   for (int l = 0; l < layers; ++l)
     for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < ny; ++k) piston.push_back({-(l + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx});
+      for (int k = 0; k < ny; ++k)
+        piston.push_back({-(l + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx});
   ParticleSet p;
   append_body(p, column, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, phi0, dx, 1.2 * dx, BodyId::target, m);
   const std::size_t column_end = p.size();
@@ -98,11 +100,11 @@ TEST(PistonCompaction, FrontObeysJumpConditions) {
   const double shock_speed = (x2 - x1) / 10e-3;
   const double phi1 = plateau2;
   const double rho1 = phi1 * m.matrix_density_kgpm3;
-  std::printf("u_s = %.4f m/s, φ1 = %.4f (at 6 ms %.4f), Σ(φ1) = %.1f Pa, ρ0 u_s u_p = %.1f Pa, "
-              "ρ1(u_s − u_p) = %.2f, ρ0 u_s = %.2f, %llu steps\n",
-              shock_speed, phi1, plateau1, compressive_strength(phi1, m),
-              rho0 * shock_speed * piston_speed, rho1 * (shock_speed - piston_speed),
-              rho0 * shock_speed, (unsigned long long)stepper.steps());
+  std::printf(
+      "u_s = %.4f m/s, φ1 = %.4f (at 6 ms %.4f), Σ(φ1) = %.1f Pa, ρ0 u_s u_p = %.1f Pa, "
+      "ρ1(u_s − u_p) = %.2f, ρ0 u_s = %.2f, %llu steps\n",
+      shock_speed, phi1, plateau1, compressive_strength(phi1, m), rho0 * shock_speed * piston_speed,
+      rho1 * (shock_speed - piston_speed), rho0 * shock_speed, (unsigned long long)stepper.steps());
   ASSERT_GT(x1, 0.0);
   ASSERT_GT(x2, x1);
   // Precursor state from the EOS: the branch of φ0 yields at φc+.
@@ -113,9 +115,9 @@ TEST(PistonCompaction, FrontObeysJumpConditions) {
   std::printf("precursor: φ_e = %.4f, p_e = %.1f Pa, u_e = %.4f m/s\n", phi_e, p_e, u_e);
   // Across the compaction front, with the precursor state ahead of it.
   EXPECT_NEAR(rho1 * (shock_speed - piston_speed) / (rho_e * (shock_speed - u_e)), 1.0, 0.03);
-  EXPECT_NEAR((compressive_strength(phi1, m) - p_e) /
-                  (rho_e * (shock_speed - u_e) * (piston_speed - u_e)),
-              1.0, 0.03);
+  EXPECT_NEAR(
+      (compressive_strength(phi1, m) - p_e) / (rho_e * (shock_speed - u_e) * (piston_speed - u_e)),
+      1.0, 0.03);
   // docs/model.md §9's two-state form: ρ1 (u_s − u_p) = ρ0 u_s and Σ(φ1) = ρ0 u_s u_p.
   EXPECT_NEAR(rho1 * (shock_speed - piston_speed) / (rho0 * shock_speed), 1.0, 0.05);
   EXPECT_NEAR(compressive_strength(phi1, m) / (rho0 * shock_speed * piston_speed), 1.0, 0.15);

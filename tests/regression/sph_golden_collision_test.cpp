@@ -73,23 +73,42 @@ struct Field {
 // Powers and max |μ| follow the accelerations. Measured when the half Verlet list and fused
 // pair pass replaced the full-list loops: every field within 4e-13 of scale (the 13 digits the
 // sampled values are stored with), so the margin is > 200 for the state and > 10⁴ for rates.
-const Field kFields[] = {
-    {"x", 1e-10},          {"y", 1e-10},          {"z", 1e-10},
-    {"vx", 1e-9},          {"vy", 1e-9},          {"vz", 1e-9},
-    {"density", 1e-10},    {"pressure", 1e-9},    {"sxx", 1e-9},
-    {"syy", 1e-9},         {"sxy", 1e-9},         {"sxz", 1e-9},
-    {"syz", 1e-9},         {"phi0", 1e-10},       {"phic_plus", 1e-10},
-    {"phic_minus", 1e-10}, {"ax", 1e-8},          {"ay", 1e-8},
-    {"az", 1e-8},          {"density_rate", 1e-8}, {"sxx_rate", 1e-8},
-    {"syy_rate", 1e-8},    {"sxy_rate", 1e-8},    {"sxz_rate", 1e-8},
-    {"syz_rate", 1e-8},    {"max_viscous_mu", 1e-8}, {"sound_speed", 1e-10},
-    {"stress_power", 1e-8}, {"tensile_power", 1e-8}, {"viscous_power", 1e-8}};
+const Field kFields[] = {{"x", 1e-10},
+                         {"y", 1e-10},
+                         {"z", 1e-10},
+                         {"vx", 1e-9},
+                         {"vy", 1e-9},
+                         {"vz", 1e-9},
+                         {"density", 1e-10},
+                         {"pressure", 1e-9},
+                         {"sxx", 1e-9},
+                         {"syy", 1e-9},
+                         {"sxy", 1e-9},
+                         {"sxz", 1e-9},
+                         {"syz", 1e-9},
+                         {"phi0", 1e-10},
+                         {"phic_plus", 1e-10},
+                         {"phic_minus", 1e-10},
+                         {"ax", 1e-8},
+                         {"ay", 1e-8},
+                         {"az", 1e-8},
+                         {"density_rate", 1e-8},
+                         {"sxx_rate", 1e-8},
+                         {"syy_rate", 1e-8},
+                         {"sxy_rate", 1e-8},
+                         {"sxz_rate", 1e-8},
+                         {"syz_rate", 1e-8},
+                         {"max_viscous_mu", 1e-8},
+                         {"sound_speed", 1e-10},
+                         {"stress_power", 1e-8},
+                         {"tensile_power", 1e-8},
+                         {"viscous_power", 1e-8}};
 constexpr std::size_t kFieldCount = std::size(kFields);
 
 struct GoldenRun {
-  std::vector<std::uint32_t> id;                 // by position in the final set
+  std::vector<std::uint32_t> id;                        // by position in the final set
   std::vector<std::array<double, kFieldCount>> values;  // by position, in kFields order
-  std::map<std::string, double> scalars;         // time, energy channels, dissipation
+  std::map<std::string, double> scalars;                // time, energy channels, dissipation
   bool compacted = false;
 };
 
@@ -105,17 +124,36 @@ GoldenRun run_golden() {
   out.id = p.id;
   out.values.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
-    out.values[i] = {p.x[i],          p.y[i],          p.z[i],
-                     p.vx[i],         p.vy[i],         p.vz[i],
-                     p.density[i],    p.pressure[i],   p.sxx[i],
-                     p.syy[i],        p.sxy[i],        p.sxz[i],
-                     p.syz[i],        p.reference_filling_factor[i],
-                     p.critical_compression[i],        p.critical_tension[i],
-                     r.ax[i],         r.ay[i],         r.az[i],
-                     r.density_rate[i], r.sxx_rate[i], r.syy_rate[i],
-                     r.sxy_rate[i],   r.sxz_rate[i],   r.syz_rate[i],
-                     r.max_viscous_mu[i], r.sound_speed[i], r.stress_power[i],
-                     r.tensile_power[i], r.viscous_power[i]};
+    out.values[i] = {p.x[i],
+                     p.y[i],
+                     p.z[i],
+                     p.vx[i],
+                     p.vy[i],
+                     p.vz[i],
+                     p.density[i],
+                     p.pressure[i],
+                     p.sxx[i],
+                     p.syy[i],
+                     p.sxy[i],
+                     p.sxz[i],
+                     p.syz[i],
+                     p.reference_filling_factor[i],
+                     p.critical_compression[i],
+                     p.critical_tension[i],
+                     r.ax[i],
+                     r.ay[i],
+                     r.az[i],
+                     r.density_rate[i],
+                     r.sxx_rate[i],
+                     r.syy_rate[i],
+                     r.sxy_rate[i],
+                     r.sxz_rate[i],
+                     r.syz_rate[i],
+                     r.max_viscous_mu[i],
+                     r.sound_speed[i],
+                     r.stress_power[i],
+                     r.tensile_power[i],
+                     r.viscous_power[i]};
     out.compacted = out.compacted || p.reference_filling_factor[i] > 0.451 ||
                     (p.reference_filling_factor[i] > 0.351 && p.body[i] == 0);
   }
@@ -132,7 +170,8 @@ GoldenRun run_golden() {
 void write_reference(const GoldenRun& run) {
   std::ofstream f(kReference);
   ASSERT_TRUE(f) << "cannot write " << kReference;
-  f << "# fourpop golden collision: " << kSteps << " steps, 1 thread; regenerate with "
+  f << "# fourpop golden collision: " << kSteps
+    << " steps, 1 thread; regenerate with "
        "FOURPOP_REGENERATE_GOLDEN=1 (tests/regression/sph_golden_collision_test.cpp)\n";
   f.precision(17);
   for (const auto& [name, value] : run.scalars) f << "scalar " << name << ' ' << value << '\n';

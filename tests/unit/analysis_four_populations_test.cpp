@@ -1,5 +1,5 @@
-// Fragment kinematics and the four populations (docs/model.md §6) and the energy budget (docs/model.md §7)
-// on particle sets whose answers are known in closed form.
+// Fragment kinematics and the four populations (docs/model.md §6) and the energy budget
+// (docs/model.md §7) on particle sets whose answers are known in closed form.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,7 +70,8 @@ void expect_rigid_motion_decomposes(const std::vector<Vec3>& lattice, const Vec3
     spin_energy += 0.5 * ps.mass[i] * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
   }
   const FragmentProperties f = fragment_properties(ps, all(ps), {0, 0, 0}, kRhoS);
-  const double v2 = velocity[0] * velocity[0] + velocity[1] * velocity[1] + velocity[2] * velocity[2];
+  const double v2 =
+      velocity[0] * velocity[0] + velocity[1] * velocity[1] + velocity[2] * velocity[2];
   // Round-off: the rotational energy goes through an eigen-decomposition of I and a sum over
   // ~10³ particles, each good to ~1e-16 relative; 1e-12 leaves three orders of margin while a
   // real error (a wrong inertia term, a frame slip) is O(1).
@@ -228,12 +229,13 @@ TEST(EnergyBudget, HeadOnBodiesInBothFrames) {
   AnalysisOptions options;
   options.linking_length_m = c.linking_length();
   const Outcome o = analyse_collision(c.result(), options);
-  const double m = c.particle_mass(BodyId::target), m_t = 1000 * m, m_p = 300 * m, total = m_t + m_p;
+  const double m = c.particle_mass(BodyId::target), m_t = 1000 * m, m_p = 300 * m,
+               total = m_t + m_p;
   const double v_cm = m_p * 2.0 / total;
   EXPECT_NEAR(o.energy.lab_initial_j, 0.5 * m_p * 4, 1e-13 * m_p);
   EXPECT_NEAR(o.energy.initial_j, 0.5 * m_t * m_p / total * 4, 1e-13 * m_p);
-  const double final_cm = 0.5 * m_t * std::pow(0.3 - v_cm, 2) +
-                          0.5 * m_p * (std::pow(-0.1 - v_cm, 2) + 0.05 * 0.05);
+  const double final_cm =
+      0.5 * m_t * std::pow(0.3 - v_cm, 2) + 0.5 * m_p * (std::pow(-0.1 - v_cm, 2) + 0.05 * 0.05);
   const double final_lab = 0.5 * m_t * 0.09 + 0.5 * m_p * (0.01 + 0.0025);
   EXPECT_NEAR(o.energy.final_j, final_cm, 1e-13 * m_p);
   EXPECT_NEAR(o.energy.lab_final_j, final_lab, 1e-13 * m_p);

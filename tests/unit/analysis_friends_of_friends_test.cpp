@@ -1,6 +1,6 @@
 // The fast fragment finder (hashed cells + union-find) against the slow, obvious one: an O(N²)
-// flood fill over all pairs (docs/design.md §7, docs/model.md §9). Both number fragments by their first
-// particle, so the labels must agree exactly, not just up to renaming.
+// flood fill over all pairs (docs/design.md §7, docs/model.md §9). Both number fragments by their
+// first particle, so the labels must agree exactly, not just up to renaming.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,7 +50,9 @@ FragmentLabels flood_fill(const Points& p, double linking_length) {
   return labels;
 }
 
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
+double uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1p-53;
+}
 
 void expect_same_as_flood_fill(const Points& p, double linking_length) {
   const FragmentLabels fast = find_fragments(p.x, p.y, p.z, linking_length);
@@ -78,7 +80,8 @@ TEST(FriendsOfFriends, SparseSetSpreadOverTwentyMetres) {
   Points p;
   const double dx = 0.0026, h = 1.2 * dx;
   for (int clump = 0; clump < 40; ++clump) {
-    const double cx = 40 * uniform(rng) - 20, cy = 40 * uniform(rng) - 20, cz = 40 * uniform(rng) - 20;
+    const double cx = 40 * uniform(rng) - 20, cy = 40 * uniform(rng) - 20,
+                 cz = 40 * uniform(rng) - 20;
     const int side = 1 + clump % 5;
     for (int i = 0; i < side; ++i)
       for (int j = 0; j < side; ++j)

@@ -1,5 +1,5 @@
-// One synthetic final state per row of the paper's Table 3 (seed §4.3; docs/model.md §9, last item),
-// run through the whole analysis: fragment finder, populations, classifier. Target 1000 and
+// One synthetic final state per row of the paper's Table 3 (seed §4.3; docs/model.md §9, last
+// item), run through the whole analysis: fragment finder, populations, classifier. Target 1000 and
 // projectile 300 particles of equal mass, so m_t = 1000 m, m_p = 300 m, and the default
 // tolerances read: masses equal within 1 % (10 particles of m_t), debris absent below
 // 1e-3 (m_t + m_p) = 1.3 particles and at most 10 ejected particles.
@@ -17,7 +17,9 @@ using testing::SyntheticCollision;
 constexpr std::uint32_t kTarget = 1000, kProjectile = 300;
 constexpr double kPhiT = 0.35, kPhiP = 0.35;
 
-SyntheticCollision bodies() { return SyntheticCollision(kTarget, kPhiT, kProjectile, kPhiP); }
+SyntheticCollision bodies() {
+  return SyntheticCollision(kTarget, kPhiT, kProjectile, kPhiP);
+}
 
 Outcome analyse(const SyntheticCollision& c) {
   AnalysisOptions options;
@@ -96,7 +98,8 @@ TEST(GuttlerClasses, BouncingWithMassTransferB2) {
 
 // Seed §4.2: the projectile sticks but a chip of it flies off (10 particles, 0.8 % of the total
 // mass, a body by the debris tolerance): the target grew, so this is growth with one remaining
-// fragment, S4, not a bounce. Seen in the 17.5 m/s paper collision at Δx = 5.2 mm (docs/physics.md).
+// fragment, S4, not a bounce. Seen in the 17.5 m/s paper collision at Δx = 5.2 mm
+// (docs/physics.md).
 TEST(GuttlerClasses, AGrownTargetWithOneChipLeftIsMassTransferNotBouncing) {
   auto c = bodies();
   c.fragment(kTarget, kProjectile - 10, 0.45, {0.01, 0, 0}).fragment(0, 10, 0.50, {-0.5, 0, 0});

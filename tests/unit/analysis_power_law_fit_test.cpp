@@ -12,7 +12,9 @@
 namespace fourpop {
 namespace {
 
-double uniform(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1p-53; }
+double uniform(std::mt19937_64& rng) {
+  return (static_cast<double>(rng() >> 11) + 0.5) * 0x1p-53;
+}
 
 // Fragment masses whose cumulative mass fraction is (m/m_max)^κ on (m_min, m_max]: the number
 // density is dN/dm ∝ m^(κ−2), sampled by inverting its cumulative count.

@@ -1,11 +1,10 @@
 // Settling detection (analysis/settling.hpp) on synthetic states: two lattice blocks in contact or
 // apart, moving towards or away from each other, and a partition that keeps changing.
-#include "fourpop/analysis/settling.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/material/material_parameters.hpp"
 
 namespace fourpop {
@@ -176,11 +175,9 @@ TEST(SettlingDetector, APartitionThatKeepsChangingIsNotSettled) {
 TEST(SettlingDetector, AMotionAfterACalmStretchRestartsTheWindow) {
   SettlingDetector detector(criteria());
   const auto& c = detector.criteria();
-  for (int k = 1; k <= 4; ++k)
-    detector.add(settling_check(two_blocks(0.05, 0.0), k * 1e-3, c));
+  for (int k = 1; k <= 4; ++k) detector.add(settling_check(two_blocks(0.05, 0.0), k * 1e-3, c));
   detector.add(settling_check(two_blocks(kDx, 0.2), 5e-3, c));  // a contact, receding
-  for (int k = 6; k <= 10; ++k)
-    detector.add(settling_check(two_blocks(0.05, 0.0), k * 1e-3, c));
+  for (int k = 6; k <= 10; ++k) detector.add(settling_check(two_blocks(0.05, 0.0), k * 1e-3, c));
   EXPECT_FALSE(detector.verdict().settled());  // calm since 6 ms: 4 of 5 ms
   detector.add(settling_check(two_blocks(0.05, 0.0), 11e-3, c));
   EXPECT_TRUE(detector.verdict().settled());

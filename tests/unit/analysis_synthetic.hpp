@@ -42,8 +42,8 @@ class SyntheticCollision {
 
   // A connected lattice blob of `from_target` + `from_projectile` particles at filling factor phi,
   // every particle moving with `velocity`, at its own place 1 m from every other.
-  SyntheticCollision& fragment(std::uint32_t from_target, std::uint32_t from_projectile,
-                               double phi, Vec3 velocity = {0, 0, 0}) {
+  SyntheticCollision& fragment(std::uint32_t from_target, std::uint32_t from_projectile, double phi,
+                               Vec3 velocity = {0, 0, 0}) {
     const std::uint32_t n = from_target + from_projectile;
     const auto side = static_cast<std::uint32_t>(std::ceil(std::cbrt(static_cast<double>(n))));
     const Vec3 centre{static_cast<double>(slot_++), 0, 0};
@@ -64,8 +64,8 @@ class SyntheticCollision {
   }
 
   // Particles removed beyond the removal radius.
-  SyntheticCollision& removed(std::uint32_t from_target, std::uint32_t from_projectile,
-                              double phi, Vec3 velocity = {0, 0, 0}) {
+  SyntheticCollision& removed(std::uint32_t from_target, std::uint32_t from_projectile, double phi,
+                              Vec3 velocity = {0, 0, 0}) {
     scatter(from_target, from_projectile, phi, velocity, result_.removed);
     return *this;
   }
@@ -104,8 +104,8 @@ class SyntheticCollision {
     }
   }
 
-  void scatter(std::uint32_t from_target, std::uint32_t from_projectile, double phi,
-               Vec3 velocity, ParticleSet& into) {
+  void scatter(std::uint32_t from_target, std::uint32_t from_projectile, double phi, Vec3 velocity,
+               ParticleSet& into) {
     for (std::uint32_t k = 0; k < from_target + from_projectile; ++k) {
       const Vec3 at{static_cast<double>(slot_), 0.1 * (k % 50), 0.1 * (k / 50)};
       place(k < from_target ? BodyId::target : BodyId::projectile, at, velocity, phi, into);
@@ -115,8 +115,9 @@ class SyntheticCollision {
 
   void place(BodyId body, Vec3 at, Vec3 velocity, double phi, ParticleSet& into) {
     std::uint32_t& next = body == BodyId::target ? next_target_ : next_projectile_;
-    const std::uint32_t end = body == BodyId::target ? next_projectile_start()
-                                                     : static_cast<std::uint32_t>(result_.initial.size());
+    const std::uint32_t end = body == BodyId::target
+                                  ? next_projectile_start()
+                                  : static_cast<std::uint32_t>(result_.initial.size());
     if (next >= end) throw std::logic_error("synthetic collision: body has no particles left");
     into.push_back_from(result_.initial, next++);
     const std::size_t i = into.size() - 1;

@@ -66,9 +66,12 @@ std::vector<std::string> split_csv_simple(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        cell += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cell += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -114,9 +117,9 @@ TEST(ClientFormat, OutcomeTableHasTheFourPopulationsAndTheClass) {
       if (line.rfind(name, 0) == 0) population_rows.push_back(line);
   }
   ASSERT_EQ(population_rows.size(), 4u) << text;
-  for (const char* column : {"mass kg", "particles", "fragments", "φ mean", "φ min", "φ max",
-                             "E_trans J", "E_rot J", "E_vib J", "speed m/s", "radius m",
-                             "proj. frac"})
+  for (const char* column :
+       {"mass kg", "particles", "fragments", "φ mean", "φ min", "φ max", "E_trans J", "E_rot J",
+        "E_vib J", "speed m/s", "radius m", "proj. frac"})
     EXPECT_NE(header.find(column), std::string::npos) << column;
   EXPECT_NE(population_rows[0].find("2.93"), std::string::npos);
   EXPECT_NE(population_rows[0].find("238200"), std::string::npos);

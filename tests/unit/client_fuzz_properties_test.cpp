@@ -55,7 +55,8 @@ void fuzz(const std::string& name, std::vector<std::string> dictionary, Property
     ASSERT_TRUE(broken.empty()) << broken << "\ninput: " << input;
   }
   Mutator mutator(seed(), seeds, std::move(dictionary));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_seconds());
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_seconds());
   std::uint64_t runs = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     const std::string input = mutator.next();
@@ -68,35 +69,46 @@ void fuzz(const std::string& name, std::vector<std::string> dictionary, Property
 }
 
 TEST(FuzzProperties, SpecJsonParserAndValidator) {
-  fuzz("spec_json", spec_json_dictionary(), [](const std::string& input) { return check_spec_json(input); });
+  fuzz("spec_json", spec_json_dictionary(),
+       [](const std::string& input) { return check_spec_json(input); });
 }
 
 TEST(FuzzProperties, QueryFilterParserAndCatalogue) {
   testing::TempDir dir;
   catalogue::Catalogue catalogue(dir.file("c.db"));
-  fuzz("filter", filter_dictionary(), [&](const std::string& input) { return check_filter(input, &catalogue); });
+  fuzz("filter", filter_dictionary(),
+       [&](const std::string& input) { return check_filter(input, &catalogue); });
 }
 
 TEST(FuzzProperties, CatalogueRangesWithAnyDoubles) {
   testing::TempDir dir;
   catalogue::Catalogue catalogue(dir.file("c.db"));
-  const double specials[] = {0.0, -0.0, 1.0, -1.0, 1e308, -1e308, 5e-324,
+  const double specials[] = {0.0,
+                             -0.0,
+                             1.0,
+                             -1.0,
+                             1e308,
+                             -1e308,
+                             5e-324,
                              std::numeric_limits<double>::infinity(),
                              -std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::quiet_NaN()};
-  for (const char* field : {"velocity_mps", "kappa", "priority", "", "velocity_mps; DROP TABLE jobs"})
+  for (const char* field :
+       {"velocity_mps", "kappa", "priority", "", "velocity_mps; DROP TABLE jobs"})
     for (double a : specials)
       for (double b : specials) {
         for (int ends = 0; ends < 4; ++ends) {
           const std::optional<double> min = ends & 1 ? std::optional<double>(a) : std::nullopt;
           const std::optional<double> max = ends & 2 ? std::optional<double>(b) : std::nullopt;
           const std::string broken = check_catalogue_range(field, min, max, catalogue);
-          ASSERT_TRUE(broken.empty()) << broken << " field '" << field << "' min " << a << " max " << b;
+          ASSERT_TRUE(broken.empty())
+              << broken << " field '" << field << "' min " << a << " max " << b;
         }
       }
 }
 
-// The properties catch what they are meant to: the inputs that once broke the parsers hold them now.
+// The properties catch what they are meant to: the inputs that once broke the parsers hold them
+// now.
 TEST(FuzzProperties, InputsThatOnceBrokeTheParsersHoldTheProperties) {
   for (const char* input : {R"({"velocity_mps": 1,})", R"({"velocity_mps": 1, "velocity_mps": 2})",
                             R"({"velocity_mps": NaN})", R"({"velocity_mps": 1e999})"})

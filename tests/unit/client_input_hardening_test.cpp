@@ -1,9 +1,8 @@
 // Client-side input edges: numbers on the command line are decimal (no hex, no empty value, no
 // inf/nan), --spacing 0 is refused, --filter takes ±inf as an open end and refuses NaN, and spec
 // files are capped and must be regular files. Each test failed before the fix.
-#include <sys/stat.h>
-
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <filesystem>
@@ -42,8 +41,8 @@ bool contains(const std::string& text, const std::string& part) {
 // A local run that would start simulating if the flags were accepted: every test here expects
 // it to be refused before that.
 std::vector<std::string> run_args(std::vector<std::string> extra) {
-  std::vector<std::string> args{"run", "--target-radius", "0.03", "--projectile-radius", "0.015",
-                                "--end-time", "0.002"};
+  std::vector<std::string> args{"run",   "--target-radius", "0.03", "--projectile-radius",
+                                "0.015", "--end-time",      "0.002"};
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -53,8 +52,8 @@ TEST(ClientDecimal, AcceptsDecimalFloatingPointOnly) {
     EXPECT_TRUE(parse_decimal(good).has_value()) << good;
   EXPECT_EQ(*parse_decimal("+2.5"), 2.5);
   EXPECT_EQ(*parse_decimal("1e-3"), 1e-3);
-  for (const char* bad : {"", " 1", "1 ", "0x10", "0X1p3", "inf", "-inf", "nan", "NaN", "1e",
-                          "e5", ".", "-", "1,5", "1.2.3", "5m", "1e999", "-1e999", "1e-999"}) {
+  for (const char* bad : {"", " 1", "1 ", "0x10", "0X1p3", "inf", "-inf", "nan", "NaN", "1e", "e5",
+                          ".", "-", "1,5", "1.2.3", "5m", "1e999", "-1e999", "1e-999"}) {
     std::string why;
     EXPECT_FALSE(parse_decimal(bad, &why).has_value()) << bad;
     EXPECT_FALSE(why.empty()) << bad;
@@ -105,8 +104,8 @@ TEST(ClientDecimal, IntegerLeadingZerosAreDecimalNotOctal) {
 }
 
 TEST(ClientDecimal, MaterialOverrideValuesAreDecimal) {
-  const auto result = run(run_args({"--velocity", "1", "--material-override",
-                                    "bulk_modulus_rbd_pa=0x10"}));
+  const auto result =
+      run(run_args({"--velocity", "1", "--material-override", "bulk_modulus_rbd_pa=0x10"}));
   EXPECT_EQ(result.code, 2);
   EXPECT_TRUE(contains(result.err, "--material-override bulk_modulus_rbd_pa")) << result.err;
 }
@@ -136,10 +135,10 @@ TEST(ClientFilterBounds, InfinityIsAnOpenEndAndNanIsRefusedNamingTheField) {
   EXPECT_FALSE(f.has_min() || f.has_max());
   f = parse_filter("velocity_mps=-Infinity:+INF");
   EXPECT_FALSE(f.has_min() || f.has_max());
-  for (const char* bad : {"velocity_mps=nan:", "velocity_mps=:nan", "velocity_mps=nan",
-                          "velocity_mps=NaN:1", "velocity_mps=inf:", "velocity_mps=:-inf",
-                          "velocity_mps=inf", "velocity_mps=0x10:", "velocity_mps=:0x10",
-                          "velocity_mps=1e999:"}) {
+  for (const char* bad :
+       {"velocity_mps=nan:", "velocity_mps=:nan", "velocity_mps=nan", "velocity_mps=NaN:1",
+        "velocity_mps=inf:", "velocity_mps=:-inf", "velocity_mps=inf",
+        "velocity_mps=0x10:", "velocity_mps=:0x10", "velocity_mps=1e999:"}) {
     try {
       parse_filter(bad);
       ADD_FAILURE() << bad << " was accepted";

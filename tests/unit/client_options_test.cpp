@@ -44,12 +44,16 @@ CliResult run(std::vector<std::string> args) {
 }
 
 TEST(ClientSpecFlags, EveryFlagSetsItsField) {
-  const auto spec = spec_from_args({"--target-radius", "0.1", "--projectile-radius", "0.06",
-                                    "--target-phi", "0.4", "--projectile-phi", "0.3",
-                                    "--velocity", "17.5", "--impact-parameter", "0.02",
-                                    "--spacing", "0.005", "--end-time", "0.8", "--material",
-                                    "sio2-geretshauser2010", "--material-override",
-                                    "bulk_modulus_rbd_pa=5000"});
+  const auto spec = spec_from_args({"--target-radius",     "0.1",
+                                    "--projectile-radius", "0.06",
+                                    "--target-phi",        "0.4",
+                                    "--projectile-phi",    "0.3",
+                                    "--velocity",          "17.5",
+                                    "--impact-parameter",  "0.02",
+                                    "--spacing",           "0.005",
+                                    "--end-time",          "0.8",
+                                    "--material",          "sio2-geretshauser2010",
+                                    "--material-override", "bulk_modulus_rbd_pa=5000"});
   EXPECT_EQ(spec.target().radius_m(), 0.1);
   EXPECT_EQ(spec.projectile().radius_m(), 0.06);
   EXPECT_EQ(spec.target().filling_factor(), 0.4);
@@ -81,8 +85,8 @@ TEST(ClientSpecFlags, FlagsOverrideTheSpecFileAndKeepTheRest) {
                 "velocity_mps": 17.5, "impact_parameter_m": 0.0,
                 "lattice_spacing_m": 0.0026, "end_time_s": 0.8})";
   }
-  const auto spec = spec_from_args({"--spec", path.string(), "--velocity", "5", "--target-phi",
-                                    "0.5"});
+  const auto spec =
+      spec_from_args({"--spec", path.string(), "--velocity", "5", "--target-phi", "0.5"});
   std::filesystem::remove(path);
   EXPECT_EQ(spec.velocity_mps(), 5.0);
   EXPECT_EQ(spec.target().filling_factor(), 0.5);
@@ -94,8 +98,8 @@ TEST(ClientSpecFlags, FlagsOverrideTheSpecFileAndKeepTheRest) {
 }
 
 TEST(ClientSpecFlags, MalformedMaterialOverrideIsAUsageError) {
-  for (const char* bad : {"bulk_modulus_rbd_pa", "=5", "bulk_modulus_rbd_pa=five",
-                          "bulk_modulus_rbd_pa=5x"}) {
+  for (const char* bad :
+       {"bulk_modulus_rbd_pa", "=5", "bulk_modulus_rbd_pa=five", "bulk_modulus_rbd_pa=5x"}) {
     try {
       spec_from_args({"--material-override", bad});
       FAIL() << bad;
@@ -143,9 +147,9 @@ TEST(ClientFilter, ClosedOpenAndExactRanges) {
 }
 
 TEST(ClientFilter, MalformedFiltersAreUsageErrors) {
-  for (const char* bad : {"velocity_mps", "=1:2", "velocity_mps=", "velocity_mps=:",
-                          "velocity_mps=a:b", "velocity_mps=1:2:3", "velocity_mps=3:1",
-                          "velocity_mps=1x:2"}) {
+  for (const char* bad :
+       {"velocity_mps", "=1:2", "velocity_mps=", "velocity_mps=:", "velocity_mps=a:b",
+        "velocity_mps=1:2:3", "velocity_mps=3:1", "velocity_mps=1x:2"}) {
     try {
       parse_filter(bad);
       FAIL() << bad;
@@ -175,9 +179,10 @@ TEST(ClientFilter, QueryFlagsBuildTheRequest) {
   CLI::App app{"test"};
   QueryFlags flags;
   add_query_flags(app, flags);
-  const char* argv[] = {"test", "--filter", "velocity_mps=1:10", "--filter", "kappa=:2",
-                        "--class", "sticking,bouncing", "--guttler", "F1", "--state",
-                        "succeeded", "--order-by", "largest_mass_kg", "--desc"};
+  const char* argv[] = {
+      "test",      "--filter",          "velocity_mps=1:10", "--filter", "kappa=:2",
+      "--class",   "sticking,bouncing", "--guttler",         "F1",       "--state",
+      "succeeded", "--order-by",        "largest_mass_kg",   "--desc"};
   app.parse(int(std::size(argv)), argv);
   const auto request = build_query(flags);
   ASSERT_EQ(request.filters_size(), 2);
@@ -218,8 +223,9 @@ TEST(ClientExitCodes, ParseErrorsBecomeUsage) {
 }
 
 TEST(ClientExitCodes, UnavailableMessageNamesTheAddress) {
-  const auto message = describe_status(grpc::Status(grpc::StatusCode::UNAVAILABLE, "connection refused"),
-                                       "127.0.0.1:1", "listing jobs", 10);
+  const auto message =
+      describe_status(grpc::Status(grpc::StatusCode::UNAVAILABLE, "connection refused"),
+                      "127.0.0.1:1", "listing jobs", 10);
   EXPECT_EQ(message, "cannot reach fourpopd at 127.0.0.1:1: connection refused");
   const auto late = describe_status(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "late"),
                                     "h:2", "listing jobs", 3);
@@ -228,9 +234,9 @@ TEST(ClientExitCodes, UnavailableMessageNamesTheAddress) {
 }
 
 TEST(ClientExitCodes, CommandLineMistakesExitTwo) {
-  EXPECT_EQ(run({}).code, 2);                            // no command
-  EXPECT_EQ(run({"frobnicate"}).code, 2);                // unknown command (ExtrasError)
-  EXPECT_EQ(run({"status"}).code, 2);                    // missing JOB (RequiredError)
+  EXPECT_EQ(run({}).code, 2);              // no command
+  EXPECT_EQ(run({"frobnicate"}).code, 2);  // unknown command (ExtrasError)
+  EXPECT_EQ(run({"status"}).code, 2);      // missing JOB (RequiredError)
   EXPECT_EQ(run({"list", "--no-such-flag"}).code, 2);
   EXPECT_EQ(run({"--format", "yaml", "list"}).code, 2);  // not an allowed format
   EXPECT_EQ(run({"run", "--velocity", "fast"}).code, 2);
@@ -240,9 +246,9 @@ TEST(ClientExitCodes, CommandLineMistakesExitTwo) {
 }
 
 TEST(ClientExitCodes, InvalidRunSpecExitsTwoNamingTheField) {
-  const auto result = run({"run", "--target-radius", "0.03", "--projectile-radius", "0.015",
-                           "--velocity", "1", "--spacing", "0.005", "--end-time", "0.002",
-                           "--target-phi", "0.9"});
+  const auto result =
+      run({"run", "--target-radius", "0.03", "--projectile-radius", "0.015", "--velocity", "1",
+           "--spacing", "0.005", "--end-time", "0.002", "--target-phi", "0.9"});
   EXPECT_EQ(result.code, 2);
   EXPECT_NE(result.err.find("target.filling_factor"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("0.58"), std::string::npos) << result.err;  // the allowed range
@@ -271,7 +277,9 @@ TEST(ClientExitCodes, UnreadableTokenFileIsAUsageError) {
 
 TEST(ClientHealth, WireFormatOfTheHealthMessages) {
   EXPECT_EQ(encode_health_request(""), "");
-  EXPECT_EQ(encode_health_request("ab"), std::string("\x0A\x02" "ab", 4));
+  EXPECT_EQ(encode_health_request("ab"), std::string("\x0A\x02"
+                                                     "ab",
+                                                     4));
   EXPECT_EQ(decode_health_response(""), ServingStatus::unknown);
   EXPECT_EQ(decode_health_response(std::string("\x08\x01", 2)), ServingStatus::serving);
   EXPECT_EQ(decode_health_response(std::string("\x08\x02", 2)), ServingStatus::not_serving);

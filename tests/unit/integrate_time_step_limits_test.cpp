@@ -1,5 +1,5 @@
-// docs/model.md §4, the Courant signal speed: c_l, or on the compaction branch the plastic wave speed
-// sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s) where that is larger.
+// docs/model.md §4, the Courant signal speed: c_l, or on the compaction branch the plastic wave
+// speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s) where that is larger.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,8 +31,8 @@ TEST(CourantSignalSpeed, PlasticWaveSpeedOnlyOnTheCompactionBranch) {
     const double c = longitudinal_speed(on_sigma);
     EXPECT_EQ(courant_signal_speed(c, on_sigma, on_sigma, kSio2, kDenseEnd), c) << on_sigma;
   }
-  EXPECT_NEAR(std::sqrt(compressive_strength_slope(kDenseEnd.filling_factor, kSio2) / 2000.0),
-              27.1, 0.05);
+  EXPECT_NEAR(std::sqrt(compressive_strength_slope(kDenseEnd.filling_factor, kSio2) / 2000.0), 27.1,
+              0.05);
   EXPECT_NEAR(longitudinal_speed(kDenseEnd.filling_factor), 36.3, 0.05);
 }
 

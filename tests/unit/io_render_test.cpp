@@ -16,9 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kMatrixDensity = 2000.0;  // ρ_s, kg/m³
-constexpr double kSpacing = 0.004;         // Δx, m
-constexpr double kRadius = 0.04;           // m
+constexpr double kMatrixDensity = 2000.0;     // ρ_s, kg/m³
+constexpr double kSpacing = 0.004;            // Δx, m
+constexpr double kRadius = 0.04;              // m
 constexpr double kSmoothingPerSpacing = 1.2;  // h = 1.2 Δx (docs/model.md §4)
 
 // Lattice points of spacing Δx inside a sphere (docs/model.md §5), with m = φ ρ_s Δx³, ρ = φ ρ_s.

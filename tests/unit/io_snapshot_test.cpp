@@ -45,7 +45,8 @@ ParticleSet random_particles(std::size_t n, std::uint64_t seed) {
   ParticleSet particles;
   particles.resize(n);
   for (auto member : kParticleRealArrays)
-    for (auto& value : particles.*member) value = std::ldexp(mantissa(random), exponent(random) / 10);
+    for (auto& value : particles.*member)
+      value = std::ldexp(mantissa(random), exponent(random) / 10);
   particles.x[0] = std::numeric_limits<double>::denorm_min();
   particles.vy[0] = -0.0;
   std::uniform_int_distribution<std::uint32_t> id(0, std::numeric_limits<std::uint32_t>::max());

@@ -92,7 +92,8 @@ TEST_P(KernelTest, LatticeGradientReproducesLinearField) {
     for (int j = -3; j <= 3; ++j)
       for (int k = -3; k <= 3; ++k) {
         const double d[3] = {-i * dx, -j * dx, -k * dx};  // x_i − x_j with x_i at the origin
-        const double f = kernel.gradient_factor(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), h);
+        const double f =
+            kernel.gradient_factor(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), h);
         for (int a = 0; a < 3; ++a) {
           g[a] += dx * dx * dx * d[a] * f;
           for (int b = 0; b < 3; ++b) m[a][b] += dx * dx * dx * (-d[a]) * d[b] * f;

@@ -15,7 +15,8 @@ const CompactionLimit kDenseEnd = compaction_limit(kSio2);
 // The table of docs/model.md §3 quotes 4 significant figures (3 where it prints 3), so the relative
 // tolerance is half a unit in the last quoted digit.
 void expect_sig_figs(double actual, double quoted, int figures) {
-  const double tolerance = 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(quoted))) - figures + 1);
+  const double tolerance =
+      0.5 * std::pow(10.0, std::floor(std::log10(std::abs(quoted))) - figures + 1);
   EXPECT_NEAR(actual, quoted, tolerance) << "quoted " << quoted;
 }
 
@@ -26,9 +27,12 @@ struct ReferenceRow {
 
 TEST(SironoPorosity, ReferenceTable) {
   const ReferenceRow rows[] = {
-      {0.15, 4500, 7.425, -1052, 88.4, 3.87, 4, 3},  {0.20, 1.422e4, 32.45, -1247, 201, 5.96, 4, 3},
-      {0.30, 7.20e4, 144.1, -1754, 503, 10.95, 4, 3}, {0.35, 1.334e5, 260.0, -2080, 735, 13.80, 4, 3},
-      {0.40, 2.276e5, 469.1, -2466, 1076, 16.87, 4, 4}, {0.50, 5.556e5, 2083, -3467, 2688, 23.57, 4, 4},
+      {0.15, 4500, 7.425, -1052, 88.4, 3.87, 4, 3},
+      {0.20, 1.422e4, 32.45, -1247, 201, 5.96, 4, 3},
+      {0.30, 7.20e4, 144.1, -1754, 503, 10.95, 4, 3},
+      {0.35, 1.334e5, 260.0, -2080, 735, 13.80, 4, 3},
+      {0.40, 2.276e5, 469.1, -2466, 1076, 16.87, 4, 4},
+      {0.50, 5.556e5, 2083, -3467, 2688, 23.57, 4, 4},
   };
   for (const auto& row : rows) {
     SCOPED_TRACE(row.phi);
@@ -160,8 +164,8 @@ TEST(SironoPorosity, CompactionEndsWhereSigmaOutgrowsTheElasticBranch) {
               1e-6 * bulk_modulus(x, kSio2) / x);
   EXPECT_TRUE(std::isinf(kDenseEnd.branch.critical_compression));
   // Close to φ_max no branch passes through (φ, Σ(φ)): the reset reports it.
-  EXPECT_TRUE(std::isnan(reference_filling_factor_through(0.579, compressive_strength(0.579, kSio2),
-                                                         kSio2)));
+  EXPECT_TRUE(std::isnan(
+      reference_filling_factor_through(0.579, compressive_strength(0.579, kSio2), kSio2)));
 }
 
 // docs/model.md §3: loading 0.35 → 0.75 and back, in small and large increments: p monotone in

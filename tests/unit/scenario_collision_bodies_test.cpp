@@ -22,8 +22,8 @@ CollisionSpec paper_spec(double r_t, double r_p, double phi_t, double phi_p) {
   return s;
 }
 
-// docs/model.md §1: a count within 0.1 % of the paper's is right (the exact count depends on how the
-// lattice meets the sphere).
+// docs/model.md §1: a count within 0.1 % of the paper's is right (the exact count depends on how
+// the lattice meets the sphere).
 TEST(CollisionBodies, PaperParticleCountsWithinOnePerMille) {
   const std::vector<Vec3> target = lattice_sphere(0.10, 0.0026, kTargetLatticeOffset);
   const std::vector<Vec3> projectile = lattice_sphere(0.06, 0.0026, kProjectileLatticeOffset);

@@ -1,16 +1,14 @@
 // The SQLite catalogue on real files: schema, migrations, CHECK constraints, dedup, queue order,
 // the query whitelist, pagination and the integrity check.
-#include "fourpop/version.hpp"
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include <tuple>
-
-#include <google/protobuf/util/json_util.h>
-
 #include <set>
+#include <tuple>
 
 #include "catalogue/catalogue.hpp"
 #include "catalogue/schema.hpp"
+#include "fourpop/version.hpp"
 #include "grpc/convert.hpp"
 #include "unit/server_test_support.hpp"
 
@@ -22,7 +20,8 @@ using testing::TempDir;
 using testing::tiny_spec;
 
 NewJob new_job(const std::string& id, const CollisionSpec& spec, int priority = 0) {
-  return {id, spec, api::canonical_spec_json(spec), api::to_json(api::to_proto(spec), false), priority};
+  return {id, spec, api::canonical_spec_json(spec), api::to_json(api::to_proto(spec), false),
+          priority};
 }
 
 v1::Outcome stand_in_message(const CollisionSpec& spec) {
@@ -48,10 +47,11 @@ TEST(ServerCatalogue, FreshDatabaseHasCurrentSchemaStrictTablesAndWal) {
   ASSERT_TRUE(mode.step());
   EXPECT_EQ(mode.column_text(0), "wal");
   std::set<std::string> strict;
-  auto tables = raw.prepare("SELECT name FROM pragma_table_list WHERE schema = 'main' AND strict = 1");
+  auto tables =
+      raw.prepare("SELECT name FROM pragma_table_list WHERE schema = 'main' AND strict = 1");
   while (tables.step()) strict.insert(tables.column_text(0));
-  for (const char* table : {"specs", "jobs", "events", "outcomes", "fragments", "provenance",
-                            "sweeps", "sweep_jobs"})
+  for (const char* table :
+       {"specs", "jobs", "events", "outcomes", "fragments", "provenance", "sweeps", "sweep_jobs"})
     EXPECT_TRUE(strict.count(table)) << table << " is not a STRICT table";
   EXPECT_TRUE(catalogue.check_integrity().ok());
 }
@@ -67,8 +67,10 @@ TEST(ServerCatalogue, MigratesVersionOneSweepsIntoSweepRecords) {
     auto insert_spec = raw.prepare(
         "INSERT INTO specs (canonical_spec, spec_json, target_radius_m, target_filling_factor, "
         "projectile_radius_m, projectile_filling_factor, velocity_mps, impact_parameter_m, "
-        "lattice_spacing_m, end_time_s, material_preset) VALUES (?, ?, 0.03, 0.35, 0.015, 0.35, 2, 0, 0.005, 0.002, 'p')");
-    insert_spec.bind(1, api::canonical_spec_json(spec)).bind(2, api::to_json(api::to_proto(spec), false));
+        "lattice_spacing_m, end_time_s, material_preset) VALUES (?, ?, 0.03, 0.35, 0.015, 0.35, 2, "
+        "0, 0.005, 0.002, 'p')");
+    insert_spec.bind(1, api::canonical_spec_json(spec))
+        .bind(2, api::to_json(api::to_proto(spec), false));
     insert_spec.run();
     raw.execute(
         "INSERT INTO jobs (id, spec_id, code_version, state, sweep_id, created_at) VALUES "
@@ -103,24 +105,36 @@ TEST(ServerCatalogue, MigratesVersionTwoOutcomesIntoSettledColumns) {
     auto insert_spec = raw.prepare(
         "INSERT INTO specs (canonical_spec, spec_json, target_radius_m, target_filling_factor, "
         "projectile_radius_m, projectile_filling_factor, velocity_mps, impact_parameter_m, "
-        "lattice_spacing_m, end_time_s, material_preset) VALUES (?, ?, 0.03, 0.35, 0.015, 0.35, 2, 0, 0.005, 0.002, 'p')");
-    insert_spec.bind(1, api::canonical_spec_json(spec)).bind(2, api::to_json(api::to_proto(spec), false));
+        "lattice_spacing_m, end_time_s, material_preset) VALUES (?, ?, 0.03, 0.35, 0.015, 0.35, 2, "
+        "0, 0.005, 0.002, 'p')");
+    insert_spec.bind(1, api::canonical_spec_json(spec))
+        .bind(2, api::to_json(api::to_proto(spec), false));
     insert_spec.run();
     raw.execute(
-        "INSERT INTO jobs (id, spec_id, code_version, state, created_at, started_at, finished_at, attempts) "
+        "INSERT INTO jobs (id, spec_id, code_version, state, created_at, started_at, finished_at, "
+        "attempts) "
         "VALUES ('old', 1, 'v', 'SUCCEEDED', 't0', 't1', 't2', 1);"
-        "INSERT INTO events (job_id, at, to_state, reason) VALUES ('old', 't0', 'QUEUED', 's'), ('old', 't2', 'SUCCEEDED', 'finished');"
+        "INSERT INTO events (job_id, at, to_state, reason) VALUES ('old', 't0', 'QUEUED', 's'), "
+        "('old', 't2', 'SUCCEEDED', 'finished');"
         "INSERT INTO outcomes (job_id, largest_mass_kg, largest_particles, largest_fragments, "
-        "second_mass_kg, second_particles, second_fragments, power_law_mass_kg, power_law_particles, "
-        "power_law_fragments, sub_resolution_mass_kg, sub_resolution_particles, sub_resolution_fragments, "
+        "second_mass_kg, second_particles, second_fragments, power_law_mass_kg, "
+        "power_law_particles, "
+        "power_law_fragments, sub_resolution_mass_kg, sub_resolution_particles, "
+        "sub_resolution_fragments, "
         "fit_points, fit_valid, broad_class, guttler_type, transition, classification_reason, "
-        "removed_mass_kg, target_mass_kg, projectile_mass_kg, target_particles, projectile_particles, "
-        "steps, rejected_steps, final_particles, removed_particles, threads, outcome_json, created_at) "
-        "VALUES ('old', 1, 10, 1, 0.5, 5, 1, 0, 0, 0, 0, 0, 0, 0, 0, 'BOUNCING', 'B1', 0, 'r', 0, 1, "
+        "removed_mass_kg, target_mass_kg, projectile_mass_kg, target_particles, "
+        "projectile_particles, "
+        "steps, rejected_steps, final_particles, removed_particles, threads, outcome_json, "
+        "created_at) "
+        "VALUES ('old', 1, 10, 1, 0.5, 5, 1, 0, 0, 0, 0, 0, 0, 0, 0, 'BOUNCING', 'B1', 0, 'r', 0, "
+        "1, "
         "0.5, 10, 5, 100, 0, 15, 0, 1, '{}', 't2');"
-        "INSERT INTO fragments (job_id, rank, mass_kg, particles) VALUES ('old', 0, 1, 10), ('old', 1, 0.5, 5);"
-        "INSERT INTO provenance (job_id, code_version, material_preset, material_json, numerics_json, "
-        "choices_json, canonical_spec, created_at) VALUES ('old', 'v', 'p', '{}', '{}', '{}', '{}', 't2');");
+        "INSERT INTO fragments (job_id, rank, mass_kg, particles) VALUES ('old', 0, 1, 10), "
+        "('old', 1, 0.5, 5);"
+        "INSERT INTO provenance (job_id, code_version, material_preset, material_json, "
+        "numerics_json, "
+        "choices_json, canonical_spec, created_at) VALUES ('old', 'v', 'p', '{}', '{}', '{}', "
+        "'{}', 't2');");
   }
   Catalogue catalogue(path);  // migrates 2 -> 3
   {
@@ -129,7 +143,8 @@ TEST(ServerCatalogue, MigratesVersionTwoOutcomesIntoSettledColumns) {
     auto row = raw.prepare(
         "SELECT settled, stop_reason, not_settled_reason, broad_class, largest_particles, "
         "(SELECT count(*) FROM fragments WHERE job_id = 'old'), "
-        "(SELECT count(*) FROM provenance WHERE job_id = 'old') FROM outcomes WHERE job_id = 'old'");
+        "(SELECT count(*) FROM provenance WHERE job_id = 'old') FROM outcomes WHERE job_id = "
+        "'old'");
     ASSERT_TRUE(row.step());
     EXPECT_EQ(row.column_int(0), 0);  // ran to its end time unchecked: not known to be settled
     EXPECT_EQ(row.column_text(1), "STOP_CAP_REACHED");
@@ -155,7 +170,8 @@ TEST(ServerCatalogue, MigratesVersionTwoOutcomesIntoSettledColumns) {
   unresolved.set_not_settled_reason(v1::IN_CONTACT_RECEDING);
   catalogue.record_success("new", unresolved);
   Connection raw(path, false, 1000);
-  auto row = raw.prepare("SELECT broad_class, settled, not_settled_reason FROM outcomes WHERE job_id = 'new'");
+  auto row = raw.prepare(
+      "SELECT broad_class, settled, not_settled_reason FROM outcomes WHERE job_id = 'new'");
   ASSERT_TRUE(row.step());
   EXPECT_EQ(row.column_text(0), "UNRESOLVED");
   EXPECT_EQ(row.column_int(1), 0);
@@ -225,10 +241,14 @@ TEST(ServerCatalogue, CheckConstraintsRefuseImpossibleRows) {
   // negative radius
   EXPECT_THROW(raw.execute("UPDATE specs SET target_radius_m = -1"), DatabaseError);
   // events only name real states, fragments only exist for outcomes
-  EXPECT_THROW(raw.execute("INSERT INTO events (job_id, at, to_state, reason) VALUES ('j1', 't', 'LOST', 'x')"),
-               DatabaseError);
-  EXPECT_THROW(raw.execute("INSERT INTO fragments (job_id, rank, mass_kg, particles) VALUES ('j1', 0, 1, 2)"),
-               DatabaseError);
+  EXPECT_THROW(
+      raw.execute(
+          "INSERT INTO events (job_id, at, to_state, reason) VALUES ('j1', 't', 'LOST', 'x')"),
+      DatabaseError);
+  EXPECT_THROW(
+      raw.execute(
+          "INSERT INTO fragments (job_id, rank, mass_kg, particles) VALUES ('j1', 0, 1, 2)"),
+      DatabaseError);
   EXPECT_TRUE(catalogue.check_integrity().ok());
 }
 
@@ -310,7 +330,8 @@ TEST(ServerCatalogue, SuccessStoresOutcomeFragmentsAndProvenanceTogether) {
   EXPECT_EQ(job.state, JobState::succeeded);
   EXPECT_FALSE(job.finished_at.empty());
   v1::Outcome stored;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(catalogue.outcome_json("j1"), &stored).ok());
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(catalogue.outcome_json("j1"), &stored).ok());
   EXPECT_EQ(stored.job_id(), "j1");
   EXPECT_DOUBLE_EQ(stored.largest().mass_kg(), 0.07);
   EXPECT_EQ(stored.fragments_size(), 2);
@@ -322,7 +343,8 @@ TEST(ServerCatalogue, SuccessStoresOutcomeFragmentsAndProvenanceTogether) {
   ASSERT_TRUE(provenance.step());
   EXPECT_EQ(provenance.column_text(0), code_version());
   // a second outcome for the same job is refused: the job is no longer RUNNING
-  EXPECT_THROW(catalogue.record_success("j1", stand_in_message(tiny_spec(3.0))), server::FailedPrecondition);
+  EXPECT_THROW(catalogue.record_success("j1", stand_in_message(tiny_spec(3.0))),
+               server::FailedPrecondition);
   EXPECT_TRUE(catalogue.check_integrity().ok());
 }
 
@@ -354,7 +376,8 @@ TEST(ServerCatalogue, QueriesFilterOnWhitelistedColumnsSortAndPage) {
   CatalogueQuery by_class;
   by_class.broad = {"FRAGMENTATION"};
   by_class.ranges = {{"m1", 0.069, std::nullopt}};
-  EXPECT_EQ(catalogue.query(by_class).total, 2u);  // velocities 6 and 7 are the stand-in's fragmentation
+  EXPECT_EQ(catalogue.query(by_class).total,
+            2u);  // velocities 6 and 7 are the stand-in's fragmentation
 
   CatalogueQuery queued;
   queued.states = {JobState::queued};

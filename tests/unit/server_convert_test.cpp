@@ -21,9 +21,9 @@ TEST(ApiContract, DesignSpecFileParsesAndRoundTrips) {
   EXPECT_DOUBLE_EQ(message.end_time_s(), 0.8);
 
   const std::string json = api::to_json(message);
-  for (const char* name : {"\"target\"", "\"projectile\"", "\"radius_m\"", "\"filling_factor\"",
-                           "\"velocity_mps\"", "\"impact_parameter_m\"", "\"lattice_spacing_m\"",
-                           "\"end_time_s\""})
+  for (const char* name :
+       {"\"target\"", "\"projectile\"", "\"radius_m\"", "\"filling_factor\"", "\"velocity_mps\"",
+        "\"impact_parameter_m\"", "\"lattice_spacing_m\"", "\"end_time_s\""})
     EXPECT_NE(json.find(name), std::string::npos) << name << " missing in " << json;
   const v1::CollisionSpec again = api::spec_from_json(json);
   EXPECT_EQ(again.SerializeAsString(), message.SerializeAsString());
@@ -95,15 +95,38 @@ TEST(ApiContract, OutcomeJsonUsesDesignNames) {
   outcome.classification.broad = BroadClass::sticking;
   outcome.classification.guttler = GuttlerType::s4;
   const std::string json = api::to_json(api::to_proto(outcome));
-  for (const char* name :
-       {"\"largest\"", "\"second\"", "\"power_law\"", "\"sub_resolution\"", "\"mass_kg\"",
-        "\"particles\"", "\"fragments\"", "\"filling_factor_mean\"", "\"filling_factor_min\"",
-        "\"filling_factor_max\"", "\"translational_energy_j\"", "\"rotational_energy_j\"",
-        "\"vibrational_energy_j\"", "\"speed_mps\"", "\"radius_m\"", "\"projectile_fraction\"",
-        "\"power_law_fit\"", "\"kappa\"", "\"mu_pw\"", "\"classification\"", "\"broad\": \"STICKING\"",
-        "\"guttler\": \"S4\"", "\"energy\"", "\"initial_j\"", "\"final_j\"", "\"dissipated_j\"",
-        "\"removed_mass_kg\"", "\"mass_transfer\"", "\"initial\"", "\"diagnostics\"",
-        "\"provenance\"", "\"code_version\""})
+  for (const char* name : {"\"largest\"",
+                           "\"second\"",
+                           "\"power_law\"",
+                           "\"sub_resolution\"",
+                           "\"mass_kg\"",
+                           "\"particles\"",
+                           "\"fragments\"",
+                           "\"filling_factor_mean\"",
+                           "\"filling_factor_min\"",
+                           "\"filling_factor_max\"",
+                           "\"translational_energy_j\"",
+                           "\"rotational_energy_j\"",
+                           "\"vibrational_energy_j\"",
+                           "\"speed_mps\"",
+                           "\"radius_m\"",
+                           "\"projectile_fraction\"",
+                           "\"power_law_fit\"",
+                           "\"kappa\"",
+                           "\"mu_pw\"",
+                           "\"classification\"",
+                           "\"broad\": \"STICKING\"",
+                           "\"guttler\": \"S4\"",
+                           "\"energy\"",
+                           "\"initial_j\"",
+                           "\"final_j\"",
+                           "\"dissipated_j\"",
+                           "\"removed_mass_kg\"",
+                           "\"mass_transfer\"",
+                           "\"initial\"",
+                           "\"diagnostics\"",
+                           "\"provenance\"",
+                           "\"code_version\""})
     EXPECT_NE(json.find(name), std::string::npos) << name;
 }
 

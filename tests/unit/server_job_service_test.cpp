@@ -23,26 +23,31 @@ using testing::tiny_spec;
 class ScriptedRunner {
  public:
   CollisionRunner runner() {
-    return [this](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop) {
-      {
-        std::unique_lock lock(mutex_);
-        ran_.push_back(spec.velocity_mps);
-        threads_.push_back(spec.numerics.threads);
-        ++started_;
-        changed_.notify_all();
-        while (held_) {
+    return
+        [this](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop) {
+          {
+            std::unique_lock lock(mutex_);
+            ran_.push_back(spec.velocity_mps);
+            threads_.push_back(spec.numerics.threads);
+            ++started_;
+            changed_.notify_all();
+            while (held_) {
+              if (stop.stop_requested()) throw Cancelled();
+              changed_.wait_for(lock, 5ms);
+              progress(SimulationProgress{0.001, spec.end_time_s.value_or(0.0), 10, 560, 1.0,
+                                          "contact"});
+            }
+          }
           if (stop.stop_requested()) throw Cancelled();
-          changed_.wait_for(lock, 5ms);
-          progress(SimulationProgress{0.001, spec.end_time_s.value_or(0.0), 10, 560, 1.0, "contact"});
-        }
-      }
-      if (stop.stop_requested()) throw Cancelled();
-      if (spec.velocity_mps == 13.0) throw SimulationError("time step collapsed");
-      if (spec.velocity_mps == 14.0) throw 42;  // not even an exception class
-      return testing::stand_in_outcome(spec);
-    };
+          if (spec.velocity_mps == 13.0) throw SimulationError("time step collapsed");
+          if (spec.velocity_mps == 14.0) throw 42;  // not even an exception class
+          return testing::stand_in_outcome(spec);
+        };
   }
-  void hold() { std::lock_guard lock(mutex_); held_ = true; }
+  void hold() {
+    std::lock_guard lock(mutex_);
+    held_ = true;
+  }
   void release() {
     std::lock_guard lock(mutex_);
     held_ = false;
@@ -52,8 +57,14 @@ class ScriptedRunner {
     std::unique_lock lock(mutex_);
     return changed_.wait_for(lock, 10s, [&] { return started_ >= count; });
   }
-  std::vector<double> ran() { std::lock_guard lock(mutex_); return ran_; }
-  std::vector<std::uint32_t> threads() { std::lock_guard lock(mutex_); return threads_; }
+  std::vector<double> ran() {
+    std::lock_guard lock(mutex_);
+    return ran_;
+  }
+  std::vector<std::uint32_t> threads() {
+    std::lock_guard lock(mutex_);
+    return threads_;
+  }
 
  private:
   std::mutex mutex_;
@@ -74,7 +85,9 @@ JobServiceOptions options(unsigned workers = 1) {
   return o;
 }
 
-bool finished(JobService& service, const std::string& id) { return is_finished(service.get(id).state); }
+bool finished(JobService& service, const std::string& id) {
+  return is_finished(service.get(id).state);
+}
 
 TEST(ServerJobService, RunsByPriorityThenSubmissionOrder) {
   TempDir dir;
@@ -186,8 +199,7 @@ TEST(ServerJobService, FailuresAreRecordedAndTheWorkerCarriesOn) {
   const auto fine = service.submit({tiny_spec(3.0), false}, 0).job.id;
   // Several workers may run them in any order: wait for all three, not only the last queued.
   EXPECT_TRUE(eventually([&] {
-    return finished(service, fine) && finished(service, collapses) &&
-           finished(service, throws_int);
+    return finished(service, fine) && finished(service, collapses) && finished(service, throws_int);
   }));
   const Job failed = service.get(collapses);
   EXPECT_EQ(failed.state, JobState::failed);

@@ -78,14 +78,16 @@ TEST(SpecJson, DuplicateKeysAreRefusedNamingTheKey) {
   e = refusal(R"({"target": {"radius_m": 0.03, "radiusM": 1}})");
   EXPECT_EQ(e.field(), "target.radius_m");
   // Map keys are compared as they are.
-  e = refusal(R"({"material": {"overrides": {"bulk_modulus_rbd_pa": 1, "bulk_modulus_rbd_pa": 2}}})");
+  e = refusal(
+      R"({"material": {"overrides": {"bulk_modulus_rbd_pa": 1, "bulk_modulus_rbd_pa": 2}}})");
   EXPECT_EQ(e.field(), "material.overrides.bulk_modulus_rbd_pa");
   e = refusal(R"({"velocity_mps": 1, "velocity_\u006dps": 2})");
   EXPECT_EQ(e.field(), "velocity_mps");
 }
 
 TEST(SpecJson, BareNanInfinityAndHugeNumbersNameTheField) {
-  for (const char* value : {"NaN", "Infinity", "-Infinity", "1e999", "-1e999", "0x10", "+1", "01"}) {
+  for (const char* value :
+       {"NaN", "Infinity", "-Infinity", "1e999", "-1e999", "0x10", "+1", "01"}) {
     const std::string json = "{" + kBody + ",\n \"velocity_mps\": " + value + "}";
     const auto e = refusal(json);
     EXPECT_EQ(e.field(), "velocity_mps") << value << ": " << e.what();
@@ -97,10 +99,10 @@ TEST(SpecJson, BareNanInfinityAndHugeNumbersNameTheField) {
 }
 
 TEST(SpecJson, MalformedDocumentsAreRefusedWithoutCrashing) {
-  for (const char* bad : {"", "{", "}", "[", "{\"a\"", "{\"a\":", "{\"a\":1", "{\"a\" 1}", "{a:1}",
-                          "{\"a\":1}}", "{\"a\":\"\\x\"}", "{\"a\":\"\n\"}", "{\"a\":tru}",
-                          "{'a':1}", "{\"a\":1} // comment", "{\"a\":\"\\u12\"}", "{\"a\":1.}",
-                          "{\"a\":1e}", "{\"a\":-}"}) {
+  for (const char* bad :
+       {"", "{", "}", "[", "{\"a\"", "{\"a\":", "{\"a\":1", "{\"a\" 1}", "{a:1}", "{\"a\":1}}",
+        "{\"a\":\"\\x\"}", "{\"a\":\"\n\"}", "{\"a\":tru}", "{'a':1}", "{\"a\":1} // comment",
+        "{\"a\":\"\\u12\"}", "{\"a\":1.}", "{\"a\":1e}", "{\"a\":-}"}) {
     EXPECT_THROW(spec_from_json(bad), SpecError) << bad;
   }
   const std::string deep = std::string(100, '[') + std::string(100, ']');

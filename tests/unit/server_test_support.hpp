@@ -1,6 +1,5 @@
 #pragma once
 // Helpers shared by the daemon's tests: temporary catalogue files, tiny specs, stand-in outcomes.
-#include "fourpop/version.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -13,6 +12,7 @@
 
 #include "fourpop/analysis/outcome.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/version.hpp"
 #include "support/temp_dir.hpp"
 
 namespace fourpop::testing {
@@ -55,7 +55,8 @@ inline Outcome stand_in_outcome(const CollisionSpec& spec) {
   outcome.power_law_fit.mu_pw = 0.4;
   outcome.power_law_fit.valid = true;
   outcome.power_law_fit.fit_points = 5;
-  outcome.classification.broad = spec.velocity_mps > 5 ? BroadClass::fragmentation : BroadClass::sticking;
+  outcome.classification.broad =
+      spec.velocity_mps > 5 ? BroadClass::fragmentation : BroadClass::sticking;
   outcome.classification.guttler = spec.velocity_mps > 5 ? GuttlerType::f1 : GuttlerType::s1_s3;
   outcome.classification.reason = "stand-in";
   outcome.energy.initial_j = 0.5 * 0.01 * spec.velocity_mps * spec.velocity_mps;

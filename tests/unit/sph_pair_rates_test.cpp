@@ -19,8 +19,8 @@ namespace {
 ParticleSet perturbed_sphere(const MaterialParameters& m) {
   ParticleSet p;
   const double dx = 0.002;
-  append_body(p, lattice_sphere(0.012, dx, {0.5, 0.5, 0.5}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0},
-              0.4, dx, 1.2 * dx, BodyId::target, m);
+  append_body(p, lattice_sphere(0.012, dx, {0.5, 0.5, 0.5}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.4,
+              dx, 1.2 * dx, BodyId::target, m);
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-1, 1);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -100,9 +100,13 @@ void compare(bool balsara) {
   }
 }
 
-TEST(PairRates, HalfVerletListMatchesTheFullListReference) { compare(false); }
+TEST(PairRates, HalfVerletListMatchesTheFullListReference) {
+  compare(false);
+}
 
-TEST(PairRates, HalfVerletListMatchesTheFullListReferenceWithBalsara) { compare(true); }
+TEST(PairRates, HalfVerletListMatchesTheFullListReferenceWithBalsara) {
+  compare(true);
+}
 
 }  // namespace
 }  // namespace fourpop

@@ -27,12 +27,13 @@ CollisionSpec paper_geometry(double velocity, double cap, double courant) {
 
 void print(const char* label, const Outcome& o) {
   const SimulationDiagnostics& d = o.diagnostics;
-  std::printf("%s: m1 %.4f m2 %.4f m_pw %.4f m_sr %.4f kg, phi1 %.4f, dissipated %.5g of %.5g J, "
-              "settled %d at %.4g s, %llu steps, mean step %.3g s (Courant %.3g s)\n",
-              label, o.largest.mass_kg, o.second.mass_kg, o.power_law.mass_kg,
-              o.sub_resolution.mass_kg, o.largest.filling_factor_mean, o.energy.dissipated_j,
-              o.energy.initial_j, int(o.settled), o.settled_time_s,
-              (unsigned long long)d.steps, d.mean_time_step_s, d.mean_courant_time_step_s);
+  std::printf(
+      "%s: m1 %.4f m2 %.4f m_pw %.4f m_sr %.4f kg, phi1 %.4f, dissipated %.5g of %.5g J, "
+      "settled %d at %.4g s, %llu steps, mean step %.3g s (Courant %.3g s)\n",
+      label, o.largest.mass_kg, o.second.mass_kg, o.power_law.mass_kg, o.sub_resolution.mass_kg,
+      o.largest.filling_factor_mean, o.energy.dissipated_j, o.energy.initial_j, int(o.settled),
+      o.settled_time_s, (unsigned long long)d.steps, d.mean_time_step_s,
+      d.mean_courant_time_step_s);
 }
 
 // Tolerances: population masses within 1 % of the total mass (the classification's relative mass
@@ -53,16 +54,21 @@ void expect_converged(double velocity, double cap) {
   EXPECT_NEAR(coarse.power_law.mass_kg, fine.power_law.mass_kg, 0.01 * total);
   EXPECT_NEAR(coarse.sub_resolution.mass_kg, fine.sub_resolution.mass_kg, 0.01 * total);
   EXPECT_NEAR(coarse.largest.filling_factor_mean, fine.largest.filling_factor_mean, 0.005);
-  EXPECT_NEAR(coarse.energy.dissipated_j, fine.energy.dissipated_j,
-              0.01 * coarse.energy.initial_j);
+  EXPECT_NEAR(coarse.energy.dissipated_j, fine.energy.dissipated_j, 0.01 * coarse.energy.initial_j);
   EXPECT_EQ(coarse.classification.broad, fine.classification.broad);
   for (const Outcome* o : {&coarse, &fine})
     EXPECT_GE(o->diagnostics.mean_time_step_s, 0.5 * o->diagnostics.mean_courant_time_step_s);
 }
 
-TEST(StepSizeConvergence, Slow0p2MetresPerSecond) { expect_converged(0.2, 0.6); }
-TEST(StepSizeConvergence, Medium5MetresPerSecond) { expect_converged(5.0, 0.3); }
-TEST(StepSizeConvergence, Fast17p5MetresPerSecond) { expect_converged(17.5, 0.3); }
+TEST(StepSizeConvergence, Slow0p2MetresPerSecond) {
+  expect_converged(0.2, 0.6);
+}
+TEST(StepSizeConvergence, Medium5MetresPerSecond) {
+  expect_converged(5.0, 0.3);
+}
+TEST(StepSizeConvergence, Fast17p5MetresPerSecond) {
+  expect_converged(17.5, 0.3);
+}
 
 }  // namespace
 }  // namespace fourpop

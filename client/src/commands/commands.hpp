@@ -2,7 +2,6 @@
 // One function per subcommand (one file each): it registers the subcommand's flags on the
 // parent and returns what runs it once parsing succeeded.
 #include <CLI/CLI.hpp>
-
 #include <functional>
 
 #include "context.hpp"

@@ -18,9 +18,10 @@ Command add_export_command(CLI::App& parent, Context& context) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
-      "export", "Write every matching outcome record (all pages): --format csv (default; one "
-                "flat row per outcome) or jsonl (the whole protobuf JSON record per line, "
-                "fragments included)");
+      "export",
+      "Write every matching outcome record (all pages): --format csv (default; one "
+      "flat row per outcome) or jsonl (the whole protobuf JSON record per line, "
+      "fragments included)");
   add_query_flags(*command, options->query);
   command->add_option("--output,-o", options->output, "file to write (default stdout)");
   command->add_option("--page-size", options->page_size, "records fetched per call (1-1000)")
@@ -56,8 +57,10 @@ Command add_export_command(CLI::App& parent, Context& context) {
                                  "querying the catalogue");
                 for (const auto& entry : response.entries()) {
                   if (!entry.has_outcome()) continue;
-                  if (format == Format::csv) write_csv_row(out, outcome_csv_row(entry.outcome()));
-                  else out << json_text(entry.outcome(), false) << '\n';
+                  if (format == Format::csv)
+                    write_csv_row(out, outcome_csv_row(entry.outcome()));
+                  else
+                    out << json_text(entry.outcome(), false) << '\n';
                   ++written;
                 }
                 request.set_page_token(response.next_page_token());
@@ -74,8 +77,8 @@ Command add_export_command(CLI::App& parent, Context& context) {
             if (!options->output.empty()) {
               file.close();
               if (std::rename(partial.c_str(), options->output.c_str()) != 0)
-                throw CommandError(ExitCode::failure, "cannot rename '" + partial + "' to '" +
-                                                          options->output + "'");
+                throw CommandError(ExitCode::failure,
+                                   "cannot rename '" + partial + "' to '" + options->output + "'");
             }
             context.streams.err << "fourpop: exported " << written << " outcome records"
                                 << (options->output.empty() ? "" : " to " + options->output)

@@ -17,9 +17,11 @@ Command add_list_command(CLI::App& parent, Context& context) {
     bool all = false;
   };
   auto options = std::make_shared<Options>();
-  CLI::App* command = parent.add_subcommand("list", "List jobs, a page at a time (--all for every page)");
-  command->add_option("--state", options->states,
-                      "only these states: QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED (repeatable)")
+  CLI::App* command =
+      parent.add_subcommand("list", "List jobs, a page at a time (--all for every page)");
+  command
+      ->add_option("--state", options->states,
+                   "only these states: QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED (repeatable)")
       ->delimiter(',');
   command->add_option("--sweep", options->sweep_id, "only the jobs of this sweep");
   command->add_option("--page-size", options->page_size, "jobs per page (1-1000)")

@@ -16,8 +16,10 @@ void print_entries_table(std::ostream& out, const std::vector<v1::CatalogueEntry
                    true, true, true, true, true});
   for (const auto& entry : entries) {
     const auto& s = entry.job().spec();
-    std::vector<std::string> row{entry.job().id(), v1::JobState_Name(entry.job().state()),
-                                 readable(s.velocity_mps()), readable(s.target().radius_m()),
+    std::vector<std::string> row{entry.job().id(),
+                                 v1::JobState_Name(entry.job().state()),
+                                 readable(s.velocity_mps()),
+                                 readable(s.target().radius_m()),
                                  readable(s.target().filling_factor()),
                                  readable(s.projectile().radius_m()),
                                  readable(s.projectile().filling_factor()),
@@ -50,8 +52,9 @@ Command add_query_command(CLI::App& parent, Context& context) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
-      "query", "Search the outcome catalogue: --filter FIELD=MIN:MAX ranges, --class, --guttler, "
-               "--state, --order-by/--desc, paging");
+      "query",
+      "Search the outcome catalogue: --filter FIELD=MIN:MAX ranges, --class, --guttler, "
+      "--state, --order-by/--desc, paging");
   add_query_flags(*command, options->query);
   command->add_option("--limit", options->limit, "entries per page (1-1000)")
       ->default_val(50)
@@ -73,7 +76,8 @@ Command add_query_command(CLI::App& parent, Context& context) {
               v1::QueryCatalogueResponse response;
               connection.check(connection.stub().QueryCatalogue(call.get(), request, &response),
                                "querying the catalogue");
-              for (auto& entry : *response.mutable_entries()) *merged.add_entries() = std::move(entry);
+              for (auto& entry : *response.mutable_entries())
+                *merged.add_entries() = std::move(entry);
               merged.set_total(response.total());
               merged.set_next_page_token(response.next_page_token());
               request.set_page_token(response.next_page_token());
@@ -84,22 +88,29 @@ Command add_query_command(CLI::App& parent, Context& context) {
                                                           merged.entries().end());
             std::size_t without_outcome = 0;
             switch (context.format()) {
-              case Format::table: print_entries_table(out, entries); break;
-              case Format::json: out << json_text(merged, true) << '\n'; break;
+              case Format::table:
+                print_entries_table(out, entries);
+                break;
+              case Format::json:
+                out << json_text(merged, true) << '\n';
+                break;
               case Format::jsonl:
                 for (const auto& entry : entries) out << json_text(entry, false) << '\n';
                 break;
               case Format::csv:
                 write_csv_row(out, outcome_csv_header());
                 for (const auto& entry : entries) {
-                  if (entry.has_outcome()) write_csv_row(out, outcome_csv_row(entry.outcome()));
-                  else ++without_outcome;
+                  if (entry.has_outcome())
+                    write_csv_row(out, outcome_csv_row(entry.outcome()));
+                  else
+                    ++without_outcome;
                 }
                 break;
             }
             auto& err = context.streams.err;
             err << "fourpop: " << entries.size() << " of " << merged.total() << " matching entries";
-            if (without_outcome) err << " (" << without_outcome << " without an outcome left out of the CSV)";
+            if (without_outcome)
+              err << " (" << without_outcome << " without an outcome left out of the CSV)";
             err << '\n';
             if (!merged.next_page_token().empty())
               err << "fourpop: more entries: add --page-token " << merged.next_page_token()

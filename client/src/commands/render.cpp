@@ -1,9 +1,10 @@
 // fourpop render: a PNG cut through a snapshot (filling factor colour map), as in the paper's
 // figures. Local, no server.
+#include "fourpop/io/render.hpp"
+
 #include <memory>
 
 #include "commands/commands.hpp"
-#include "fourpop/io/render.hpp"
 #include "fourpop/io/snapshot.hpp"
 #include "numbers.hpp"
 #include "output.hpp"
@@ -44,9 +45,11 @@ Command add_render_command(CLI::App& parent, Context& context) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
-      "render", "Draw a snapshot as a PNG: a slab cut through the centre of mass in the x-y "
-                "plane, particles coloured by filling factor");
-  command->add_option("snapshot", options->snapshot, "snapshot file (.h5) written by run --snapshots")
+      "render",
+      "Draw a snapshot as a PNG: a slab cut through the centre of mass in the x-y "
+      "plane, particles coloured by filling factor");
+  command
+      ->add_option("snapshot", options->snapshot, "snapshot file (.h5) written by run --snapshots")
       ->required()
       ->check(CLI::ExistingFile);
   command->add_option("--output,-o", options->output, "PNG file to write")->required();
@@ -60,30 +63,31 @@ Command add_render_command(CLI::App& parent, Context& context) {
       ->check(CLI::Range(150, 10000));
   command->add_option("--phi-range", options->phi_range, "colour bar range of φ, LOW:HIGH")
       ->default_val("0.1:0.6");
-  command->add_option("--slab-half-thickness", options->render.slab_half_thickness_m,
-                      "half-thickness of the cut, m (default: the median smoothing length)")
+  command
+      ->add_option("--slab-half-thickness", options->render.slab_half_thickness_m,
+                   "half-thickness of the cut, m (default: the median smoothing length)")
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--view-half-width", options->render.view_half_width_m,
-                      "half-width of the field of view, m (default: fit the cut; fix it for a "
-                      "sequence of frames)")
+  command
+      ->add_option("--view-half-width", options->render.view_half_width_m,
+                   "half-width of the field of view, m (default: fit the cut; fix it for a "
+                   "sequence of frames)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--title", options->title, "title (default: the snapshot's time)");
 
-  return {command, [options, &context]() -> int {
-            const auto [low, high] = parse_phi_range(options->phi_range);
-            RenderOptions render = options->render;
-            render.filling_factor_low = low;
-            render.filling_factor_high = high;
-            const Snapshot snapshot = read_snapshot(options->snapshot);
-            render.title = options->title ? *options->title
-                                          : "t = " + readable(snapshot.time_s) + " s";
-            render_cut_png(snapshot.particles, snapshot.matrix_density_kgpm3, render,
-                           options->output);
-            context.streams.err << "fourpop: wrote " << options->output << " ("
-                                << snapshot.particles.size() << " particles, t = "
-                                << readable(snapshot.time_s) << " s)\n";
-            return 0;
-          }};
+  return {
+      command, [options, &context]() -> int {
+        const auto [low, high] = parse_phi_range(options->phi_range);
+        RenderOptions render = options->render;
+        render.filling_factor_low = low;
+        render.filling_factor_high = high;
+        const Snapshot snapshot = read_snapshot(options->snapshot);
+        render.title = options->title ? *options->title : "t = " + readable(snapshot.time_s) + " s";
+        render_cut_png(snapshot.particles, snapshot.matrix_density_kgpm3, render, options->output);
+        context.streams.err << "fourpop: wrote " << options->output << " ("
+                            << snapshot.particles.size()
+                            << " particles, t = " << readable(snapshot.time_s) << " s)\n";
+        return 0;
+      }};
 }
 
 }  // namespace fourpop::client

@@ -9,8 +9,9 @@ namespace fourpop::client {
 Command add_show_command(CLI::App& parent, Context& context) {
   auto job_id = std::make_shared<std::string>();
   CLI::App* command = parent.add_subcommand(
-      "show", "Print the outcome record of a succeeded job (table, json = protobuf JSON of "
-              "fourpop.v1.Outcome, jsonl, csv)");
+      "show",
+      "Print the outcome record of a succeeded job (table, json = protobuf JSON of "
+      "fourpop.v1.Outcome, jsonl, csv)");
   command->add_option("job", *job_id, "job id")->required();
   return {command, [job_id, &context]() -> int {
             Connection connection(context.connection);

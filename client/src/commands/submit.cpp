@@ -18,8 +18,9 @@ Command add_submit_command(CLI::App& parent, Context& context) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
-      "submit", "Queue one collision on fourpopd (spec file and/or flags); --wait follows it and "
-                "prints its outcome record");
+      "submit",
+      "Queue one collision on fourpopd (spec file and/or flags); --wait follows it and "
+      "prints its outcome record");
   add_spec_flags(*command, options->spec);
   command->add_option("--priority", options->priority, "higher runs first (default 0)")
       ->transform(decimal_integer());
@@ -45,8 +46,8 @@ Command add_submit_command(CLI::App& parent, Context& context) {
               return 0;
             }
             if (!response.duplicate()) err << "fourpop: submitted job " << job.id() << '\n';
-            const v1::Job finished = follow_job(connection, context, job.id(),
-                                                {err, context.streams.err_is_tty, false});
+            const v1::Job finished =
+                follow_job(connection, context, job.id(), {err, context.streams.err_is_tty, false});
             require_success(finished);
             v1::GetOutcomeRequest get;
             get.set_job_id(job.id());

@@ -12,27 +12,34 @@ namespace fourpop::client {
 Command add_sweep_command(CLI::App& parent, Context& context) {
   struct Options {
     SpecFlags spec;
-    std::vector<double> velocities, target_radii, projectile_radii, target_phis,
-        projectile_phis, impact_parameters;
+    std::vector<double> velocities, target_radii, projectile_radii, target_phis, projectile_phis,
+        impact_parameters;
     int priority = 0;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
-      "sweep", "Queue a grid of collisions: every combination of the listed values, the rest "
-               "from the base spec (spec file and/or flags)");
+      "sweep",
+      "Queue a grid of collisions: every combination of the listed values, the rest "
+      "from the base spec (spec file and/or flags)");
   add_spec_flags(*command, options->spec);
   command->add_option("--velocities", options->velocities, "v0 values, m/s (e.g. 1,5,10)")
-      ->delimiter(',')->check(decimal_number());
+      ->delimiter(',')
+      ->check(decimal_number());
   command->add_option("--target-radii", options->target_radii, "r_t values, m")
-      ->delimiter(',')->check(decimal_number());
+      ->delimiter(',')
+      ->check(decimal_number());
   command->add_option("--projectile-radii", options->projectile_radii, "r_p values, m")
-      ->delimiter(',')->check(decimal_number());
+      ->delimiter(',')
+      ->check(decimal_number());
   command->add_option("--target-phis", options->target_phis, "φ_t values")
-      ->delimiter(',')->check(decimal_number());
+      ->delimiter(',')
+      ->check(decimal_number());
   command->add_option("--projectile-phis", options->projectile_phis, "φ_p values")
-      ->delimiter(',')->check(decimal_number());
+      ->delimiter(',')
+      ->check(decimal_number());
   command->add_option("--impact-parameters", options->impact_parameters, "b values, m")
-      ->delimiter(',')->check(decimal_number());
+      ->delimiter(',')
+      ->check(decimal_number());
   command->add_option("--priority", options->priority, "higher runs first (default 0)")
       ->transform(decimal_integer());
 

@@ -10,10 +10,10 @@
 namespace fourpop {
 
 struct ParameterDeclaration {
-  std::string_view name;   // spec path or parameter name, e.g. "target.radius_m"
-  std::string_view unit;   // SI unit, "1" for dimensionless
-  double min;              // lower bound
-  double max;              // upper bound
+  std::string_view name;  // spec path or parameter name, e.g. "target.radius_m"
+  std::string_view unit;  // SI unit, "1" for dimensionless
+  double min;             // lower bound
+  double max;             // upper bound
   bool min_inclusive = true;
   bool max_inclusive = true;
   std::string_view meaning = {};

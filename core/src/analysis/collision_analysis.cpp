@@ -56,8 +56,7 @@ double linking_length(const ParticleSet& particles, const Numerics& numerics) {
   if (!(std::isfinite(length) && length > 0)) {
     throw SpecError("numerics.linking_length_factor",
                     "linking length factor · h must be in (0, inf) m; got factor " +
-                        number(numerics.linking_length_factor) + " and h " + number(h_max) +
-                        " m");
+                        number(numerics.linking_length_factor) + " and h " + number(h_max) + " m");
   }
   return length;
 }
@@ -75,17 +74,19 @@ std::map<std::string, std::string> analysis_choices(const AnalysisOptions& o) {
       {"analysis.largest_fragment",
        "index 1 is the heaviest fragment even when it is a single particle; index 2 only if it "
        "has >= 2 particles, otherwise it counts as sub-resolution"},
-      {"analysis.fragment_order", "mass descending; ties: more particles, then smallest particle id"},
+      {"analysis.fragment_order",
+       "mass descending; ties: more particles, then smallest particle id"},
       {"analysis.rotational_energy",
        "1/2 L^T I^+ L about the fragment centre of mass; pseudo-inverse dropping inertia "
        "eigenvalues below 1e-12 of the largest (collinear fragments)"},
-      {"analysis.population_radius", "sphere of volume M / (phi_mean rho_s), phi_mean mass-weighted"},
+      {"analysis.population_radius",
+       "sphere of volume M / (phi_mean rho_s), phi_mean mass-weighted"},
       {"analysis.power_law_fit",
        "m_cum(m_f) = sum_{m<m_f} m / m_pw at distinct fragment masses; ln m_cum = kappa ln(m_f / "
        "m_max) by least squares through (ln mu_pw, 0) (mu_pw fixed = most massive member / m_pw); "
        "range: m_f >= m_max * 10^-" +
-           number(o.power_law_fit.fit_decades) + ", m_cum > 0; valid when >= " +
-           std::to_string(o.power_law_fit.min_points) + " points"},
+           number(o.power_law_fit.fit_decades) +
+           ", m_cum > 0; valid when >= " + std::to_string(o.power_law_fit.min_points) + " points"},
       {"analysis.filling_factor_histogram",
        "power-law mass binned per particle phi, bin width " + number(o.filling_factor_bin_width)},
       {"analysis.mass_transfer", "body ids as the spec names them (not the m_t >= m_p renaming)"},
@@ -100,7 +101,8 @@ std::map<std::string, std::string> analysis_choices(const AnalysisOptions& o) {
        "a run stopped by its cap before it settled has broad class UNRESOLVED, Guttler type "
        "unspecified; the reason says why it was not settled and what the populations read as"},
       {"classification.f3_broad_class",
-       "F3 has m1 > m_t, so its broad class is STICKING (docs/model.md §8 defines broad classes by m1 "
+       "F3 has m1 > m_t, so its broad class is STICKING (docs/model.md §8 defines broad classes by "
+       "m1 "
        "vs m_t)"},
   };
 }
@@ -182,9 +184,9 @@ Outcome analyse_collision(const SimulationResult& result, const AnalysisOptions&
   in.projectile_filling_factor = before.filling_factor[1];
   o.classification = classify_outcome(in, options.tolerances);
 
-  // docs/model.md §8: a run whose cap came before it settled has no class yet. Its populations stand;
-  // the class they would read as is kept in the reason only. (A result that did not come from
-  // the run loop, stop reason unspecified, is classified as it stands.)
+  // docs/model.md §8: a run whose cap came before it settled has no class yet. Its populations
+  // stand; the class they would read as is kept in the reason only. (A result that did not come
+  // from the run loop, stop reason unspecified, is classified as it stands.)
   const SettlingResult& settling = result.settling;
   o.settled = settling.settled;
   o.settled_time_s = settling.settled ? settling.settled_time_s : 0;

@@ -55,7 +55,7 @@ EnergyBudget energy_budget(const ParticleSet& initial, const ParticleSet& final_
   budget.lab_final_j =
       kinetic_energy(final_particles, Vec3{0, 0, 0}) + kinetic_energy(removed, Vec3{0, 0, 0});
 
-  budget.dissipated_j = budget.initial_j - budget.final_j;           // docs/model.md §7
+  budget.dissipated_j = budget.initial_j - budget.final_j;  // docs/model.md §7
   budget.lab_dissipated_j = budget.lab_initial_j - budget.lab_final_j;
   return budget;
 }

@@ -146,8 +146,8 @@ FragmentProperties fragment_properties(const ParticleSet& ps,
       f.inertia_singular = true;
     }
   }
-  // docs/model.md §6, vibrational = internal kinetic − rotational. ½LᵀI⁻¹L never exceeds the internal
-  // kinetic energy (it is the energy of the best-fitting rigid rotation), so a negative
+  // docs/model.md §6, vibrational = internal kinetic − rotational. ½LᵀI⁻¹L never exceeds the
+  // internal kinetic energy (it is the energy of the best-fitting rigid rotation), so a negative
   // difference is round-off: clamp it, keeping their sum exact.
   const double internal = internal_kinetic.value();
   rotational = std::clamp(rotational, 0.0, internal);
@@ -165,9 +165,8 @@ PopulationAnalysis four_populations(const ParticleSet& particles, const Fragment
   result.members = fragment_members(labels);
   result.fragments.reserve(labels.count);
   for (std::uint32_t f = 0; f < labels.count; ++f) {
-    FragmentProperties p =
-        fragment_properties(particles, result.members.of(f), frame_velocity_mps,
-                            matrix_density_kgpm3);
+    FragmentProperties p = fragment_properties(particles, result.members.of(f), frame_velocity_mps,
+                                               matrix_density_kgpm3);
     p.label = f;
     result.fragments.push_back(p);
   }
@@ -198,10 +197,18 @@ PopulationAnalysis four_populations(const ParticleSet& particles, const Fragment
     }
     result.kind[k] = kind;
     switch (kind) {
-      case PopulationKind::largest: largest.add(f); break;
-      case PopulationKind::second: second.add(f); break;
-      case PopulationKind::power_law: power_law.add(f); break;
-      case PopulationKind::sub_resolution: sub_resolution.add(f); break;
+      case PopulationKind::largest:
+        largest.add(f);
+        break;
+      case PopulationKind::second:
+        second.add(f);
+        break;
+      case PopulationKind::power_law:
+        power_law.add(f);
+        break;
+      case PopulationKind::sub_resolution:
+        sub_resolution.add(f);
+        break;
     }
   }
   result.largest = largest.result(matrix_density_kgpm3);

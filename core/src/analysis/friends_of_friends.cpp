@@ -48,8 +48,19 @@ class DisjointSets {
 // Half of the 26 neighbouring cells (lexicographically later ones): each pair of cells is
 // visited once.
 constexpr std::array<std::array<int, 3>, 13> kForwardNeighbours{{
-    {0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1}, {1, -1, 0}, {1, -1, 1},
-    {1, 0, -1}, {1, 0, 0},  {1, 0, 1},  {1, 1, -1}, {1, 1, 0},   {1, 1, 1},
+    {0, 0, 1},
+    {0, 1, -1},
+    {0, 1, 0},
+    {0, 1, 1},
+    {1, -1, -1},
+    {1, -1, 0},
+    {1, -1, 1},
+    {1, 0, -1},
+    {1, 0, 0},
+    {1, 0, 1},
+    {1, 1, -1},
+    {1, 1, 0},
+    {1, 1, 1},
 }};
 
 }  // namespace
@@ -90,7 +101,8 @@ FragmentLabels find_fragments(std::span<const double> x, std::span<const double>
     const double fx = std::floor((x[i] - x0) / cell), fy = std::floor((y[i] - y0) / cell),
                  fz = std::floor((z[i] - z0) / cell);
     if (fx > max_index || fy > max_index || fz > max_index) {
-      throw std::invalid_argument("find_fragments: particle spread too large for the linking length");
+      throw std::invalid_argument(
+          "find_fragments: particle spread too large for the linking length");
     }
     keyed[i] = {CellKey{static_cast<std::int64_t>(fx), static_cast<std::int64_t>(fy),
                         static_cast<std::int64_t>(fz)},
@@ -126,8 +138,8 @@ FragmentLabels find_fragments(std::span<const double> x, std::span<const double>
     link_ranges(cell_start[c], cell_start[c + 1], 0, cell_start[c + 1], true);
     for (const auto& d : kForwardNeighbours) {
       const CellKey want{cells[c].ix + d[0], cells[c].iy + d[1], cells[c].iz + d[2]};
-      const auto it = std::lower_bound(cells.begin() + static_cast<std::ptrdiff_t>(c) + 1,
-                                       cells.end(), want);
+      const auto it =
+          std::lower_bound(cells.begin() + static_cast<std::ptrdiff_t>(c) + 1, cells.end(), want);
       if (it == cells.end() || *it != want) continue;
       const auto other = static_cast<std::size_t>(it - cells.begin());
       link_ranges(cell_start[c], cell_start[c + 1], cell_start[other], cell_start[other + 1],

@@ -58,8 +58,8 @@ Classification classify_outcome(const ClassificationInput& in, const Classificat
     debris_particles += in.second.particles;
   }
   const double debris_fraction = debris_mass / m_total;
-  const bool debris = debris_fraction > t.debris_mass_tolerance ||
-                      debris_particles > t.max_ejected_particles;
+  const bool debris =
+      debris_fraction > t.debris_mass_tolerance || debris_particles > t.max_ejected_particles;
   const bool grown = m1 > m_t * (1 + t.mass_tolerance);
   const bool shrunk = m1 < m_t * (1 - t.mass_tolerance);
   const bool m1_equals_m_t = !grown && !shrunk;
@@ -116,8 +116,8 @@ Classification classify_outcome(const ClassificationInput& in, const Classificat
       const double accreted = (m1 - m_t) / m_p;
       if (m2 > 0 && in.power_law.mass_kg > 0 && accreted < t.accretion_fraction) {
         c.guttler = GuttlerType::f3;
-        why << "m1 > m_t but the largest fragment gained only " << accreted
-            << " m_p (< " << t.accretion_fraction
+        why << "m1 > m_t but the largest fragment gained only " << accreted << " m_p (< "
+            << t.accretion_fraction
             << ") with a second fragment and power-law fragments: fragmentation with mass "
                "transfer F3 (growth, so broad class STICKING)";
       } else {

@@ -23,8 +23,7 @@ MassTransfer mass_transfer(const ParticleSet& particles, const PopulationAnalysi
   for (std::size_t k = 0; k < populations.fragments.size() && k < 2; ++k) {
     const auto members = populations.members.of(populations.fragments[k].label);
     if (populations.kind[k] == PopulationKind::largest) {
-      transfer.projectile_mass_in_largest_kg =
-          body_mass_in(particles, members, BodyId::projectile);
+      transfer.projectile_mass_in_largest_kg = body_mass_in(particles, members, BodyId::projectile);
     } else if (populations.kind[k] == PopulationKind::second) {
       transfer.target_mass_in_second_kg = body_mass_in(particles, members, BodyId::target);
     }

@@ -67,7 +67,8 @@ void check_outcome_invariants(const Outcome& o, double initial_mass_kg) {
   check_population(o.power_law, "power_law");
   check_population(o.sub_resolution, "sub_resolution");
 
-  // Mass: docs/model.md §6 populations partition the final particles; removed ones are counted apart.
+  // Mass: docs/model.md §6 populations partition the final particles; removed ones are counted
+  // apart.
   CompensatedSum final_mass;
   for (const double m : {o.largest.mass_kg, o.second.mass_kg, o.power_law.mass_kg,
                          o.sub_resolution.mass_kg, o.removed_mass_kg}) {
@@ -102,7 +103,8 @@ void check_outcome_invariants(const Outcome& o, double initial_mass_kg) {
     violated("power-law fragment masses are not in descending order");
   }
   if (!pw_masses.empty()) {
-    if (pw_masses.front() > o.largest.mass_kg) violated("a power-law fragment outweighs the largest");
+    if (pw_masses.front() > o.largest.mass_kg)
+      violated("a power-law fragment outweighs the largest");
     if (o.second.fragments == 1 && pw_masses.front() > o.second.mass_kg) {
       violated("a power-law fragment outweighs the second largest");
     }
@@ -114,15 +116,15 @@ void check_outcome_invariants(const Outcome& o, double initial_mass_kg) {
   if (!o.power_law_filling_factor.mass_kg.empty()) {
     CompensatedSum binned;
     for (const double m : o.power_law_filling_factor.mass_kg) binned += m;
-    require_close(binned.value(), o.power_law.mass_kg, o.power_law.mass_kg,
-                  kMassInvariantTolerance, "filling-factor histogram holds the power-law mass");
+    require_close(binned.value(), o.power_law.mass_kg, o.power_law.mass_kg, kMassInvariantTolerance,
+                  "filling-factor histogram holds the power-law mass");
   } else if (o.power_law.fragments > 0) {
     violated("power-law population without a filling-factor histogram");
   }
 
   // Counts.
-  const std::uint64_t particles = o.largest.particles + o.second.particles +
-                                  o.power_law.particles + o.sub_resolution.particles;
+  const std::uint64_t particles =
+      o.largest.particles + o.second.particles + o.power_law.particles + o.sub_resolution.particles;
   if (particles != o.final_particles) {
     violated("population particles (" + std::to_string(particles) + ") != final particles (" +
              std::to_string(o.final_particles) + ")");
@@ -130,8 +132,8 @@ void check_outcome_invariants(const Outcome& o, double initial_mass_kg) {
   if ((o.final_particles > 0) != (o.largest.fragments == 1)) {
     violated("a largest fragment exists exactly when particles remain");
   }
-  const std::uint64_t multi = (o.largest.particles >= 2 ? 1 : 0) + o.second.fragments +
-                              o.power_law.fragments;
+  const std::uint64_t multi =
+      (o.largest.particles >= 2 ? 1 : 0) + o.second.fragments + o.power_law.fragments;
   if (o.fragments.size() != multi) {
     violated("fragment records (" + std::to_string(o.fragments.size()) +
              ") != fragments of two or more particles (" + std::to_string(multi) + ")");

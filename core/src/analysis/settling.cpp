@@ -41,8 +41,12 @@ struct Fragment {
   double bounding_radius_m = 0;
 };
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Vec3 minus(const Vec3& a, const Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 
 std::string ms(double s) {
   std::ostringstream out;
@@ -65,8 +69,8 @@ double sound_crossing_time_s(const CollisionSpec& spec, const MaterialParameters
 }
 
 double default_end_time_cap_s(const CollisionSpec& spec, const MaterialParameters& m) {
-  const double traverse = 4.0 * (spec.target.radius_m + spec.projectile.radius_m) /
-                          std::max(spec.velocity_mps, 1e-12);
+  const double traverse =
+      4.0 * (spec.target.radius_m + spec.projectile.radius_m) / std::max(spec.velocity_mps, 1e-12);
   return std::clamp(traverse + 20.0 * sound_crossing_time_s(spec, m), 1e-4, 100.0);
 }
 
@@ -92,8 +96,7 @@ SettlingCriteria settling_criteria(const CollisionSpec& spec, const MaterialPara
   c.speed_tolerance_mps = n.settling_speed_tolerance * spec.velocity_mps;
   // A body part or fragment needs 1 % of the smaller body (and at least 4 particles) before its
   // centre-of-mass velocity is a body's velocity rather than one particle's oscillation.
-  c.resolution_particles =
-      std::max<std::uint64_t>(4, (smaller_body_particles + 99) / 100);
+  c.resolution_particles = std::max<std::uint64_t>(4, (smaller_body_particles + 99) / 100);
   c.linking_length_m = linking_length_m;
   return c;
 }
@@ -117,8 +120,7 @@ SettlingCheck settling_check(const ParticleSet& ps, double time_s,
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const std::uint32_t f = labels.fragment[i];
     const Vec3 r = minus({ps.x[i], ps.y[i], ps.z[i]}, centre[f]);
-    fragments[f].bounding_radius_m =
-        std::max(fragments[f].bounding_radius_m, std::sqrt(dot(r, r)));
+    fragments[f].bounding_radius_m = std::max(fragments[f].bounding_radius_m, std::sqrt(dot(r, r)));
   }
 
   // Populations as the analysis sorts them (four_populations.cpp): heaviest first.
@@ -177,24 +179,36 @@ SettlingCheck settling_check(const ParticleSet& ps, double time_s,
 
 const char* settling_state_name(SettlingState s) {
   switch (s) {
-    case SettlingState::contact: return "contact";
-    case SettlingState::separating: return "separating";
-    case SettlingState::approaching: return "approaching";
-    case SettlingState::changing: return "changing";
-    case SettlingState::settling: return "settling";
-    case SettlingState::settled: return "settled";
+    case SettlingState::contact:
+      return "contact";
+    case SettlingState::separating:
+      return "separating";
+    case SettlingState::approaching:
+      return "approaching";
+    case SettlingState::changing:
+      return "changing";
+    case SettlingState::settling:
+      return "settling";
+    case SettlingState::settled:
+      return "settled";
   }
   return "unknown";
 }
 
 const char* not_settled_reason_name(NotSettledReason r) {
   switch (r) {
-    case NotSettledReason::none: return "NOT_SETTLED_REASON_UNSPECIFIED";
-    case NotSettledReason::in_contact_receding: return "IN_CONTACT_RECEDING";
-    case NotSettledReason::in_contact_compacting: return "IN_CONTACT_COMPACTING";
-    case NotSettledReason::fragments_approaching: return "FRAGMENTS_APPROACHING";
-    case NotSettledReason::partition_changing: return "PARTITION_CHANGING";
-    case NotSettledReason::window_incomplete: return "WINDOW_INCOMPLETE";
+    case NotSettledReason::none:
+      return "NOT_SETTLED_REASON_UNSPECIFIED";
+    case NotSettledReason::in_contact_receding:
+      return "IN_CONTACT_RECEDING";
+    case NotSettledReason::in_contact_compacting:
+      return "IN_CONTACT_COMPACTING";
+    case NotSettledReason::fragments_approaching:
+      return "FRAGMENTS_APPROACHING";
+    case NotSettledReason::partition_changing:
+      return "PARTITION_CHANGING";
+    case NotSettledReason::window_incomplete:
+      return "WINDOW_INCOMPLETE";
   }
   return "NOT_SETTLED_REASON_UNSPECIFIED";
 }
@@ -218,22 +232,24 @@ std::string not_settled_description(const SettlingVerdict& v, const SettlingChec
           << k.speed_tolerance_mps << " m/s)";
       break;
     case NotSettledReason::in_contact_compacting:
-      out << "still in contact and approaching (body-wise " << c.max_approaching_mps
-          << " m/s > " << k.speed_tolerance_mps << " m/s)";
+      out << "still in contact and approaching (body-wise " << c.max_approaching_mps << " m/s > "
+          << k.speed_tolerance_mps << " m/s)";
       break;
     case NotSettledReason::fragments_approaching:
-      out << "separate fragments still closing on each other (" << c.max_closing_mps
-          << " m/s > " << k.speed_tolerance_mps << " m/s)";
+      out << "separate fragments still closing on each other (" << c.max_closing_mps << " m/s > "
+          << k.speed_tolerance_mps << " m/s)";
       break;
     case NotSettledReason::partition_changing:
       out << "partition still changing (" << c.fragments << " fragments, populations moved by "
           << "more than " << k.mass_tolerance << " of the mass within the last check)";
       break;
     case NotSettledReason::window_incomplete:
-      out << "calm and unchanged for " << ms(std::max(0.0, v.time_s - v.calm_since_s))
-          << " of the " << ms(k.window_s) << " ms window";
+      out << "calm and unchanged for " << ms(std::max(0.0, v.time_s - v.calm_since_s)) << " of the "
+          << ms(k.window_s) << " ms window";
       break;
-    case NotSettledReason::none: out << "settled"; break;
+    case NotSettledReason::none:
+      out << "settled";
+      break;
   }
   return out.str();
 }
@@ -263,8 +279,7 @@ bool SettlingDetector::same_partition(const SettlingCheck& a, const SettlingChec
     if (a.population_fragments[p] != b.population_fragments[p]) return false;
   for (std::size_t p = 2; p < 4; ++p) {
     const double na = double(a.population_fragments[p]), nb = double(b.population_fragments[p]);
-    if (std::abs(na - nb) >
-        std::max(double(criteria_.count_floor), criteria_.count_tolerance * nb))
+    if (std::abs(na - nb) > std::max(double(criteria_.count_floor), criteria_.count_tolerance * nb))
       return false;
   }
   return true;

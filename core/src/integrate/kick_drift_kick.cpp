@@ -74,8 +74,10 @@ bool KickDriftKick::list_outlived() const {
   const double *x0 = list_x_.data(), *y0 = list_y_.data(), *z0 = list_z_.data();
   double lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY,
          hz = -INFINITY;
-#pragma omp parallel for schedule(static) num_threads(team()) \
-    reduction(min : lx, ly, lz) reduction(max : hx, hy, hz)
+#pragma omp parallel for schedule(static) num_threads(team()) reduction(min           \
+                                                                        : lx, ly, lz) \
+    reduction(max                                                                     \
+              : hx, hy, hz)
   for (std::size_t i = 0; i < n; ++i) {
     lx = std::min(lx, x[i] - x0[i]), hx = std::max(hx, x[i] - x0[i]);
     ly = std::min(ly, y[i] - y0[i]), hy = std::max(hy, y[i] - y0[i]);
@@ -105,8 +107,8 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
     const double support = support_factor_ * largest_smoothing_length(p_);
     skin_ = kSkinFraction * support;
     cells_.build(p_.x, p_.y, p_.z, support + skin_);
-    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_,
-                      skin_, true);
+    cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_, skin_,
+                      true);
     list_x_ = p_.x, list_y_ = p_.y, list_z_ = p_.z;
     list_valid_ = true;
     ++list_builds_;
@@ -199,9 +201,8 @@ double KickDriftKick::step(double max_dt) {
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
     start = Clock::now();
-    const TimeStepLimit trial_limit = time_step_limit(p_, trial_, material_.parameters,
-                                                      material_.compaction, numerics_, fixed,
-                                                      team());
+    const TimeStepLimit trial_limit = time_step_limit(
+        p_, trial_, material_.parameters, material_.compaction, numerics_, fixed, team());
     times_.integration_s += seconds_since(start);
     if (!(trial_limit.dt_s > 0)) {
       check_finite("predicted state");
@@ -237,8 +238,7 @@ double KickDriftKick::step(double max_dt) {
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
     const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
-    update_pressure_and_yield(p_, material_, fixed, true, team(), &step_start,
-                              &channels_.material);
+    update_pressure_and_yield(p_, material_, fixed, true, team(), &step_start, &channels_.material);
     times_.material_s += seconds_since(start);
     start = Clock::now();
     check_finite("accepted step");
@@ -309,9 +309,10 @@ void KickDriftKick::check_finite(const char* stage) const {
 
 void KickDriftKick::collapse(const TimeStepLimit& limit, double dt) const {
   std::ostringstream m;
-  m << "time step collapsed to " << dt << " s (below numerics.min_time_step_s = "
-    << numerics_.min_time_step_s << " s) at t = " << time_ << " s, step " << steps_
-    << ": limited by " << limiter_name(limit.limiter) << " of particle index " << limit.particle;
+  m << "time step collapsed to " << dt
+    << " s (below numerics.min_time_step_s = " << numerics_.min_time_step_s
+    << " s) at t = " << time_ << " s, step " << steps_ << ": limited by "
+    << limiter_name(limit.limiter) << " of particle index " << limit.particle;
   if (limit.particle < p_.size()) {
     const std::size_t i = limit.particle;
     m << " (id " << p_.id[i] << ", density " << p_.density[i] << " kg/m³, pressure "

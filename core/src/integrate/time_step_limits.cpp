@@ -12,12 +12,18 @@ namespace fourpop {
 
 const char* limiter_name(TimeStepLimiter limiter) {
   switch (limiter) {
-    case TimeStepLimiter::courant: return "courant";
-    case TimeStepLimiter::force: return "force";
-    case TimeStepLimiter::density_change: return "density_change";
-    case TimeStepLimiter::stress_change: return "stress_change";
-    case TimeStepLimiter::growth: return "growth";
-    case TimeStepLimiter::end: return "end";
+    case TimeStepLimiter::courant:
+      return "courant";
+    case TimeStepLimiter::force:
+      return "force";
+    case TimeStepLimiter::density_change:
+      return "density_change";
+    case TimeStepLimiter::stress_change:
+      return "stress_change";
+    case TimeStepLimiter::growth:
+      return "growth";
+    case TimeStepLimiter::end:
+      return "end";
   }
   return "unknown";
 }
@@ -25,8 +31,8 @@ const char* limiter_name(TimeStepLimiter limiter) {
 double courant_signal_speed(double c_l, double phi, double critical_compression,
                             const MaterialParameters& m, const CompactionLimit& compaction) {
   // On Σ the accepted state sits at its own φc+ (the branch was reset through it).
-  const bool compacting = phi >= critical_compression * (1 - 1e-9) &&
-                          phi <= compaction.filling_factor;
+  const bool compacting =
+      phi >= critical_compression * (1 - 1e-9) && phi <= compaction.filling_factor;
   if (!compacting) return c_l;
   const double plastic = std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
   return std::max(c_l, plastic);
@@ -48,9 +54,9 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) continue;
     const double h = p.smoothing_length[i];
-    const double c = courant_signal_speed(rates.sound_speed[i],
-                                          p.density[i] / material.matrix_density_kgpm3,
-                                          p.critical_compression[i], material, compaction);
+    const double c =
+        courant_signal_speed(rates.sound_speed[i], p.density[i] / material.matrix_density_kgpm3,
+                             p.critical_compression[i], material, compaction);
     double best = courant * h / (c + 0.6 * (alpha * c + beta * rates.max_viscous_mu[i]));
     courant_dt[i] = best;
     std::uint8_t limiter = 0;
@@ -83,8 +89,8 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
   }
   TimeStepLimit limit{kInf, 0, TimeStepLimiter::courant, kInf};
   for (std::size_t i = 0; i < n; ++i) {
-    if (dt[i] < limit.dt_s) limit.dt_s = dt[i], limit.particle = i,
-                            limit.limiter = TimeStepLimiter(which[i]);
+    if (dt[i] < limit.dt_s)
+      limit.dt_s = dt[i], limit.particle = i, limit.limiter = TimeStepLimiter(which[i]);
     limit.courant_dt_s = std::min(limit.courant_dt_s, courant_dt[i]);
   }
   return limit;

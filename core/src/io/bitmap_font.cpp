@@ -120,7 +120,8 @@ const GlyphRows& glyph(char32_t code) {
   // (C++11 magic statics) and not shared mutable state.
   static const std::vector<std::pair<char32_t, GlyphRows>> glyphs = [] {
     std::vector<std::pair<char32_t, GlyphRows>> parsed;
-    for (const auto& source : kGlyphSources) parsed.emplace_back(source.code, parse_rows(source.rows));
+    for (const auto& source : kGlyphSources)
+      parsed.emplace_back(source.code, parse_rows(source.rows));
     return parsed;
   }();
   const GlyphRows* unknown = nullptr;
@@ -138,12 +139,25 @@ std::vector<char32_t> code_points(std::string_view text) {
     const auto byte = static_cast<unsigned char>(text[i]);
     int length = 1;
     char32_t code = byte;
-    if (byte >= 0xF0) { length = 4; code = byte & 0x07u; }
-    else if (byte >= 0xE0) { length = 3; code = byte & 0x0Fu; }
-    else if (byte >= 0xC0) { length = 2; code = byte & 0x1Fu; }
-    else if (byte >= 0x80) { length = 1; code = 0xFFFD; }
-    if (i + static_cast<std::size_t>(length) > text.size()) { codes.push_back(0xFFFD); break; }
-    for (int k = 1; k < length; ++k) code = (code << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3Fu);
+    if (byte >= 0xF0) {
+      length = 4;
+      code = byte & 0x07u;
+    } else if (byte >= 0xE0) {
+      length = 3;
+      code = byte & 0x0Fu;
+    } else if (byte >= 0xC0) {
+      length = 2;
+      code = byte & 0x1Fu;
+    } else if (byte >= 0x80) {
+      length = 1;
+      code = 0xFFFD;
+    }
+    if (i + static_cast<std::size_t>(length) > text.size()) {
+      codes.push_back(0xFFFD);
+      break;
+    }
+    for (int k = 1; k < length; ++k)
+      code = (code << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3Fu);
     codes.push_back(code);
     i += static_cast<std::size_t>(length);
   }

@@ -11,7 +11,8 @@ namespace fourpop {
 class Canvas {
  public:
   Canvas(int width_px, int height_px, Rgb fill)
-      : width_(width_px), height_(height_px),
+      : width_(width_px),
+        height_(height_px),
         rgb_(static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px) * 3) {
     for (std::size_t p = 0; p < rgb_.size(); p += 3) std::copy(fill.begin(), fill.end(), &rgb_[p]);
   }
@@ -45,7 +46,8 @@ class Canvas {
  private:
   std::size_t offset(int column, int row) const {
     return (static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
-            static_cast<std::size_t>(column)) * 3;
+            static_cast<std::size_t>(column)) *
+           3;
   }
   int width_, height_;
   std::vector<std::uint8_t> rgb_;

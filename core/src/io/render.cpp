@@ -26,8 +26,9 @@ constexpr Rgb kFrame = {90, 90, 90};
 
 // Integer magnification of the 5×7 font: scale 2 on the default 1000×700 picture.
 int text_scale(const RenderOptions& options) {
-  return std::max(1, static_cast<int>(std::lround(std::min(options.height_px / 350.0,
-                                                           options.width_px / 500.0))));
+  return std::max(
+      1,
+      static_cast<int>(std::lround(std::min(options.height_px / 350.0, options.width_px / 500.0))));
 }
 
 struct Layout {
@@ -50,9 +51,8 @@ Layout layout_for(const RenderOptions& options) {
   const int bar_width = 12 * s;
   const int tick_length = 3 * s;
   const int tick_label_width = text_length_px("0.00", s) + 2 * s;
-  const int right_band =
-      layout.pad + bar_width + tick_length + s + tick_label_width + 2 * layout.pad +
-      kGlyphHeight * s + layout.pad;
+  const int right_band = layout.pad + bar_width + tick_length + s + tick_label_width +
+                         2 * layout.pad + kGlyphHeight * s + layout.pad;
   layout.plot_left = layout.pad;
   layout.plot_top = title_band;
   layout.plot_right = options.width_px - right_band;
@@ -75,7 +75,8 @@ void validate(const ParticleSet& particles, const RenderOptions& options) {
     throw SpecError("render.slab_half_thickness_m", "must be >= 0 m (0 = median smoothing length)");
   if (!(options.view_half_width_m >= 0) || !std::isfinite(options.view_half_width_m))
     throw SpecError("render.view_half_width_m", "must be >= 0 m (0 = fit the particles)");
-  if (!(options.filling_factor_low >= 0 && options.filling_factor_low < options.filling_factor_high &&
+  if (!(options.filling_factor_low >= 0 &&
+        options.filling_factor_low < options.filling_factor_high &&
         options.filling_factor_high <= 1))
     throw SpecError("render.filling_factor_low",
                     "colour bar range must satisfy 0 <= low < high <= 1");
@@ -151,8 +152,8 @@ void png_error_to_text(png_structp png, png_const_charp message) {
 void png_warning_ignored(png_structp, png_const_charp) {}
 
 bool write_png_file(std::FILE* file, int width, int height, png_bytep* rows, PngErrorText* error) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, error, png_error_to_text,
-                                            png_warning_ignored);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, error, png_error_to_text, png_warning_ignored);
   if (png == nullptr) {
     std::snprintf(error->message, sizeof error->message, "cannot initialise libpng");
     return false;
@@ -176,8 +177,8 @@ bool write_png_file(std::FILE* file, int width, int height, png_bytep* rows, Png
 // Reads the image as 8-bit RGB into rgb (resized by the caller once the size is known through
 // `allocate`, which lives outside this frame so no destructor is skipped by a longjmp).
 bool read_png_file(std::FILE* file, RgbImage* image, PngErrorText* error) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, error, png_error_to_text,
-                                           png_warning_ignored);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, error, png_error_to_text, png_warning_ignored);
   if (png == nullptr) {
     std::snprintf(error->message, sizeof error->message, "cannot initialise libpng");
     return false;
@@ -213,8 +214,8 @@ bool read_png_file(std::FILE* file, RgbImage* image, PngErrorText* error) {
 void save_png(const Canvas& canvas, const std::string& png_path) {
   std::FILE* file = std::fopen(png_path.c_str(), "wb");
   if (file == nullptr)
-    throw std::runtime_error("render " + png_path + ": cannot open for writing: " +
-                             std::strerror(errno));
+    throw std::runtime_error("render " + png_path +
+                             ": cannot open for writing: " + std::strerror(errno));
   std::vector<png_bytep> rows(static_cast<std::size_t>(canvas.height()));
   // libpng takes non-const rows but only reads them when writing.
   auto* pixels = const_cast<std::uint8_t*>(canvas.rgb().data());
@@ -254,7 +255,8 @@ void draw_particles(Canvas& canvas, const ParticleSet& particles, double matrix_
     const double h = particles.smoothing_length[i];
     if (!(h > 0)) continue;
     // Sample coordinates of the particle centre within the plot.
-    const double column_centre = (projection.column_of(particles.x[i]) - projection.plot_left_px) * k;
+    const double column_centre =
+        (projection.column_of(particles.x[i]) - projection.plot_left_px) * k;
     const double row_centre = (projection.row_of(particles.y[i]) - projection.plot_top_px) * k;
     const double radius = h / metres_per_sample;
     const int c0 = std::max(0, static_cast<int>(std::floor(column_centre - radius)));
@@ -310,7 +312,8 @@ void draw_colour_bar(Canvas& canvas, const Layout& layout, const RenderOptions& 
   for (double tick : ticks) {
     const double u = (tick - low) / (high - low);
     const int row = static_cast<int>(std::lround(bottom - u * (bottom - top)));
-    canvas.fill_rect(layout.bar_right, row - s / 2, layout.bar_right + 3 * s, row - s / 2 + s, kInk);
+    canvas.fill_rect(layout.bar_right, row - s / 2, layout.bar_right + 3 * s, row - s / 2 + s,
+                     kInk);
     const std::string label = format_fixed(tick, decimals);
     const int label_left = layout.bar_right + 6 * s;
     draw_text(canvas, label, label_left, row - (kGlyphCapHeight * s) / 2, s, kInk);
@@ -324,7 +327,8 @@ void draw_colour_bar(Canvas& canvas, const Layout& layout, const RenderOptions& 
 
 void draw_scale_bar(Canvas& canvas, const Layout& layout, const CutProjection& projection) {
   const int s = layout.scale;
-  const double length_m = nice_length_below(0.2 * projection.plot_width_px * projection.metres_per_pixel);
+  const double length_m =
+      nice_length_below(0.2 * projection.plot_width_px * projection.metres_per_pixel);
   const int length_px = static_cast<int>(std::lround(length_m / projection.metres_per_pixel));
   const int left = layout.plot_left + 2 * s;
   const int bar_row = layout.footer_top + layout.pad + (kGlyphHeight + 3) * s;
@@ -401,8 +405,8 @@ CutProjection cut_projection(const ParticleSet& particles, const RenderOptions& 
   bool any = false;
   for (int pass = 0; pass < 2 && !any; ++pass)
     for (std::size_t i = 0; i < particles.size(); ++i) {
-      const bool in_slab = std::abs(particles.z[i] - projection.z_centre_m) <
-                           projection.slab_half_thickness_m;
+      const bool in_slab =
+          std::abs(particles.z[i] - projection.z_centre_m) < projection.slab_half_thickness_m;
       if (pass == 0 && !in_slab) continue;  // the second pass, for an empty slab, takes all
       const double h = std::max(particles.smoothing_length[i], 0.0);
       half_x = std::max(half_x, std::abs(particles.x[i] - projection.x_centre_m) + h);
@@ -410,8 +414,8 @@ CutProjection cut_projection(const ParticleSet& particles, const RenderOptions& 
       any = true;
     }
   const double margin = 1.06;
-  projection.metres_per_pixel =
-      margin * std::max(2 * half_x / projection.plot_width_px, 2 * half_y / projection.plot_height_px);
+  projection.metres_per_pixel = margin * std::max(2 * half_x / projection.plot_width_px,
+                                                  2 * half_y / projection.plot_height_px);
   if (!(projection.metres_per_pixel > 0) || !std::isfinite(projection.metres_per_pixel))
     throw std::invalid_argument("render: particles have no extent in the x-y plane");
   return projection;

@@ -163,9 +163,9 @@ void write_dataset(hid_t group, const char* name, hid_t file_type, hid_t memory_
                    std::size_t rows, int columns, const void* data, const std::string& path) {
   const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
   Hid space(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), H5Sclose);
-  Hid dataset(H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                         H5P_DEFAULT),
-              H5Dclose);
+  Hid dataset(
+      H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose);
   if (!dataset.valid()) fail(path, std::string("cannot create dataset ") + name);
   if (rows > 0 && H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail(path, std::string("cannot write dataset ") + name);
@@ -253,9 +253,9 @@ std::string xdmf_text(const std::string& h5_name, double time_s, std::size_t n) 
   xml << "      </Geometry>\n";
   attribute("velocity", "Vector", 3);
   attribute("deviatoric_stress", "Tensor6", 6);
-  for (const char* scalar : {"mass", "density", "filling_factor", "smoothing_length", "pressure",
-                             "reference_filling_factor", "critical_compression",
-                             "critical_tension"})
+  for (const char* scalar :
+       {"mass", "density", "filling_factor", "smoothing_length", "pressure",
+        "reference_filling_factor", "critical_compression", "critical_tension"})
     attribute(scalar, "Scalar", 1);
   attribute("body", "Scalar", 1, "UChar", 1);
   attribute("id", "Scalar", 1, "UInt", 4);
@@ -280,8 +280,8 @@ void replace_file(const std::filesystem::path& from, const std::filesystem::path
   std::filesystem::rename(from, to, error);
   if (error) {
     std::filesystem::remove(from, error);
-    throw std::runtime_error("snapshot " + to.string() + ": cannot rename " + from.string() +
-                             ": " + error.message());
+    throw std::runtime_error("snapshot " + to.string() + ": cannot rename " + from.string() + ": " +
+                             error.message());
   }
 }
 
@@ -305,9 +305,9 @@ void read_dataset(hid_t group, const std::string& name, hid_t memory_type, std::
   Hid dataset(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!dataset.valid()) fail(path, "cannot open dataset /particles/" + name);
   const auto dims = dataset_dims(dataset.get());
-  const bool shape_ok = columns == 1 ? (dims.size() == 1 && dims[0] == n)
-                                     : (dims.size() == 2 && dims[0] == n &&
-                                        dims[1] == static_cast<hsize_t>(columns));
+  const bool shape_ok =
+      columns == 1 ? (dims.size() == 1 && dims[0] == n)
+                   : (dims.size() == 2 && dims[0] == n && dims[1] == static_cast<hsize_t>(columns));
   if (!shape_ok)
     fail_format(path, "dataset /particles/" + name + " has the wrong shape (expected " +
                           std::to_string(n) + (columns > 1 ? "x" + std::to_string(columns) : "") +
@@ -319,8 +319,7 @@ void read_dataset(hid_t group, const std::string& name, hid_t memory_type, std::
 
 template <class T>
 T read_attribute(hid_t location, const char* name, hid_t memory_type, const std::string& path) {
-  if (H5Aexists(location, name) <= 0)
-    fail_format(path, std::string("missing attribute ") + name);
+  if (H5Aexists(location, name) <= 0) fail_format(path, std::string("missing attribute ") + name);
   Hid attribute(H5Aopen(location, name, H5P_DEFAULT), H5Aclose);
   T value{};
   if (!attribute.valid() || H5Aread(attribute.get(), memory_type, &value) < 0)

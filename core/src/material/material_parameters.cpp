@@ -20,8 +20,7 @@ constexpr std::array<MaterialParameterDeclaration, 12> kDeclarations{{
     {{"filling_factor_rbd", "1", 0.0, 1.0, false, false, "φ_RBD"}, &P::filling_factor_rbd},
     {{"compressive_mean_pressure_pa", "Pa", 0.0, 1e12, false, true, "p_m of Σ(φ)"},
      &P::compressive_mean_pressure_pa},
-    {{"filling_factor_max", "1", 0.0, 1.0, false, false, "φ_max of Σ(φ)"},
-     &P::filling_factor_max},
+    {{"filling_factor_max", "1", 0.0, 1.0, false, false, "φ_max of Σ(φ)"}, &P::filling_factor_max},
     {{"filling_factor_min", "1", 0.0, 1.0, true, false, "φ_min of Σ(φ)"}, &P::filling_factor_min},
     {{"compressive_power", "1", 0.0, 10.0, false, true, "Δ of Σ(φ)"}, &P::compressive_power},
     {{"compressive_extension_width", "1", 0.0, 0.5, true, false, "ε of Σ(φ)"},
@@ -42,13 +41,14 @@ std::span<const MaterialParameterDeclaration> material_parameter_declarations() 
   return kDeclarations;
 }
 
-std::span<const std::string_view> material_preset_names() { return kPresetNames; }
+std::span<const std::string_view> material_preset_names() {
+  return kPresetNames;
+}
 
 MaterialParameters material_preset(std::string_view name) {
   if (name.empty() || name == kDefaultMaterialPreset) return MaterialParameters{};
   std::ostringstream known;
-  for (std::size_t i = 0; i < kPresetNames.size(); ++i)
-    known << (i ? ", " : "") << kPresetNames[i];
+  for (std::size_t i = 0; i < kPresetNames.size(); ++i) known << (i ? ", " : "") << kPresetNames[i];
   throw SpecError("material.preset",
                   "unknown preset '" + std::string(name) + "' (allowed: " + known.str() + ")");
 }

@@ -33,7 +33,10 @@ double safeguarded_newton(F f, double lo, double hi, double guess) {
   for (int iteration = 0; iteration < 100; ++iteration) {
     auto [value, slope] = f(x);
     if (value == 0) return x;
-    if (value < 0) lo = x; else hi = x;
+    if (value < 0)
+      lo = x;
+    else
+      hi = x;
     const double newton = slope != 0 ? x - value / slope : std::nan("");
     const bool inside = std::isfinite(newton) && (newton - lo) * (newton - hi) < 0;
     if (!inside || std::abs(2 * value) > std::abs(step_before * slope)) {
@@ -199,8 +202,7 @@ CompactionLimit compaction_limit(const MaterialParameters& m) {
   CompactionLimit limit;
   limit.filling_factor = lo;
   limit.pressure = compressive_strength(lo, m);
-  limit.branch =
-      branch_history(reference_filling_factor_through(lo, limit.pressure, m), m);
+  limit.branch = branch_history(reference_filling_factor_through(lo, limit.pressure, m), m);
   // Tangent to the convex Σ, the branch lies below Σ everywhere: it never meets it again.
   limit.branch.critical_compression = std::numeric_limits<double>::infinity();
   return limit;
@@ -237,8 +239,8 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
   std::optional<PorosityUpdate> plastic;
   if (phi > history.critical_compression) {
     if (phi <= limit.filling_factor) {
-      plastic = plastic_update(phi, compressive_strength(phi, m),
-                               PorosityRegime::plastic_compaction, m);
+      plastic =
+          plastic_update(phi, compressive_strength(phi, m), PorosityRegime::plastic_compaction, m);
     } else if (history.critical_compression < limit.filling_factor) {
       // The path runs along Σ to φ_t and on along the densest branch.
       return {elastic_pressure(phi, limit.branch.reference_filling_factor, m), limit.branch,

@@ -29,8 +29,9 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
                  const MaterialParameters& material) {
   const std::size_t first = particles.size();
   particles.resize(first + points.size());
-  const double density = filling_factor * material.matrix_density_kgpm3;  // docs/model.md §5, ρ = φ ρ_s
-  const double mass = density * spacing * spacing * spacing;             // m = φ ρ_s Δx³
+  const double density =
+      filling_factor * material.matrix_density_kgpm3;         // docs/model.md §5, ρ = φ ρ_s
+  const double mass = density * spacing * spacing * spacing;  // m = φ ρ_s Δx³
   const PorosityHistory history = initial_porosity_history(filling_factor, material);
   const Vec3& w = angular_velocity;
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -47,8 +48,8 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
     particles.density[i] = density;
     particles.smoothing_length[i] = smoothing_length;
     particles.pressure[i] = 0.0;
-    particles.sxx[i] = particles.syy[i] = particles.sxy[i] = particles.sxz[i] =
-        particles.syz[i] = 0.0;
+    particles.sxx[i] = particles.syy[i] = particles.sxy[i] = particles.sxz[i] = particles.syz[i] =
+        0.0;
     particles.reference_filling_factor[i] = history.reference_filling_factor;
     particles.critical_compression[i] = history.critical_compression;
     particles.critical_tension[i] = history.critical_tension;
@@ -57,14 +58,15 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
   }
 }
 
-double closest_approach_offset(const std::vector<Vec3>& target,
-                               const std::vector<Vec3>& projectile, double spacing) {
+double closest_approach_offset(const std::vector<Vec3>& target, const std::vector<Vec3>& projectile,
+                               double spacing) {
   // Along the collision axis only the leading particle of each lattice column (fixed y, z)
   // matters: the rightmost of the target's, the leftmost of the projectile's.
   auto columns = [spacing](const std::vector<Vec3>& points, bool rightmost) {
     std::map<std::pair<long, long>, Vec3> out;
     for (const Vec3& q : points) {
-      const std::pair<long, long> key{std::lround(q[1] / spacing * 2), std::lround(q[2] / spacing * 2)};
+      const std::pair<long, long> key{std::lround(q[1] / spacing * 2),
+                                      std::lround(q[2] / spacing * 2)};
       auto [it, inserted] = out.emplace(key, q);
       if (!inserted && (rightmost ? q[0] > it->second[0] : q[0] < it->second[0])) it->second = q;
     }
@@ -113,8 +115,8 @@ CollisionBodies make_collision_bodies(const CollisionSpec& spec,
   bodies.projectile_centre = {closest_approach_offset(target, projectile, dx), b, 0};
   for (Vec3& q : projectile) q[0] += bodies.projectile_centre[0];
   append_body(bodies.particles, target, bodies.target_centre, {0, 0, 0},
-              spec.target.angular_velocity_radps, spec.target.filling_factor, dx, h,
-              BodyId::target, material);
+              spec.target.angular_velocity_radps, spec.target.filling_factor, dx, h, BodyId::target,
+              material);
   append_body(bodies.particles, projectile, bodies.projectile_centre, {-spec.velocity_mps, 0, 0},
               spec.projectile.angular_velocity_radps, spec.projectile.filling_factor, dx, h,
               BodyId::projectile, material);

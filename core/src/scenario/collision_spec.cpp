@@ -56,7 +56,9 @@ const ParameterDeclaration& declaration(std::string_view name) {
   throw std::logic_error("undeclared spec parameter " + std::string(name));
 }
 
-void check(std::string_view name, double value) { check_parameter(declaration(name), value); }
+void check(std::string_view name, double value) {
+  check_parameter(declaration(name), value);
+}
 
 // Names (preset, override parameters, kernel) are echoed in error messages: a name longer than
 // any real one is refused with its first bytes only, so a 20 KB name cannot blow up the error
@@ -72,8 +74,9 @@ std::string name_excerpt(std::string_view name) {
 
 void check_name(const std::string& field, std::string_view name) {
   if (name.size() <= kMaxNameBytes) return;
-  throw SpecError(field, "the name '" + name_excerpt(name) + "' has " + std::to_string(name.size()) +
-                             " bytes; a name has at most " + std::to_string(kMaxNameBytes));
+  throw SpecError(field, "the name '" + name_excerpt(name) + "' has " +
+                             std::to_string(name.size()) + " bytes; a name has at most " +
+                             std::to_string(kMaxNameBytes));
 }
 
 void check_body(const std::string& which, const BodySpec& body) {
@@ -84,7 +87,9 @@ void check_body(const std::string& which, const BodySpec& body) {
 
 }  // namespace
 
-std::span<const ParameterDeclaration> spec_parameter_declarations() { return kSpecParameters; }
+std::span<const ParameterDeclaration> spec_parameter_declarations() {
+  return kSpecParameters;
+}
 
 std::uint64_t estimated_particle_count(const CollisionSpec& spec) {
   const double cell = std::pow(spec.lattice_spacing_m, 3);
@@ -161,9 +166,9 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   for (const BodySpec* body : {&spec.target, &spec.projectile}) {
     if (body->filling_factor >= material.filling_factor_max) {
       std::ostringstream m;
-      m << "value " << body->filling_factor << " must be below the material's φ_max = "
-        << material.filling_factor_max << " (allowed range (0, " << material.filling_factor_max
-        << "))";
+      m << "value " << body->filling_factor
+        << " must be below the material's φ_max = " << material.filling_factor_max
+        << " (allowed range (0, " << material.filling_factor_max << "))";
       throw SpecError(body == &spec.target ? "target.filling_factor" : "projectile.filling_factor",
                       m.str());
     }
@@ -172,8 +177,10 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
 
 const char* kernel_name(KernelType kernel) {
   switch (kernel) {
-    case KernelType::cubic_spline: return "cubic_spline";
-    case KernelType::wendland_c2: return "wendland_c2";
+    case KernelType::cubic_spline:
+      return "cubic_spline";
+    case KernelType::wendland_c2:
+      return "wendland_c2";
   }
   return "unknown";
 }
@@ -187,8 +194,10 @@ KernelType kernel_from_name(const std::string& name) {
 
 const char* viscosity_switch_name(ViscositySwitch s) {
   switch (s) {
-    case ViscositySwitch::none: return "none";
-    case ViscositySwitch::balsara: return "balsara";
+    case ViscositySwitch::none:
+      return "none";
+    case ViscositySwitch::balsara:
+      return "balsara";
   }
   return "unknown";
 }
@@ -202,8 +211,10 @@ ViscositySwitch viscosity_switch_from_name(const std::string& name) {
 
 const char* von_mises_rule_name(VonMisesRule rule) {
   switch (rule) {
-    case VonMisesRule::radial_return: return "radial_return";
-    case VonMisesRule::squared_factor: return "squared_factor";
+    case VonMisesRule::radial_return:
+      return "radial_return";
+    case VonMisesRule::squared_factor:
+      return "squared_factor";
   }
   return "unknown";
 }
@@ -217,8 +228,10 @@ VonMisesRule von_mises_rule_from_name(const std::string& name) {
 
 const char* tensile_correction_scope_name(TensileCorrectionScope scope) {
   switch (scope) {
-    case TensileCorrectionScope::all: return "all";
-    case TensileCorrectionScope::elastic: return "elastic";
+    case TensileCorrectionScope::all:
+      return "all";
+    case TensileCorrectionScope::elastic:
+      return "elastic";
   }
   return "unknown";
 }

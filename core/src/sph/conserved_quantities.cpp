@@ -47,8 +47,9 @@ Vec3 angular_momentum(const ParticleSet& p, const Vec3& about) {
 double kinetic_energy(const ParticleSet& p) {
   long double e = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    e += 0.5L * p.mass[i] * ((long double)p.vx[i] * p.vx[i] + (long double)p.vy[i] * p.vy[i] +
-                             (long double)p.vz[i] * p.vz[i]);
+    e += 0.5L * p.mass[i] *
+         ((long double)p.vx[i] * p.vx[i] + (long double)p.vy[i] * p.vy[i] +
+          (long double)p.vz[i] * p.vz[i]);
   return double(e);
 }
 

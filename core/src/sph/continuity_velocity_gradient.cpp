@@ -8,8 +8,7 @@ namespace {
 
 template <class K>
 void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& options,
-          std::span<const std::uint8_t> prescribed, int threads, SphWorkspace& w,
-          SphRates& rates) {
+          std::span<const std::uint8_t> prescribed, int threads, SphWorkspace& w, SphRates& rates) {
   const std::size_t n = p.size();
   const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
   const double exponent = options.tensile_exponent;
@@ -72,7 +71,8 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
     VelocityGradient& out = w.velocity_gradient[i];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) out.g[a][b] = g[3 * a + b];
-    // docs/model.md §4, continuity: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇_i W_ij = −ρ_i tr(∇v)_i.
+    // docs/model.md §4, continuity: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇_i W_ij = −ρ_i
+    // tr(∇v)_i.
     rates.density_rate[i] = -rho[i] * (g[0] + g[4] + g[8]);
   }
 }

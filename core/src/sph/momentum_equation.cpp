@@ -7,8 +7,8 @@
 namespace fourpop {
 
 void momentum_equation(const ParticleSet& p, const NeighbourList& list, const SphOptions& options,
-                       std::span<const std::uint8_t> prescribed, int threads,
-                       const SphWorkspace& w, SphRates& rates) {
+                       std::span<const std::uint8_t> prescribed, int threads, const SphWorkspace& w,
+                       SphRates& rates) {
   const std::size_t n = p.size();
   const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
   const double alpha = options.viscosity_alpha, beta = options.viscosity_beta;
@@ -92,8 +92,8 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
     const double mi = m[i];
     rates.viscous_power[i] = mi * (vxi * vx_visc + vyi * vy_visc + vzi * vz_visc);
     rates.tensile_power[i] = mi * (vxi * vx_tens + vyi * vy_tens + vzi * vz_tens);
-    rates.stress_power[i] = mi * (vxi * ax + vyi * ay + vzi * az) - rates.viscous_power[i] -
-                            rates.tensile_power[i];
+    rates.stress_power[i] =
+        mi * (vxi * ax + vyi * ay + vzi * az) - rates.viscous_power[i] - rates.tensile_power[i];
   }
 }
 

@@ -26,8 +26,8 @@ namespace {
 // No eigenvalue of σ is positive when every Gershgorin disc lies in (−∞, 0]: then R = 0 exactly
 // (artificial_stress returns zero), and the eigen-decomposition is skipped (compressed dust).
 bool certainly_not_tensile(const SymmetricTensor& s) {
-  return s.xx + std::abs(s.xy) + std::abs(s.xz) <= 0 && s.yy + std::abs(s.xy) + std::abs(s.yz) <= 0 &&
-         s.zz + std::abs(s.xz) + std::abs(s.yz) <= 0;
+  return s.xx + std::abs(s.xy) + std::abs(s.xz) <= 0 &&
+         s.yy + std::abs(s.xy) + std::abs(s.yz) <= 0 && s.zz + std::abs(s.xz) + std::abs(s.yz) <= 0;
 }
 
 struct Flags {
@@ -144,16 +144,20 @@ void run_pass(const NeighbourList& list, const Flags& f, int threads, SphWorkspa
     std::fill(out, out + n, PairSums{});  // each thread clears its own buffer
     const std::size_t begin = n * t / team, end = n * (t + 1) / team;
     auto pass = [&]<bool kTensile, bool kBalsara>() {
-      pair_pass<K, kGradient, kMomentum, kTensile, kBalsara>(
-          list, w.gathered.data(), w.has_artificial_stress.data(), w.balsara.data(), f, begin, end,
-          out);
+      pair_pass<K, kGradient, kMomentum, kTensile, kBalsara>(list, w.gathered.data(),
+                                                             w.has_artificial_stress.data(),
+                                                             w.balsara.data(), f, begin, end, out);
     };
     if (f.tensile) {
-      if (f.balsara) pass.template operator()<true, true>();
-      else pass.template operator()<true, false>();
+      if (f.balsara)
+        pass.template operator()<true, true>();
+      else
+        pass.template operator()<true, false>();
     } else {
-      if (f.balsara) pass.template operator()<false, true>();
-      else pass.template operator()<false, false>();
+      if (f.balsara)
+        pass.template operator()<false, true>();
+      else
+        pass.template operator()<false, false>();
     }
 #pragma omp barrier
     if (team > 1) {
@@ -215,8 +219,12 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c;
     // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
     const double sxx = p.sxx[i], syy = p.syy[i], szz = -sxx - syy;
-    const SymmetricTensor sigma{-p.pressure[i] + sxx, -p.pressure[i] + syy, -p.pressure[i] + szz,
-                                p.sxy[i],           p.sxz[i],           p.syz[i]};
+    const SymmetricTensor sigma{-p.pressure[i] + sxx,
+                                -p.pressure[i] + syy,
+                                -p.pressure[i] + szz,
+                                p.sxy[i],
+                                p.sxz[i],
+                                p.syz[i]};
     const double inv_rho2 = 1.0 / (rho * rho);
     g.s[0] = sigma.xx * inv_rho2, g.s[1] = sigma.yy * inv_rho2, g.s[2] = sigma.zz * inv_rho2;
     g.s[3] = sigma.xy * inv_rho2, g.s[4] = sigma.xz * inv_rho2, g.s[5] = sigma.yz * inv_rho2;
@@ -226,7 +234,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
           at_tensile_yield(p.pressure[i], phi, material)))
       r = artificial_stress(sigma, rho, options.tensile_epsilon);
     g.r[0] = r.xx, g.r[1] = r.yy, g.r[2] = r.zz, g.r[3] = r.xy, g.r[4] = r.xz, g.r[5] = r.yz;
-    w.has_artificial_stress[i] = r.xx != 0 || r.yy != 0 || r.zz != 0 || r.xy != 0 || r.xz != 0 || r.yz != 0;
+    w.has_artificial_stress[i] =
+        r.xx != 0 || r.yy != 0 || r.zz != 0 || r.xy != 0 || r.xz != 0 || r.yz != 0;
     // docs/model.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
     g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
   }
@@ -234,8 +243,10 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
   // ∇v (and in the same pass the momentum equation, unless the Balsara factor needs ∇v first).
   with_kernel(options.kernel, [&](auto kernel) {
     using K = decltype(kernel);
-    if (f.balsara) run_pass<K, true, false>(half_list, f, threads, w);
-    else run_pass<K, true, true>(half_list, f, threads, w);
+    if (f.balsara)
+      run_pass<K, true, false>(half_list, f, threads, w);
+    else
+      run_pass<K, true, true>(half_list, f, threads, w);
   });
 
   // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4).
@@ -273,8 +284,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
       run_pass<decltype(kernel), false, true>(half_list, f, threads, w);
     });
 
-  // dv/dt = stress + (artificial stress + viscosity) parts, and the power m_i v_i·a_i of each
-  // (docs/physics.md, energy channels), as momentum_equation forms them.
+    // dv/dt = stress + (artificial stress + viscosity) parts, and the power m_i v_i·a_i of each
+    // (docs/physics.md, energy channels), as momentum_equation forms them.
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     if (is_prescribed(i)) {

@@ -34,13 +34,19 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
       const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
       const double stored_change =
           mass * (elastic_energy_per_mass(phi, update.history.reference_filling_factor, material) -
-                  elastic_energy_per_mass(rho0 / matrix_density,
-                                          history.reference_filling_factor, material));
+                  elastic_energy_per_mass(rho0 / matrix_density, history.reference_filling_factor,
+                                          material));
       const double lost = work - stored_change;
       switch (update.regime) {
-        case PorosityRegime::plastic_compaction: compaction += lost; break;
-        case PorosityRegime::plastic_expansion: expansion += lost; break;
-        case PorosityRegime::elastic: elastic += lost; break;
+        case PorosityRegime::plastic_compaction:
+          compaction += lost;
+          break;
+        case PorosityRegime::plastic_expansion:
+          expansion += lost;
+          break;
+        case PorosityRegime::elastic:
+          elastic += lost;
+          break;
       }
     }
     p.pressure[i] = update.pressure;

@@ -19,9 +19,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double norm(const Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 plus(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+double norm(const Vec3& a) {
+  return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+Vec3 minus(const Vec3& a, const Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+Vec3 plus(const Vec3& a, const Vec3& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
 
 void append(ParticleSet& to, const ParticleSet& from) {
   for (std::size_t i = 0; i < from.size(); ++i) to.push_back_from(from, i);
@@ -57,10 +63,14 @@ std::string number(double v) {
 
 const char* stop_reason_name(StopReason r) {
   switch (r) {
-    case StopReason::settled: return "STOP_SETTLED";
-    case StopReason::cap_reached: return "STOP_CAP_REACHED";
-    case StopReason::cancelled: return "STOP_CANCELLED";
-    case StopReason::unspecified: break;
+    case StopReason::settled:
+      return "STOP_SETTLED";
+    case StopReason::cap_reached:
+      return "STOP_CAP_REACHED";
+    case StopReason::cancelled:
+      return "STOP_CANCELLED";
+    case StopReason::unspecified:
+      break;
   }
   return "STOP_REASON_UNSPECIFIED";
 }
@@ -73,13 +83,13 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
       {"pair_smoothing_length", "arithmetic mean (h_i + h_j)/2"},
       {"continuity", "integrated dρ/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇W_ij (no kernel sum)"},
       {"momentum", "antisymmetric σ_i/ρ_i² + σ_j/ρ_j² form"},
-      {"artificial_viscosity", "Monaghan 1992, approaching pairs, α = " +
-                                   number(n.viscosity_alpha) + ", β = " +
-                                   number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h" +
-                                   (n.viscosity_switch == ViscositySwitch::balsara
-                                        ? "; Balsara (1995) switch, pair mean of |∇·v|/(|∇·v| + "
-                                          "|∇×v| + 1e-4 c/h)"
-                                        : "; no switch")},
+      {"artificial_viscosity",
+       "Monaghan 1992, approaching pairs, α = " + number(n.viscosity_alpha) +
+           ", β = " + number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h" +
+           (n.viscosity_switch == ViscositySwitch::balsara
+                ? "; Balsara (1995) switch, pair mean of |∇·v|/(|∇·v| + "
+                  "|∇×v| + 1e-4 c/h)"
+                : "; no switch")},
       {"tensile_correction",
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
                                   ", n = " + number(n.tensile_exponent) +
@@ -96,8 +106,9 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
              "update"
            : "squared factor S → f S, f = min(Y²/(3 J2), 1), J2 = ½ S:S, after every stress "
              "update"},
-      {"porosity_eos", "update_porosity at φ = ρ/ρ_s; history committed on accepted steps only; "
-                       "one update lands where small increments along the same path would"},
+      {"porosity_eos",
+       "update_porosity at φ = ρ/ρ_s; history committed on accepted steps only; "
+       "one update lands where small increments along the same path would"},
       {"dense_end",
        "compaction follows Σ up to φ_t where dΣ/dφ = K(φ0′)/φ0′ of the branch through it; beyond, "
        "elastic on that densest branch (across φ_max, unloading elastic); where the implicit φ0′ "
@@ -114,16 +125,17 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
                            : "; no stress-change limit (δ_S = 0)") +
            "; C = " + number(n.courant_factor) + ", δ = " + number(n.max_relative_change)},
       {"step_rejection", "reject and retry when the end-of-step limit < dt/" +
-                             number(KickDriftKick::kRejectionRatio) + "; growth <= " +
-                             number(KickDriftKick::kGrowthFactor) + " per step"},
+                             number(KickDriftKick::kRejectionRatio) +
+                             "; growth <= " + number(KickDriftKick::kGrowthFactor) + " per step"},
       {"min_time_step_s", number(n.min_time_step_s)},
       {"neighbour_search",
        "sparse Morton-sorted cell list, cell = support; full CSR list rebuilt every evaluation "
        "and shared by both loops; particle set re-sorted every 25 steps"},
       {"removal", "particles beyond " + number(n.removal_radius_m) +
                       " m from the initial centre of mass are removed after each step"},
-      {"setup", "cubic lattices; target lattice offset (dx/2, 0, 0), projectile (dx/2, dx/2, "
-                "dx/2) from the centres; outermost layers dx apart on the line of centres"},
+      {"setup",
+       "cubic lattices; target lattice offset (dx/2, 0, 0), projectile (dx/2, dx/2, "
+       "dx/2) from the centres; outermost layers dx apart on the line of centres"},
       {"threads", std::to_string(resolve_threads(n.threads))},
       {"settling",
        "friends-of-friends check every window/" + std::to_string(n.settling_checks_per_window) +
@@ -172,8 +184,7 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   settling.end_time_cap_s = end;
   settling.automatic_cap = !spec.end_time_s.has_value();
   settling.criteria = settling_criteria(
-      spec, material,
-      std::min(result.bodies.target_particles, result.bodies.projectile_particles),
+      spec, material, std::min(result.bodies.target_particles, result.bodies.projectile_particles),
       linking_length(result.initial, spec.numerics));
   SettlingDetector detector(settling.criteria);
   const double check_interval = settling.criteria.check_interval_s;
@@ -240,10 +251,10 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
       max_dt = std::min(max_dt, std::max(snapshot_time(next_snapshot) - stepper.time(), 0.0));
     if (!(max_dt > 0)) max_dt = end - stepper.time();
     particle_steps += result.particles.size();
-    neighbour_sum += result.particles.size() == 0
-                         ? 0.0
-                         : double(stepper.neighbour_list().interactions()) /
-                               double(result.particles.size());
+    neighbour_sum +=
+        result.particles.size() == 0
+            ? 0.0
+            : double(stepper.neighbour_list().interactions()) / double(result.particles.size());
     stepper.step(max_dt);
     ParticleSet gone = stepper.remove_beyond(centre, spec.numerics.removal_radius_m);
     if (gone.size()) append(result.removed, gone);
@@ -286,8 +297,8 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
       settling.stop_reason = StopReason::settled;
     } else {
       settling.not_settled_reason = verdict.reason;
-      settling.description = not_settled_description(verdict, detector.history().back(),
-                                                     settling.criteria);
+      settling.description =
+          not_settled_description(verdict, detector.history().back(), settling.criteria);
     }
     settling_text = settling_progress_text(verdict, settling.criteria);
   }
@@ -314,8 +325,7 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   d.linear_momentum_error = norm(minus(momentum1, momentum0)) / momentum_scale;
   d.angular_momentum_error =
       norm(minus(angular1, angular0)) /
-      std::max(norm(angular0),
-               momentum_scale * (spec.target.radius_m + spec.projectile.radius_m));
+      std::max(norm(angular0), momentum_scale * (spec.target.radius_m + spec.projectile.radius_m));
   d.min_time_step_s = stepper.min_step_taken();
   d.particle_steps_per_s = loop_wall > 0 ? double(particle_steps) / loop_wall : 0;
   d.threads = std::uint32_t(stepper.threads());
@@ -332,17 +342,17 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   d.von_mises_dissipation_j = channels.material.von_mises_j;
   d.elastic_residual_j = channels.material.elastic_residual_j;
   d.artificial_stress_work_j = channels.artificial_stress_work_j;
-  d.stored_elastic_energy_j =
-      stored_elastic_energy(result.particles, material) + stored_elastic_energy(result.removed, material);
+  d.stored_elastic_energy_j = stored_elastic_energy(result.particles, material) +
+                              stored_elastic_energy(result.removed, material);
   const double material_channels = d.stored_elastic_energy_j - stored0 +
                                    d.compaction_dissipation_j + d.expansion_dissipation_j +
                                    d.von_mises_dissipation_j + d.elastic_residual_j;
   d.stress_work_residual_j = -channels.stress_work_j - material_channels;
   const double kinetic0 = kinetic_energy(result.initial);
   const double kinetic1 = kinetic_energy(result.particles) + kinetic_energy(result.removed);
-  d.energy_budget_error_j = kinetic0 - kinetic1 -
-                            (d.viscous_dissipation_j - d.artificial_stress_work_j -
-                             channels.stress_work_j);
+  d.energy_budget_error_j =
+      kinetic0 - kinetic1 -
+      (d.viscous_dissipation_j - d.artificial_stress_work_j - channels.stress_work_j);
   d.restitution = restitution(result.particles, result.removed, approach, spec.velocity_mps);
   d.mean_time_step_s = d.steps ? d.simulated_time_s / double(d.steps) : 0;
   d.mean_courant_time_step_s = d.steps ? stepper.courant_limit_sum() / double(d.steps) : 0;

@@ -69,9 +69,10 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
       const auto& g = w.velocity_gradient[i].g;
       const double curl_x = g[2][1] - g[1][2], curl_y = g[0][2] - g[2][0];
       const double curl_z = g[1][0] - g[0][1];
-      w.viscosity_factor[i] = balsara_factor(
-          g[0][0] + g[1][1] + g[2][2], std::sqrt(curl_x * curl_x + curl_y * curl_y + curl_z * curl_z),
-          rates.sound_speed[i], p.smoothing_length[i]);
+      w.viscosity_factor[i] =
+          balsara_factor(g[0][0] + g[1][1] + g[2][2],
+                         std::sqrt(curl_x * curl_x + curl_y * curl_y + curl_z * curl_z),
+                         rates.sound_speed[i], p.smoothing_length[i]);
     }
     const Deviator s{p.sxx[i], p.syy[i], p.sxy[i], p.sxz[i], p.syz[i]};
     if (prescribed.empty() || !prescribed[i]) {
@@ -84,8 +85,8 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
       rates.syz_rate[i] = ds.yz;
     }
     // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
-    const SymmetricTensor sigma{-p.pressure[i] + s.xx, -p.pressure[i] + s.yy,
-                                -p.pressure[i] + s.zz(), s.xy, s.xz, s.yz};
+    const SymmetricTensor sigma{
+        -p.pressure[i] + s.xx, -p.pressure[i] + s.yy, -p.pressure[i] + s.zz(), s.xy, s.xz, s.yz};
     const double inv_rho2 = 1.0 / (rho * rho);
     w.stress_over_rho2[i] = {sigma.xx * inv_rho2, sigma.yy * inv_rho2, sigma.zz * inv_rho2,
                              sigma.xy * inv_rho2, sigma.xz * inv_rho2, sigma.yz * inv_rho2};

@@ -185,7 +185,8 @@ void insert_row(Connection& connection, const std::string& table, const ColumnVa
     names += (i ? ", " : "") + columns[i].first;
     marks += i ? ", ?" : "?";
   }
-  auto statement = connection.prepare("INSERT INTO " + table + " (" + names + ") VALUES (" + marks + ")");
+  auto statement =
+      connection.prepare("INSERT INTO " + table + " (" + names + ") VALUES (" + marks + ")");
   for (std::size_t i = 0; i < columns.size(); ++i) {
     const int index = static_cast<int>(i + 1);
     std::visit([&](const auto& value) { statement.bind(index, value); }, columns[i].second);
@@ -308,10 +309,15 @@ std::vector<Submitted> Catalogue::submit(const std::vector<NewJob>& jobs,
       }
       insert_spec.reset();
       const auto& s = job.spec;
-      insert_spec.bind(1, job.canonical_spec).bind(2, job.spec_json).bind(3, s.target.radius_m)
-          .bind(4, s.target.filling_factor).bind(5, s.projectile.radius_m)
-          .bind(6, s.projectile.filling_factor).bind(7, s.velocity_mps)
-          .bind(8, s.impact_parameter_m).bind(9, s.lattice_spacing_m)
+      insert_spec.bind(1, job.canonical_spec)
+          .bind(2, job.spec_json)
+          .bind(3, s.target.radius_m)
+          .bind(4, s.target.filling_factor)
+          .bind(5, s.projectile.radius_m)
+          .bind(6, s.projectile.filling_factor)
+          .bind(7, s.velocity_mps)
+          .bind(8, s.impact_parameter_m)
+          .bind(9, s.lattice_spacing_m)
           .bind(10, s.end_time_s ? *s.end_time_s : end_time_cap_s(s))  // auto: the resolved cap
           .bind(11, s.material.preset);
       insert_spec.run();
@@ -327,7 +333,8 @@ std::vector<Submitted> Catalogue::submit(const std::vector<NewJob>& jobs,
         insert_job.bind(5, std::nullopt);
       insert_job.bind(6, now);
       insert_job.run();
-      insert_event(job.id, std::nullopt, JobState::queued, sweep ? "submitted in sweep " + sweep->id : "submitted", now);
+      insert_event(job.id, std::nullopt, JobState::queued,
+                   sweep ? "submitted in sweep " + sweep->id : "submitted", now);
       ids.push_back(job.id);
       duplicate.push_back(false);
       ++added;
@@ -337,15 +344,19 @@ std::vector<Submitted> Catalogue::submit(const std::vector<NewJob>& jobs,
       count.step();
       const auto queued = static_cast<std::uint64_t>(count.column_int(0));
       if (queued > max_queued)
-        throw server::ResourceExhausted(
-            "the queue holds " + std::to_string(queued - added) + " jobs; adding " +
-            std::to_string(added) + " would exceed --max-queued " + std::to_string(max_queued));
+        throw server::ResourceExhausted("the queue holds " + std::to_string(queued - added) +
+                                        " jobs; adding " + std::to_string(added) +
+                                        " would exceed --max-queued " + std::to_string(max_queued));
     }
     if (sweep) {
       auto insert_sweep = writer_->prepare(
-          "INSERT INTO sweeps (id, created_at, base_spec_json, grid_json, points) VALUES (?, ?, ?, ?, ?)");
-      insert_sweep.bind(1, sweep->id).bind(2, now).bind(3, sweep->base_spec_json)
-          .bind(4, sweep->grid_json).bind(5, static_cast<std::int64_t>(jobs.size()));
+          "INSERT INTO sweeps (id, created_at, base_spec_json, grid_json, points) VALUES (?, ?, ?, "
+          "?, ?)");
+      insert_sweep.bind(1, sweep->id)
+          .bind(2, now)
+          .bind(3, sweep->base_spec_json)
+          .bind(4, sweep->grid_json)
+          .bind(5, static_cast<std::int64_t>(jobs.size()));
       insert_sweep.run();
       auto member = writer_->prepare(
           "INSERT INTO sweep_jobs (sweep_id, job_id, position) VALUES (?, ?, ?) "
@@ -371,14 +382,16 @@ std::optional<Job> Catalogue::claim_next() {
     const std::string now = server::utc_now();
     auto claim = writer_->prepare(
         "UPDATE jobs SET state = 'RUNNING', started_at = ?, attempts = attempts + 1 "
-        "WHERE seq = (SELECT seq FROM jobs WHERE state = 'QUEUED' ORDER BY priority DESC, seq LIMIT 1) "
+        "WHERE seq = (SELECT seq FROM jobs WHERE state = 'QUEUED' ORDER BY priority DESC, seq "
+        "LIMIT 1) "
         "RETURNING id, attempts");
     claim.bind(1, now);
     if (!claim.step()) return std::nullopt;
     id = claim.column_text(0);
     const auto attempt = claim.column_int(1);
     claim.run();
-    insert_event(id, JobState::queued, JobState::running, "started (attempt " + std::to_string(attempt) + ")", now);
+    insert_event(id, JobState::queued, JobState::running,
+                 "started (attempt " + std::to_string(attempt) + ")", now);
     transaction.commit();
   }
   return get_job(id);
@@ -389,10 +402,15 @@ void Catalogue::record_progress(const std::string& job_id, const JobProgress& pr
   WriteTransaction transaction(*writer_);
   auto update = writer_->prepare(
       "UPDATE jobs SET progress_simulated_time_s = ?, progress_end_time_s = ?, progress_step = ?, "
-      "progress_particles = ?, progress_eta_s = ?, progress_settling = ? WHERE id = ? AND state = 'RUNNING'");
-  update.bind(1, std::max(0.0, progress.simulated_time_s)).bind(2, std::max(0.0, progress.end_time_s))
-      .bind(3, progress.step).bind(4, progress.particles).bind(5, progress.eta_s)
-      .bind(6, progress.settling).bind(7, job_id);
+      "progress_particles = ?, progress_eta_s = ?, progress_settling = ? WHERE id = ? AND state = "
+      "'RUNNING'");
+  update.bind(1, std::max(0.0, progress.simulated_time_s))
+      .bind(2, std::max(0.0, progress.end_time_s))
+      .bind(3, progress.step)
+      .bind(4, progress.particles)
+      .bind(5, progress.eta_s)
+      .bind(6, progress.settling)
+      .bind(7, job_id);
   update.run();
   transaction.commit();
 }
@@ -419,8 +437,10 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
       "WHERE id = ? AND state = 'RUNNING'");
   // Progress rows are throttled while the job runs; the finished job's progress is its last step
   // (a 153-step job showed step 0).
-  update.bind(1, now).bind(2, stored.diagnostics().simulated_time_s())
-      .bind(3, static_cast<std::int64_t>(stored.diagnostics().steps())).bind(4, job_id);
+  update.bind(1, now)
+      .bind(2, stored.diagnostics().simulated_time_s())
+      .bind(3, static_cast<std::int64_t>(stored.diagnostics().steps()))
+      .bind(4, job_id);
   update.run();
   if (writer_->changes() != 1)
     throw server::FailedPrecondition("job " + job_id + " is not running; its outcome is discarded");
@@ -453,13 +473,16 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
   columns.emplace_back("energy_lab_dissipated_j", e.lab_dissipated_j());
   columns.emplace_back("energy_removed_j", e.removed_j());
   columns.emplace_back("removed_mass_kg", stored.removed_mass_kg());
-  columns.emplace_back("projectile_mass_in_largest_kg", stored.mass_transfer().projectile_mass_in_largest_kg());
-  columns.emplace_back("target_mass_in_second_kg", stored.mass_transfer().target_mass_in_second_kg());
+  columns.emplace_back("projectile_mass_in_largest_kg",
+                       stored.mass_transfer().projectile_mass_in_largest_kg());
+  columns.emplace_back("target_mass_in_second_kg",
+                       stored.mass_transfer().target_mass_in_second_kg());
   const auto& initial = stored.initial();
   columns.emplace_back("target_mass_kg", initial.target_mass_kg());
   columns.emplace_back("projectile_mass_kg", initial.projectile_mass_kg());
   columns.emplace_back("target_particles", static_cast<std::int64_t>(initial.target_particles()));
-  columns.emplace_back("projectile_particles", static_cast<std::int64_t>(initial.projectile_particles()));
+  columns.emplace_back("projectile_particles",
+                       static_cast<std::int64_t>(initial.projectile_particles()));
   const auto& d = stored.diagnostics();
   columns.emplace_back("steps", static_cast<std::int64_t>(d.steps()));
   columns.emplace_back("rejected_steps", static_cast<std::int64_t>(d.rejected_steps()));
@@ -475,7 +498,8 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
   columns.emplace_back("settled", static_cast<std::int64_t>(stored.settled()));
   columns.emplace_back("settled_time_s", stored.settled_time_s());
   columns.emplace_back("stop_reason", v1::StopReason_Name(stored.stop_reason()));
-  columns.emplace_back("not_settled_reason", v1::NotSettledReason_Name(stored.not_settled_reason()));
+  columns.emplace_back("not_settled_reason",
+                       v1::NotSettledReason_Name(stored.not_settled_reason()));
   columns.emplace_back("end_time_cap_s", stored.end_time_cap_s());
   columns.emplace_back("outcome_json", outcome_json);
   columns.emplace_back("created_at", now);
@@ -489,10 +513,17 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
   for (int rank = 0; rank < stored.fragments_size(); ++rank) {
     const auto& f = stored.fragments(rank);
     fragment.reset();
-    fragment.bind(1, job_id).bind(2, rank).bind(3, f.mass_kg()).bind(4, f.particles())
-        .bind(5, f.filling_factor_mean()).bind(6, f.velocity_mps().x()).bind(7, f.velocity_mps().y())
-        .bind(8, f.velocity_mps().z()).bind(9, f.translational_energy_j())
-        .bind(10, f.rotational_energy_j()).bind(11, f.vibrational_energy_j())
+    fragment.bind(1, job_id)
+        .bind(2, rank)
+        .bind(3, f.mass_kg())
+        .bind(4, f.particles())
+        .bind(5, f.filling_factor_mean())
+        .bind(6, f.velocity_mps().x())
+        .bind(7, f.velocity_mps().y())
+        .bind(8, f.velocity_mps().z())
+        .bind(9, f.translational_energy_j())
+        .bind(10, f.rotational_energy_j())
+        .bind(11, f.vibrational_energy_j())
         .bind(12, f.projectile_fraction());
     fragment.run();
   }
@@ -500,10 +531,14 @@ void Catalogue::record_success(const std::string& job_id, const v1::Outcome& out
   auto insert_provenance = writer_->prepare(
       "INSERT INTO provenance (job_id, code_version, material_preset, material_json, "
       "numerics_json, choices_json, canonical_spec, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  insert_provenance.bind(1, job_id).bind(2, provenance.code_version())
-      .bind(3, provenance.material().preset()).bind(4, material_json).bind(5, numerics_json)
+  insert_provenance.bind(1, job_id)
+      .bind(2, provenance.code_version())
+      .bind(3, provenance.material().preset())
+      .bind(4, material_json)
+      .bind(5, numerics_json)
       .bind(6, choices_json)
-      .bind(7, provenance.canonical_spec().empty() ? std::string("{}") : provenance.canonical_spec())
+      .bind(7,
+            provenance.canonical_spec().empty() ? std::string("{}") : provenance.canonical_spec())
       .bind(8, provenance.created_at().empty() ? now : provenance.created_at());
   insert_provenance.run();
   insert_event(job_id, JobState::running, JobState::succeeded, "finished", now);
@@ -515,7 +550,8 @@ void Catalogue::record_failure(const std::string& job_id, const std::string& err
   WriteTransaction transaction(*writer_);
   const std::string now = server::utc_now();
   auto update = writer_->prepare(
-      "UPDATE jobs SET state = 'FAILED', finished_at = ?, error = ? WHERE id = ? AND state = 'RUNNING'");
+      "UPDATE jobs SET state = 'FAILED', finished_at = ?, error = ? WHERE id = ? AND state = "
+      "'RUNNING'");
   update.bind(1, now).bind(2, error.empty() ? std::string("unknown error") : error).bind(3, job_id);
   update.run();
   if (writer_->changes() != 1) return;
@@ -532,7 +568,8 @@ bool Catalogue::record_cancelled(const std::string& job_id, const std::string& r
   if (!select.step()) return false;
   const auto before = server::job_state_from_name(select.column_text(0));
   if (before != JobState::queued && before != JobState::running) return false;
-  auto update = writer_->prepare("UPDATE jobs SET state = 'CANCELLED', finished_at = ? WHERE id = ?");
+  auto update =
+      writer_->prepare("UPDATE jobs SET state = 'CANCELLED', finished_at = ? WHERE id = ?");
   update.bind(1, now).bind(2, job_id);
   update.run();
   insert_event(job_id, before, JobState::cancelled, reason, now);
@@ -664,7 +701,8 @@ CatalogueResult Catalogue::query(const CatalogueQuery& query) {
     if (column == filter_columns().end())
       throw server::InvalidArgument(
           "filters[" + std::to_string(i) + "].field",
-          "'" + range.field + "' is not a filterable column (e.g. velocity_mps, largest_mass_kg, kappa)");
+          "'" + range.field +
+              "' is not a filterable column (e.g. velocity_mps, largest_mass_kg, kappa)");
     // A bound is bound as a double; SQLite would take NaN or ±inf as NULL and match nothing
     //. NaN is refused; -inf for min and +inf for max are open ends; +inf for min or
     // -inf for max can match nothing and are refused as well.
@@ -708,7 +746,8 @@ CatalogueResult Catalogue::query(const CatalogueQuery& query) {
   add_names(query.broad, "o.broad_class");
   add_names(query.guttler, "o.guttler_type");
   std::vector<std::string> state_names;
-  for (auto state : query.states.empty() ? std::vector<JobState>{JobState::succeeded} : query.states)
+  for (auto state :
+       query.states.empty() ? std::vector<JobState>{JobState::succeeded} : query.states)
     state_names.emplace_back(server::job_state_name(state));
   add_names(state_names, "j.state");
 
@@ -716,7 +755,8 @@ CatalogueResult Catalogue::query(const CatalogueQuery& query) {
   if (!query.order_by.empty()) {
     const auto column = sort_columns().find(query.order_by);
     if (column == sort_columns().end())
-      throw server::InvalidArgument("order_by", "'" + query.order_by + "' is not a sortable column");
+      throw server::InvalidArgument("order_by",
+                                    "'" + query.order_by + "' is not a sortable column");
     order += column->second + (query.descending ? " DESC, " : " ASC, ");
   }
   order += query.descending && query.order_by.empty() ? "j.seq DESC" : "j.seq ASC";
@@ -765,7 +805,8 @@ IntegrityReport Catalogue::check_integrity() {
   {
     auto check = reader->prepare("PRAGMA integrity_check");
     while (check.step())
-      if (check.column_text(0) != "ok") report.problems.push_back("integrity_check: " + check.column_text(0));
+      if (check.column_text(0) != "ok")
+        report.problems.push_back("integrity_check: " + check.column_text(0));
   }
   {
     auto check = reader->prepare("PRAGMA foreign_key_check");
@@ -776,12 +817,14 @@ IntegrityReport Catalogue::check_integrity() {
   const std::array<std::pair<const char*, const char*>, 6> checks{{
       {"SELECT id FROM jobs WHERE state = 'SUCCEEDED' AND id NOT IN (SELECT job_id FROM outcomes)",
        "SUCCEEDED job without an outcome: "},
-      {"SELECT o.job_id FROM outcomes o JOIN jobs j ON j.id = o.job_id WHERE j.state <> 'SUCCEEDED'",
+      {"SELECT o.job_id FROM outcomes o JOIN jobs j ON j.id = o.job_id WHERE j.state <> "
+       "'SUCCEEDED'",
        "outcome of a job that did not succeed: "},
       {"SELECT job_id FROM outcomes WHERE job_id NOT IN (SELECT job_id FROM provenance)",
        "outcome without provenance: "},
       {"SELECT id FROM jobs WHERE id NOT IN (SELECT job_id FROM events)", "job without events: "},
-      {"SELECT j.id FROM jobs j JOIN events e ON e.id = (SELECT max(id) FROM events WHERE job_id = j.id) "
+      {"SELECT j.id FROM jobs j JOIN events e ON e.id = (SELECT max(id) FROM events WHERE job_id = "
+       "j.id) "
        "WHERE e.to_state <> j.state",
        "job whose last event is not its state: "},
       {"SELECT o.job_id FROM outcomes o WHERE o.largest_fragments > 1 OR o.second_fragments > 1",

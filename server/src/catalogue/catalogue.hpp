@@ -26,8 +26,9 @@ using server::JobState;
 struct NewJob {
   std::string id;
   CollisionSpec spec;
-  std::string canonical_spec;  // api::canonical_spec_json(spec): the run's identity with code_version
-  std::string spec_json;       // protobuf JSON of the spec, to rebuild it
+  std::string
+      canonical_spec;     // api::canonical_spec_json(spec): the run's identity with code_version
+  std::string spec_json;  // protobuf JSON of the spec, to rebuild it
   int priority = 0;
 };
 
@@ -39,7 +40,8 @@ struct SweepRecord {
 
 struct Submitted {
   Job job;
-  bool duplicate = false;  // an identical run (spec + code version) was already queued, running or done
+  bool duplicate =
+      false;  // an identical run (spec + code version) was already queued, running or done
 };
 
 struct ListJobsQuery {
@@ -64,7 +66,7 @@ struct CatalogueQuery {
   std::vector<std::string> broad;    // proto enum names ("FRAGMENTATION"); empty = any
   std::vector<std::string> guttler;  // proto enum names ("S4"); empty = any
   std::vector<JobState> states;      // empty = SUCCEEDED
-  std::string order_by;              // a whitelisted column (sortable_fields()), empty = submission order
+  std::string order_by;  // a whitelisted column (sortable_fields()), empty = submission order
   bool descending = false;
   std::uint32_t page_size = 50;
   std::string page_token;

@@ -9,7 +9,7 @@ namespace {
 // Migration i takes a database from user_version i to i + 1. Never edit a released migration:
 // append a new one.
 constexpr std::array<std::string_view, kSchemaVersion> kMigrations{{
-R"sql(-- Version 1: the catalogue of collision jobs and their four-population outcomes.
+    R"sql(-- Version 1: the catalogue of collision jobs and their four-population outcomes.
 -- One row per distinct run description (canonical spec), one indexed column per spec parameter.
 CREATE TABLE specs (
   id INTEGER PRIMARY KEY,
@@ -203,7 +203,7 @@ CREATE TABLE provenance (
   created_at TEXT NOT NULL
 ) STRICT;
 )sql",
-R"sql(-- Version 2: sweeps as their own records. A job may belong to several sweeps (a grid point that
+    R"sql(-- Version 2: sweeps as their own records. A job may belong to several sweeps (a grid point that
 -- duplicates an existing run reuses that job), so membership moves into sweep_jobs; jobs.sweep_id
 -- stays as the sweep that created the job.
 CREATE TABLE sweeps (
@@ -231,7 +231,7 @@ INSERT INTO sweep_jobs (sweep_id, job_id, position)
   SELECT sweep_id, id, row_number() OVER (PARTITION BY sweep_id ORDER BY seq) - 1
   FROM jobs WHERE sweep_id IS NOT NULL;
 )sql",
-R"sql(-- Version 3: settled outcomes (docs/model.md §8). An outcome records whether it settled, when, why
+    R"sql(-- Version 3: settled outcomes (docs/model.md §8). An outcome records whether it settled, when, why
 -- the run stopped and, when the cap came first, why it had not settled; broad_class gains
 -- UNRESOLVED. SQLite cannot alter a CHECK, so outcomes is rebuilt; fragments and provenance
 -- reference it and are rebuilt with it (foreign keys stay on: children are created against the

@@ -14,8 +14,7 @@ namespace fourpop::catalogue {
 // A SQLite call that failed; `code` is the extended result code.
 class DatabaseError : public std::runtime_error {
  public:
-  DatabaseError(int code, const std::string& message)
-      : std::runtime_error(message), code_(code) {}
+  DatabaseError(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
   int code() const noexcept { return code_; }
 
  private:
@@ -53,13 +52,21 @@ class Statement {
   // NaN into NULL anyway; doing it here keeps infinities out of the catalogue as well).
   Statement& bind(int index, double value);
   Statement& bind(int index, std::int64_t value);
-  Statement& bind(int index, std::uint64_t value) { return bind(index, static_cast<std::int64_t>(value)); }
+  Statement& bind(int index, std::uint64_t value) {
+    return bind(index, static_cast<std::int64_t>(value));
+  }
   Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
-  Statement& bind(int index, unsigned value) { return bind(index, static_cast<std::int64_t>(value)); }
-  Statement& bind(int index, bool value) { return bind(index, static_cast<std::int64_t>(value ? 1 : 0)); }
+  Statement& bind(int index, unsigned value) {
+    return bind(index, static_cast<std::int64_t>(value));
+  }
+  Statement& bind(int index, bool value) {
+    return bind(index, static_cast<std::int64_t>(value ? 1 : 0));
+  }
   Statement& bind(int index, std::string_view value);
   Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
-  Statement& bind(int index, const std::string& value) { return bind(index, std::string_view(value)); }
+  Statement& bind(int index, const std::string& value) {
+    return bind(index, std::string_view(value));
+  }
   Statement& bind(int index, std::nullopt_t);
   Statement& bind(int index, const std::optional<std::string>& value) {
     return value ? bind(index, *value) : bind(index, std::nullopt);
@@ -67,7 +74,10 @@ class Statement {
 
   // True while a row is available; false when done. Throws DatabaseError on failure.
   bool step();
-  void run() { while (step()) {} }  // for statements without result rows
+  void run() {
+    while (step()) {
+    }
+  }  // for statements without result rows
   void reset();
 
   bool is_null(int column) const;

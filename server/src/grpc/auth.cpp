@@ -30,7 +30,8 @@ std::string read_token_file(const std::string& path) {
   std::getline(file, line);
   const auto first = line.find_first_not_of(" \t\r\n");
   const auto last = line.find_last_not_of(" \t\r\n");
-  if (first == std::string::npos) throw std::runtime_error("the auth token file " + path + " is empty");
+  if (first == std::string::npos)
+    throw std::runtime_error("the auth token file " + path + " is empty");
   return line.substr(first, last - first + 1);
 }
 
@@ -57,11 +58,12 @@ void AuthRefusalLog::refused(std::string_view peer, std::string_view method,
     ++total_;
     if (logged_in_window_ == 0 || now - window_start_ >= window_) {
       if (suppressed_ > 0)
-        summary = "authentication refused " + std::to_string(suppressed_) +
-                  " more times (not logged one by one: at most " + std::to_string(burst_) +
-                  " lines per " +
-                  std::to_string(std::chrono::duration_cast<std::chrono::seconds>(window_).count()) +
-                  " s)";
+        summary =
+            "authentication refused " + std::to_string(suppressed_) +
+            " more times (not logged one by one: at most " + std::to_string(burst_) +
+            " lines per " +
+            std::to_string(std::chrono::duration_cast<std::chrono::seconds>(window_).count()) +
+            " s)";
       window_start_ = now;
       logged_in_window_ = 0;
       suppressed_ = 0;
@@ -85,9 +87,12 @@ std::uint64_t AuthRefusalLog::total() const {
 
 const char* describe(AuthRefusal refusal) {
   switch (refusal) {
-    case AuthRefusal::missing: return "no 'authorization' metadata";
-    case AuthRefusal::not_bearer: return "'authorization' metadata is not 'Bearer <token>'";
-    case AuthRefusal::wrong_token: return "the bearer token is not accepted";
+    case AuthRefusal::missing:
+      return "no 'authorization' metadata";
+    case AuthRefusal::not_bearer:
+      return "'authorization' metadata is not 'Bearer <token>'";
+    case AuthRefusal::wrong_token:
+      return "the bearer token is not accepted";
   }
   return "refused";
 }
@@ -120,17 +125,18 @@ grpc::Status TokenCheck::check(const grpc::ServerContext& context, std::string_v
   log_->refused(context.peer(), std::string("/fourpop.v1.CollisionService/") + std::string(method),
                 describe(*why));
   return {grpc::StatusCode::UNAUTHENTICATED,
-          *why == AuthRefusal::missing ? "this server needs 'authorization: Bearer <token>' metadata"
-                                       : "the bearer token is not accepted"};
+          *why == AuthRefusal::missing
+              ? "this server needs 'authorization: Bearer <token>' metadata"
+              : "the bearer token is not accepted"};
 }
 
 grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
                                            grpc::AuthContext* context, OutputMetadata*,
                                            OutputMetadata*) {
   const auto path = auth_metadata.find(":path");
-  const std::string_view method =
-      path == auth_metadata.end() ? std::string_view("(no :path)")
-                                  : std::string_view(path->second.data(), path->second.size());
+  const std::string_view method = path == auth_metadata.end()
+                                      ? std::string_view("(no :path)")
+                                      : std::string_view(path->second.data(), path->second.size());
   if (method.substr(0, kHealthPrefix.size()) == kHealthPrefix) return grpc::Status::OK;
   const auto why = check_.refusal(auth_metadata);
   if (!why) {
@@ -142,7 +148,8 @@ grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
   for (const char* property : {GRPC_PEER_IP_PROPERTY_NAME, GRPC_X509_CN_PROPERTY_NAME}) {
     const auto values = context->FindPropertyValues(property);
     if (!values.empty()) {
-      peer = std::string(property) + "=" + std::string(values.front().data(), values.front().size());
+      peer =
+          std::string(property) + "=" + std::string(values.front().data(), values.front().size());
       break;
     }
   }

@@ -1,7 +1,5 @@
 #include "grpc/collision_service.hpp"
 
-#include "fourpop/analysis/settling.hpp"
-
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
@@ -12,6 +10,7 @@
 #include <sstream>
 
 #include "catalogue/sqlite.hpp"
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/error.hpp"
 #include "grpc/convert.hpp"
 
@@ -71,11 +70,16 @@ grpc::Status guarded(const char* method, Body&& body) {
 
 v1::JobState to_proto(JobState state) {
   switch (state) {
-    case JobState::queued: return v1::QUEUED;
-    case JobState::running: return v1::RUNNING;
-    case JobState::succeeded: return v1::SUCCEEDED;
-    case JobState::failed: return v1::FAILED;
-    case JobState::cancelled: return v1::CANCELLED;
+    case JobState::queued:
+      return v1::QUEUED;
+    case JobState::running:
+      return v1::RUNNING;
+    case JobState::succeeded:
+      return v1::SUCCEEDED;
+    case JobState::failed:
+      return v1::FAILED;
+    case JobState::cancelled:
+      return v1::CANCELLED;
   }
   return v1::JOB_STATE_UNSPECIFIED;
 }
@@ -102,7 +106,8 @@ v1::Outcome outcome_from_json(const std::string& json) {
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = true;  // an outcome written by a newer daemon still reads
   const auto status = google::protobuf::util::JsonStringToMessage(json, &outcome, options);
-  if (!status.ok()) throw std::runtime_error("stored outcome unreadable: " + std::string(status.message()));
+  if (!status.ok())
+    throw std::runtime_error("stored outcome unreadable: " + std::string(status.message()));
   return outcome;
 }
 
@@ -130,7 +135,8 @@ v1::Job to_proto(const Job& job) {
   out.set_attempts(job.attempts);
   auto* progress = out.mutable_progress();
   progress->set_simulated_time_s(job.progress.simulated_time_s);
-  const double end_time = job.progress.end_time_s > 0 ? job.progress.end_time_s : end_time_cap_s(job.spec);
+  const double end_time =
+      job.progress.end_time_s > 0 ? job.progress.end_time_s : end_time_cap_s(job.spec);
   progress->set_end_time_s(end_time);
   progress->set_step(job.progress.step);
   progress->set_particles(job.progress.particles);
@@ -165,21 +171,24 @@ grpc::Status CollisionServiceImpl::SubmitSweep(grpc::ServerContext* context,
     SweepAxes axes;
     axes.velocity_mps.assign(grid.velocity_mps().begin(), grid.velocity_mps().end());
     axes.target_radius_m.assign(grid.target_radius_m().begin(), grid.target_radius_m().end());
-    axes.projectile_radius_m.assign(grid.projectile_radius_m().begin(), grid.projectile_radius_m().end());
-    axes.target_filling_factor.assign(grid.target_filling_factor().begin(), grid.target_filling_factor().end());
+    axes.projectile_radius_m.assign(grid.projectile_radius_m().begin(),
+                                    grid.projectile_radius_m().end());
+    axes.target_filling_factor.assign(grid.target_filling_factor().begin(),
+                                      grid.target_filling_factor().end());
     axes.projectile_filling_factor.assign(grid.projectile_filling_factor().begin(),
                                           grid.projectile_filling_factor().end());
-    axes.impact_parameter_m.assign(grid.impact_parameter_m().begin(), grid.impact_parameter_m().end());
-    const auto result = jobs_.submit_sweep(submitted_spec(request->base()), axes, request->priority(),
-                                           api::to_json(grid, false));
+    axes.impact_parameter_m.assign(grid.impact_parameter_m().begin(),
+                                   grid.impact_parameter_m().end());
+    const auto result = jobs_.submit_sweep(submitted_spec(request->base()), axes,
+                                           request->priority(), api::to_json(grid, false));
     response->set_sweep_id(result.sweep_id);
     for (const auto& submitted : result.jobs) *response->add_jobs() = to_proto(submitted.job);
     return grpc::Status::OK;
   });
 }
 
-grpc::Status CollisionServiceImpl::GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
-                                          v1::Job* response) {
+grpc::Status CollisionServiceImpl::GetJob(grpc::ServerContext* context,
+                                          const v1::GetJobRequest* request, v1::Job* response) {
   if (auto status = auth_.check(*context, "GetJob"); !status.ok()) return status;
   return guarded("GetJob", [&] {
     *response = to_proto(jobs_.get(request->job_id()));
@@ -210,14 +219,16 @@ grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
       }
       if (is_finished(job.state)) return grpc::Status::OK;
       if (context->IsCancelled()) return grpc::Status::CANCELLED;
-      if (closing_ || jobs_.stopping()) return {grpc::StatusCode::UNAVAILABLE, "the daemon is stopping"};
+      if (closing_ || jobs_.stopping())
+        return {grpc::StatusCode::UNAVAILABLE, "the daemon is stopping"};
       seen = jobs_.wait_for_change(seen, std::chrono::milliseconds(250));
     }
   });
 }
 
 grpc::Status CollisionServiceImpl::CancelJob(grpc::ServerContext* context,
-                                             const v1::CancelJobRequest* request, v1::Job* response) {
+                                             const v1::CancelJobRequest* request,
+                                             v1::Job* response) {
   if (auto status = auth_.check(*context, "CancelJob"); !status.ok()) return status;
   return guarded("CancelJob", [&] {
     *response = to_proto(jobs_.cancel(request->job_id()));
@@ -258,13 +269,15 @@ grpc::Status CollisionServiceImpl::QueryCatalogue(grpc::ServerContext* context,
     for (int i = 0; i < request->broad_size(); ++i) {
       const auto value = static_cast<v1::BroadClass>(request->broad(i));
       if (value == v1::BROAD_CLASS_UNSPECIFIED || !v1::BroadClass_IsValid(value))
-        throw InvalidArgument("broad[" + std::to_string(i) + "]", "must be STICKING, BOUNCING or FRAGMENTATION");
+        throw InvalidArgument("broad[" + std::to_string(i) + "]",
+                              "must be STICKING, BOUNCING or FRAGMENTATION");
       query.broad.push_back(v1::BroadClass_Name(value));
     }
     for (int i = 0; i < request->guttler_size(); ++i) {
       const auto value = static_cast<v1::GuttlerType>(request->guttler(i));
       if (value == v1::GUTTLER_TYPE_UNSPECIFIED || !v1::GuttlerType_IsValid(value))
-        throw InvalidArgument("guttler[" + std::to_string(i) + "]", "must be a Güttler type S1_S3 ... F3 or a transition");
+        throw InvalidArgument("guttler[" + std::to_string(i) + "]",
+                              "must be a Güttler type S1_S3 ... F3 or a transition");
       query.guttler.push_back(v1::GuttlerType_Name(value));
     }
     query.states = states_from_proto(request->states(), "states");
@@ -312,7 +325,9 @@ grpc::Status CollisionServiceImpl::GetOutcome(grpc::ServerContext* context,
 ApiServer::ApiServer(JobService& jobs, ApiServerOptions options)
     : jobs_(jobs), options_(std::move(options)), auth_(options_.token) {}
 
-ApiServer::~ApiServer() { shutdown(std::chrono::milliseconds(0)); }
+ApiServer::~ApiServer() {
+  shutdown(std::chrono::milliseconds(0));
+}
 
 void ApiServer::start() {
   const bool tls = !options_.tls_cert_file.empty() || !options_.tls_key_file.empty();
@@ -322,8 +337,10 @@ void ApiServer::start() {
     throw std::runtime_error("refusing to listen on " + options_.listen +
                              " (not loopback) without --auth-token-file");
   if (!tls && !is_loopback_address(options_.listen))
-    spdlog::warn("serving {} without TLS: the bearer token crosses the network in clear text "
-                 "(use --tls-cert and --tls-key)", options_.listen);
+    spdlog::warn(
+        "serving {} without TLS: the bearer token crosses the network in clear text "
+        "(use --tls-cert and --tls-key)",
+        options_.listen);
   std::shared_ptr<grpc::ServerCredentials> credentials;
   if (tls) {
     grpc::SslServerCredentialsOptions ssl;

@@ -29,7 +29,8 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
   // Ends open Watch streams (UNAVAILABLE) so a shutdown need not wait for its deadline.
   void close() { closing_ = true; }
 
-  grpc::Status SubmitCollision(grpc::ServerContext* context, const v1::SubmitCollisionRequest* request,
+  grpc::Status SubmitCollision(grpc::ServerContext* context,
+                               const v1::SubmitCollisionRequest* request,
                                v1::SubmitCollisionResponse* response) override;
   grpc::Status SubmitSweep(grpc::ServerContext* context, const v1::SubmitSweepRequest* request,
                            v1::SubmitSweepResponse* response) override;
@@ -41,7 +42,8 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
                          v1::Job* response) override;
   grpc::Status ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                         v1::ListJobsResponse* response) override;
-  grpc::Status QueryCatalogue(grpc::ServerContext* context, const v1::QueryCatalogueRequest* request,
+  grpc::Status QueryCatalogue(grpc::ServerContext* context,
+                              const v1::QueryCatalogueRequest* request,
                               v1::QueryCatalogueResponse* response) override;
   grpc::Status GetOutcome(grpc::ServerContext* context, const v1::GetOutcomeRequest* request,
                           v1::Outcome* response) override;

@@ -11,7 +11,9 @@
 namespace fourpop::api {
 namespace {
 
-Vec3 from_proto(const v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 from_proto(const v1::Vector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 void to_proto(const Vec3& v, v1::Vector3* out) {
   out->set_x(v[0]);
@@ -60,8 +62,7 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_settling_checks_per_window())
     out.settling_checks_per_window = n.settling_checks_per_window();
   if (n.has_settling_mass_tolerance()) out.settling_mass_tolerance = n.settling_mass_tolerance();
-  if (n.has_settling_speed_tolerance())
-    out.settling_speed_tolerance = n.settling_speed_tolerance();
+  if (n.has_settling_speed_tolerance()) out.settling_speed_tolerance = n.settling_speed_tolerance();
   return out;
 }
 
@@ -106,29 +107,42 @@ void to_proto(const Population& p, v1::Population* out) {
 
 v1::BroadClass to_proto(BroadClass c) {
   switch (c) {
-    case BroadClass::sticking: return v1::STICKING;
-    case BroadClass::bouncing: return v1::BOUNCING;
-    case BroadClass::fragmentation: return v1::FRAGMENTATION;
-    case BroadClass::unresolved: return v1::UNRESOLVED;
-    case BroadClass::unspecified: break;
+    case BroadClass::sticking:
+      return v1::STICKING;
+    case BroadClass::bouncing:
+      return v1::BOUNCING;
+    case BroadClass::fragmentation:
+      return v1::FRAGMENTATION;
+    case BroadClass::unresolved:
+      return v1::UNRESOLVED;
+    case BroadClass::unspecified:
+      break;
   }
   return v1::BROAD_CLASS_UNSPECIFIED;
 }
 
 v1::GuttlerType to_proto(GuttlerType t) {
   switch (t) {
-    case GuttlerType::s1_s3: return v1::S1_S3;
-    case GuttlerType::s4: return v1::S4;
-    case GuttlerType::b1: return v1::B1;
-    case GuttlerType::b2: return v1::B2;
-    case GuttlerType::f1: return v1::F1;
-    case GuttlerType::f2: return v1::F2;
-    case GuttlerType::f3: return v1::F3;
+    case GuttlerType::s1_s3:
+      return v1::S1_S3;
+    case GuttlerType::s4:
+      return v1::S4;
+    case GuttlerType::b1:
+      return v1::B1;
+    case GuttlerType::b2:
+      return v1::B2;
+    case GuttlerType::f1:
+      return v1::F1;
+    case GuttlerType::f2:
+      return v1::F2;
+    case GuttlerType::f3:
+      return v1::F3;
     case GuttlerType::sticking_fragmentation_transition:
       return v1::STICKING_FRAGMENTATION_TRANSITION;
     case GuttlerType::bouncing_fragmentation_transition:
       return v1::BOUNCING_FRAGMENTATION_TRANSITION;
-    case GuttlerType::unspecified: break;
+    case GuttlerType::unspecified:
+      break;
   }
   return v1::GUTTLER_TYPE_UNSPECIFIED;
 }
@@ -152,7 +166,8 @@ void clear_negative_zeros(google::protobuf::Message& message) {
         for (int j = 0; j < reflection->FieldSize(message, field); ++j)
           if (reflection->GetRepeatedDouble(message, field, j) == 0.0)
             reflection->SetRepeatedDouble(&message, field, j, 0.0);
-      } else if (reflection->HasField(message, field) && reflection->GetDouble(message, field) == 0.0) {
+      } else if (reflection->HasField(message, field) &&
+                 reflection->GetDouble(message, field) == 0.0) {
         reflection->SetDouble(&message, field, 0.0);
       }
     } else if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
@@ -306,10 +321,18 @@ v1::Outcome to_proto(const Outcome& o) {
   out.set_settled(o.settled);
   out.set_settled_time_s(o.settled_time_s);
   switch (o.stop_reason) {
-    case StopReason::settled: out.set_stop_reason(v1::STOP_SETTLED); break;
-    case StopReason::cap_reached: out.set_stop_reason(v1::STOP_CAP_REACHED); break;
-    case StopReason::cancelled: out.set_stop_reason(v1::STOP_CANCELLED); break;
-    case StopReason::unspecified: out.set_stop_reason(v1::STOP_REASON_UNSPECIFIED); break;
+    case StopReason::settled:
+      out.set_stop_reason(v1::STOP_SETTLED);
+      break;
+    case StopReason::cap_reached:
+      out.set_stop_reason(v1::STOP_CAP_REACHED);
+      break;
+    case StopReason::cancelled:
+      out.set_stop_reason(v1::STOP_CANCELLED);
+      break;
+    case StopReason::unspecified:
+      out.set_stop_reason(v1::STOP_REASON_UNSPECIFIED);
+      break;
   }
   v1::NotSettledReason reason = v1::NOT_SETTLED_REASON_UNSPECIFIED;
   v1::NotSettledReason_Parse(not_settled_reason_name(o.not_settled_reason), &reason);
@@ -357,12 +380,13 @@ v1::CollisionSpec spec_from_json(const std::string& json) {
 
 std::string to_json(const google::protobuf::Message& message, bool pretty) {
   google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;  // snake_case, docs/design.md §6
+  options.preserve_proto_field_names = true;     // snake_case, docs/design.md §6
   options.always_print_primitive_fields = true;  // an absent population prints its zeros
   options.add_whitespace = pretty;
   std::string out;
   const auto status = google::protobuf::util::MessageToJsonString(message, &out, options);
-  if (!status.ok()) throw std::runtime_error("JSON serialisation failed: " + std::string(status.message()));
+  if (!status.ok())
+    throw std::runtime_error("JSON serialisation failed: " + std::string(status.message()));
   return out;
 }
 
@@ -380,7 +404,8 @@ std::string canonical_spec_json(const CollisionSpec& spec) {
   std::string out = "{\"spec\":" + to_json(message, false) + ",\"material\":{";
   bool first = true;
   for (const auto& d : material_parameter_declarations()) {
-    out += (first ? "\"" : ",\"") + std::string(d.range.name) + "\":" + number(material.*(d.member));
+    out +=
+        (first ? "\"" : ",\"") + std::string(d.range.name) + "\":" + number(material.*(d.member));
     first = false;
   }
   return out + "}}";

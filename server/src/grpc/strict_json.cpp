@@ -2,8 +2,8 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <set>
 #include <string>
 #include <vector>
@@ -18,7 +18,8 @@ constexpr std::size_t kShownBytes = 48;
 std::string shorten(std::string_view text) {
   std::string out;
   std::size_t cut = std::min(text.size(), kShownBytes);
-  while (cut > 0 && cut < text.size() && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  while (cut > 0 && cut < text.size() && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
+    --cut;
   for (char c : text.substr(0, cut)) {
     if (static_cast<unsigned char>(c) < 0x20)
       out += '?';
@@ -89,7 +90,8 @@ class Checker {
   char peek() const { return at_end() ? '\0' : text_[pos_]; }
 
   void skip_space() {
-    while (!at_end() && (peek() == ' ' || peek() == '\t' || peek() == '\n' || peek() == '\r')) ++pos_;
+    while (!at_end() && (peek() == ' ' || peek() == '\t' || peek() == '\n' || peek() == '\r'))
+      ++pos_;
   }
 
   void expect_more(const char* what) {
@@ -240,7 +242,8 @@ class Checker {
         ++pos_;
         return out;
       }
-      if (static_cast<unsigned char>(c) < 0x20) fail("a control character inside a string (escape it)");
+      if (static_cast<unsigned char>(c) < 0x20)
+        fail("a control character inside a string (escape it)");
       if (c != '\\') {
         out += c;
         ++pos_;
@@ -250,20 +253,37 @@ class Checker {
       expect_more("an escape");
       const char e = text_[pos_++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           std::uint32_t code = hex4();
           if (code >= 0xD800 && code <= 0xDBFF && text_.substr(pos_, 2) == "\\u") {
             pos_ += 2;
             const std::uint32_t low = hex4();
-            if (low >= 0xDC00 && low <= 0xDFFF) code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
+            if (low >= 0xDC00 && low <= 0xDFFF)
+              code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
           }
           append_utf8(out, code);
           break;
@@ -303,7 +323,8 @@ class Checker {
       if (digits() == 0) fail("an exponent needs digits");
     }
     // "0x10", "1.5e3m", "12abc": the number runs on into letters.
-    if (!at_end() && (std::isalnum(static_cast<unsigned char>(peek())) || peek() == '.' || peek() == '_')) {
+    if (!at_end() &&
+        (std::isalnum(static_cast<unsigned char>(peek())) || peek() == '.' || peek() == '_')) {
       pos_ = start;
       fail("'" + excerpt() + "' is not a JSON number (a finite decimal such as 2.5 or 1e-3)");
     }
@@ -324,6 +345,8 @@ class Checker {
 
 }  // namespace
 
-void check_strict_json(std::string_view json) { Checker(json).document(); }
+void check_strict_json(std::string_view json) {
+  Checker(json).document();
+}
 
 }  // namespace fourpop::api

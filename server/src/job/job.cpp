@@ -2,8 +2,8 @@
 
 #include <array>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 
 namespace fourpop::server {
 namespace {
@@ -11,7 +11,9 @@ constexpr std::array<const char*, 5> kStateNames{"QUEUED", "RUNNING", "SUCCEEDED
                                                  "CANCELLED"};
 }
 
-const char* job_state_name(JobState state) { return kStateNames[static_cast<std::size_t>(state)]; }
+const char* job_state_name(JobState state) {
+  return kStateNames[static_cast<std::size_t>(state)];
+}
 
 std::optional<JobState> job_state_from_name(std::string_view name) {
   for (std::size_t i = 0; i < kStateNames.size(); ++i)

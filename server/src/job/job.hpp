@@ -1,7 +1,7 @@
 #pragma once
-// The job model of fourpopd (docs/design.md §6): a collision spec waiting for, running in, or finished
-// by a worker. States: QUEUED -> RUNNING -> SUCCEEDED | FAILED | CANCELLED, and RUNNING -> QUEUED
-// when the daemon stops (or restarts after a crash) while the job runs.
+// The job model of fourpopd (docs/design.md §6): a collision spec waiting for, running in, or
+// finished by a worker. States: QUEUED -> RUNNING -> SUCCEEDED | FAILED | CANCELLED, and RUNNING ->
+// QUEUED when the daemon stops (or restarts after a crash) while the job runs.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -15,7 +15,7 @@ namespace fourpop::server {
 
 enum class JobState { queued, running, succeeded, failed, cancelled };
 
-const char* job_state_name(JobState state);             // "QUEUED", ... as in the proto enum
+const char* job_state_name(JobState state);  // "QUEUED", ... as in the proto enum
 std::optional<JobState> job_state_from_name(std::string_view name);
 inline bool is_finished(JobState state) {
   return state == JobState::succeeded || state == JobState::failed || state == JobState::cancelled;
@@ -26,7 +26,7 @@ struct JobProgress {
   double end_time_s = 0;        // s
   std::uint64_t step = 0;
   std::uint64_t particles = 0;
-  double eta_s = 0;  // s; NaN when unknown
+  double eta_s = 0;      // s; NaN when unknown
   std::string settling;  // settling state of the last check ("contact", "settling 12/20 ms", ...)
 };
 
@@ -35,7 +35,7 @@ struct Job {
   JobState state = JobState::queued;
   CollisionSpec spec;
   int priority = 0;
-  std::string sweep_id;  // the sweep that created it, empty if none
+  std::string sweep_id;                             // the sweep that created it, empty if none
   std::string created_at, started_at, finished_at;  // RFC 3339 UTC, empty when not yet
   std::string error;
   JobProgress progress;

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cinttypes>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <cstdio>
 #include <sstream>
 
 #include "fourpop/error.hpp"
@@ -32,9 +32,9 @@ std::vector<double> or_base(const Values& values, double base) {
 
 std::uint64_t sweep_size(const SweepAxes& axes) {
   std::uint64_t size = 1;
-  for (const auto* axis : {&axes.velocity_mps, &axes.target_radius_m, &axes.projectile_radius_m,
-                           &axes.target_filling_factor, &axes.projectile_filling_factor,
-                           &axes.impact_parameter_m}) {
+  for (const auto* axis :
+       {&axes.velocity_mps, &axes.target_radius_m, &axes.projectile_radius_m,
+        &axes.target_filling_factor, &axes.projectile_filling_factor, &axes.impact_parameter_m}) {
     const std::uint64_t n = axis->empty() ? 1 : axis->size();
     if (size > UINT64_MAX / n) return UINT64_MAX;
     size *= n;
@@ -71,7 +71,9 @@ JobService::JobService(catalogue::Catalogue& catalogue, CollisionRunner runner,
   if (options_.workers == 0) options_.workers = 1;
 }
 
-JobService::~JobService() { stop(); }
+JobService::~JobService() {
+  stop();
+}
 
 void JobService::start() {
   {
@@ -80,10 +82,14 @@ void JobService::start() {
     started_ = true;
     stopping_ = false;
   }
-  const int requeued = catalogue_.requeue_running("requeued at daemon start: it was RUNNING when the previous daemon stopped");
-  if (requeued > 0) spdlog::warn("requeued {} job(s) left RUNNING by the previous daemon", requeued);
-  for (unsigned i = 0; i < options_.workers; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
-  spdlog::info("{} worker(s) started, {} thread(s) per job", options_.workers, options_.threads_per_job);
+  const int requeued = catalogue_.requeue_running(
+      "requeued at daemon start: it was RUNNING when the previous daemon stopped");
+  if (requeued > 0)
+    spdlog::warn("requeued {} job(s) left RUNNING by the previous daemon", requeued);
+  for (unsigned i = 0; i < options_.workers; ++i)
+    workers_.emplace_back([this, i] { worker_loop(i); });
+  spdlog::info("{} worker(s) started, {} thread(s) per job", options_.workers,
+               options_.threads_per_job);
 }
 
 void JobService::stop() {
@@ -110,7 +116,8 @@ bool JobService::stopping() {
 std::string JobService::new_id(const char* prefix) {
   std::lock_guard lock(id_mutex_);
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%s-%012" PRIx64, prefix, static_cast<std::uint64_t>(id_generator_() & 0xffffffffffffull));
+  std::snprintf(buffer, sizeof buffer, "%s-%012" PRIx64, prefix,
+                static_cast<std::uint64_t>(id_generator_() & 0xffffffffffffull));
   return buffer;
 }
 
@@ -123,8 +130,9 @@ CollisionSpec JobService::resolve(const SubmittedSpec& submitted, const std::str
                       "this daemon has no --data-dir, so it writes no snapshots (leave it empty)");
     if (requested.is_absolute() || std::any_of(requested.begin(), requested.end(),
                                                [](const auto& part) { return part == ".."; }))
-      throw SpecError("snapshots.directory",
-                      "must be a relative path without '..' (it is placed under the daemon's data directory)");
+      throw SpecError(
+          "snapshots.directory",
+          "must be a relative path without '..' (it is placed under the daemon's data directory)");
     spec.snapshots.directory =
         (std::filesystem::path(options_.data_dir) / "snapshots" / job_id / requested).string();
   }
@@ -159,12 +167,13 @@ catalogue::Submitted JobService::submit(const SubmittedSpec& submitted, int prio
   return results.front();
 }
 
-SweepResult JobService::submit_sweep(const SubmittedSpec& base, const SweepAxes& axes,
-                                     int priority, const std::string& grid_json) {
+SweepResult JobService::submit_sweep(const SubmittedSpec& base, const SweepAxes& axes, int priority,
+                                     const std::string& grid_json) {
   const std::uint64_t size = sweep_size(axes);
   if (size > options_.max_queued)
     throw ResourceExhausted("the sweep has " + std::to_string(size) +
-                            " points, more than --max-queued " + std::to_string(options_.max_queued));
+                            " points, more than --max-queued " +
+                            std::to_string(options_.max_queued));
   if (!base.spec.snapshots.directory.empty())
     throw SpecError("snapshots.directory", "sweeps write no snapshots (leave it empty)");
   const CollisionSpec base_spec = resolve(base, "");
@@ -192,7 +201,8 @@ SweepResult JobService::submit_sweep(const SubmittedSpec& base, const SweepAxes&
   }
   catalogue::SweepRecord sweep{new_id("sweep"), api::to_json(api::to_proto(base_spec), false),
                                grid_json.empty() ? std::string("{}") : grid_json};
-  SweepResult result{sweep.id, catalogue_.submit(jobs, options_.code_version, options_.max_queued, sweep)};
+  SweepResult result{sweep.id,
+                     catalogue_.submit(jobs, options_.code_version, options_.max_queued, sweep)};
   spdlog::info("sweep {} submitted: {} point(s)", sweep.id, result.jobs.size());
   notify_change();
   work_available_.notify_all();
@@ -287,7 +297,8 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   // The newest progress seen, stored or not: a failed job keeps its last step.
   std::optional<JobProgress> latest, stored;
   const ProgressCallback progress = [&](const SimulationProgress& p) {
-    latest = JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s, p.settling};
+    latest =
+        JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s, p.settling};
     const auto now = std::chrono::steady_clock::now();
     if (now - last_write < options_.progress_interval) return;
     last_write = now;
@@ -308,7 +319,8 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   auto fail = [&](const std::string& message) {
     spdlog::warn("job {} failed: {}", id, message);
     try {
-      if (latest && (!stored || stored->step != latest->step)) catalogue_.record_progress(id, *latest);
+      if (latest && (!stored || stored->step != latest->step))
+        catalogue_.record_progress(id, *latest);
     } catch (const std::exception& error) {
       spdlog::warn("job {}: last progress not stored: {}", id, error.what());
     }
@@ -321,7 +333,8 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   try {
     Outcome outcome = runner_(job.spec, progress, stop.get_token());
     if (cancel_requested()) {
-      catalogue_.record_cancelled(id, "cancelled by request while running (its run had just finished)");
+      catalogue_.record_cancelled(id,
+                                  "cancelled by request while running (its run had just finished)");
       spdlog::info("job {} cancelled", id);
       return;
     }

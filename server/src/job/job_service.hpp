@@ -2,7 +2,6 @@
 // The job service of fourpopd: submission (validation, caps, dedup, sweeps), the worker pool that
 // runs queued jobs through the core, cancellation, and change notification for watchers. Plain
 // C++ over the catalogue: the gRPC adapter is a thin layer on top.
-#include "fourpop/version.hpp"
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -17,6 +16,7 @@
 
 #include "catalogue/catalogue.hpp"
 #include "fourpop/analysis/outcome.hpp"
+#include "fourpop/version.hpp"
 #include "job/job.hpp"
 
 namespace fourpop::server {
@@ -28,11 +28,13 @@ using CollisionRunner =
 
 struct JobServiceOptions {
   unsigned workers = 1;
-  unsigned threads_per_job = 1;  // numerics.threads of a job whose spec does not set it (0 = all cores)
+  unsigned threads_per_job =
+      1;  // numerics.threads of a job whose spec does not set it (0 = all cores)
   std::uint64_t max_particles = kMaxParticlesPerRun;  // per job; more is RESOURCE_EXHAUSTED
   std::uint64_t max_queued = 10'000;                  // QUEUED jobs; more is RESOURCE_EXHAUSTED
   std::string code_version = fourpop::code_version();
-  std::chrono::milliseconds progress_interval{1000};  // at most one progress write per job per interval
+  std::chrono::milliseconds progress_interval{
+      1000};  // at most one progress write per job per interval
   // Snapshot output goes under <data_dir>/snapshots/<job id>/<spec's snapshots.directory>; with
   // no data_dir a spec asking for snapshots is refused (a client never picks a server path).
   std::string data_dir;

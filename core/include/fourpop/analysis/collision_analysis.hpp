@@ -1,6 +1,6 @@
 #pragma once
-// From the final particle state to the four-population outcome (docs/model.md §6–§8): label fragments
-// (friends_of_friends), sort them into populations (four_populations), fit the power-law
+// From the final particle state to the four-population outcome (docs/model.md §6–§8): label
+// fragments (friends_of_friends), sort them into populations (four_populations), fit the power-law
 // population (power_law_fit), account for energy (energy_budget) and mass transfer
 // (mass_transfer), classify (guttler_classes), and check the invariants (outcome_invariants).
 //
@@ -25,9 +25,9 @@ struct AnalysisOptions {
   double filling_factor_bin_width = 0.01;  // power-law φ histogram (docs/model.md §6)
 };
 
-// docs/model.md §6 default: linking_length_factor · h with h the largest smoothing length (h is half
-// the kernel support, so the default factor 2 links exactly the particles that still interact).
-// Throws SpecError("numerics.linking_length_factor") when the product is not positive.
+// docs/model.md §6 default: linking_length_factor · h with h the largest smoothing length (h is
+// half the kernel support, so the default factor 2 links exactly the particles that still
+// interact). Throws SpecError("numerics.linking_length_factor") when the product is not positive.
 double linking_length(const ParticleSet& particles, const Numerics& numerics);
 
 // The analysis choices, for the outcome's provenance.

@@ -1,9 +1,9 @@
 #pragma once
-// Energy accounting (docs/model.md §7). Initial: kinetic energy of both bodies at t = 0 (translation
-// and spin, both carried by the particle velocities). Final: Σ over the four populations of
-// translational + rotational + vibrational energy, plus the removed particles' kinetic energy.
-// Dissipated = initial − final. Reported in the centre-of-mass frame (the one that matters for
-// dissipation) and in the lab frame.
+// Energy accounting (docs/model.md §7). Initial: kinetic energy of both bodies at t = 0
+// (translation and spin, both carried by the particle velocities). Final: Σ over the four
+// populations of translational + rotational + vibrational energy, plus the removed particles'
+// kinetic energy. Dissipated = initial − final. Reported in the centre-of-mass frame (the one that
+// matters for dissipation) and in the lab frame.
 #include "fourpop/analysis/four_populations.hpp"
 #include "fourpop/analysis/outcome.hpp"
 #include "fourpop/scenario/collision_spec.hpp"

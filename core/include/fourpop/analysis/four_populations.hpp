@@ -23,7 +23,7 @@ struct FragmentProperties {
   double mass_kg = 0;
   double projectile_mass_kg = 0;  // mass of its particles with BodyId::projectile
   Vec3 centre_of_mass_m{0, 0, 0};
-  Vec3 velocity_mps{0, 0, 0};  // centre-of-mass velocity in the analysis frame
+  Vec3 velocity_mps{0, 0, 0};      // centre-of-mass velocity in the analysis frame
   double filling_factor_mean = 0;  // mass-weighted φ = ρ/ρ_s
   double filling_factor_min = 0;
   double filling_factor_max = 0;
@@ -36,7 +36,8 @@ struct FragmentProperties {
   std::uint32_t first_particle_id = 0;  // smallest ParticleSet::id among its members (tie-break)
 };
 
-// docs/model.md §6, fragment energies; `frame_velocity_mps` is subtracted from every particle velocity.
+// docs/model.md §6, fragment energies; `frame_velocity_mps` is subtracted from every particle
+// velocity.
 FragmentProperties fragment_properties(const ParticleSet& particles,
                                        std::span<const std::uint32_t> members,
                                        const Vec3& frame_velocity_mps, double matrix_density_kgpm3);

@@ -47,8 +47,16 @@ struct FillingFactorHistogram {
 // unresolved: the run reached its cap before it settled (docs/model.md §8); populations still hold.
 enum class BroadClass { unspecified, sticking, bouncing, fragmentation, unresolved };
 enum class GuttlerType {
-  unspecified, s1_s3, s4, b1, b2, f1, f2, f3,
-  sticking_fragmentation_transition, bouncing_fragmentation_transition
+  unspecified,
+  s1_s3,
+  s4,
+  b1,
+  b2,
+  f1,
+  f2,
+  f3,
+  sticking_fragmentation_transition,
+  bouncing_fragmentation_transition
 };
 
 struct Classification {
@@ -119,7 +127,7 @@ struct Outcome {
   double end_time_cap_s = 0;  // the cap the run had, s
 };
 
-const char* broad_class_name(BroadClass c);     // "STICKING", ... as in the proto enum
+const char* broad_class_name(BroadClass c);    // "STICKING", ... as in the proto enum
 const char* guttler_type_name(GuttlerType t);  // "S1_S3", ... as in the proto enum
 
 }  // namespace fourpop

@@ -1,7 +1,7 @@
 #pragma once
-// Settling detection (docs/model.md §8: an outcome is only an outcome once it has settled). Pure logic
-// on a particle set and the history of earlier checks, so it can be tested on synthetic states;
-// the run loop (sph/simulation.cpp) calls it every `check_interval_s` of simulated time.
+// Settling detection (docs/model.md §8: an outcome is only an outcome once it has settled). Pure
+// logic on a particle set and the history of earlier checks, so it can be tested on synthetic
+// states; the run loop (sph/simulation.cpp) calls it every `check_interval_s` of simulated time.
 //
 // A check labels the fragments (the analysis's friends-of-friends), sorts them into the four
 // populations, and measures for every fragment above the resolution limit that holds material of
@@ -22,18 +22,19 @@
 namespace fourpop {
 
 struct SettlingCriteria {
-  double check_interval_s = 0;  // simulated time between checks, s
-  double window_s = 0;          // calm and unchanged over this long before "settled", s
-  double minimum_time_s = 0;    // no settled verdict before this simulated time, s
-  double mass_tolerance = 0.01;  // |Δm| of each population over the window / total mass, 1
-  double count_tolerance = 0.05;  // relative change of a population's fragment count, 1
-  std::uint64_t count_floor = 2;  // ... with this absolute allowance, count
+  double check_interval_s = 0;     // simulated time between checks, s
+  double window_s = 0;             // calm and unchanged over this long before "settled", s
+  double minimum_time_s = 0;       // no settled verdict before this simulated time, s
+  double mass_tolerance = 0.01;    // |Δm| of each population over the window / total mass, 1
+  double count_tolerance = 0.05;   // relative change of a population's fragment count, 1
+  std::uint64_t count_floor = 2;   // ... with this absolute allowance, count
   double speed_tolerance_mps = 0;  // body-wise speed across a contact, closing speed, m/s
   std::uint64_t resolution_particles = 2;  // fragments and body parts below this are ignored
-  double linking_length_m = 0;  // friends-of-friends linking length, m
+  double linking_length_m = 0;             // friends-of-friends linking length, m
 };
 
-// docs/model.md §3 moduli: c_l = sqrt((K + 4μ/3)/ρ) of a body at rest at its initial filling factor.
+// docs/model.md §3 moduli: c_l = sqrt((K + 4μ/3)/ρ) of a body at rest at its initial filling
+// factor.
 double longitudinal_sound_speed_mps(double filling_factor, const MaterialParameters& m);
 
 // Longitudinal sound crossing time of the larger body's diameter, s (the largest fragment is at
@@ -90,7 +91,7 @@ enum class NotSettledReason : std::uint8_t {
   window_incomplete,      // calm and unchanged, but for less than the window
 };
 
-const char* settling_state_name(SettlingState s);       // "contact", ...
+const char* settling_state_name(SettlingState s);         // "contact", ...
 const char* not_settled_reason_name(NotSettledReason r);  // "IN_CONTACT_RECEDING", ... (proto)
 
 struct SettlingVerdict {

@@ -18,22 +18,22 @@
 #include "fourpop/integrate/time_step_limits.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 
 namespace fourpop {
 
 // Wall time per phase, summed over the steps (s).
 struct PhaseTimes {
-  double neighbours_s = 0;   // cell list, neighbour list, spatial re-sort
-  double forces_s = 0;       // the two SPH loops (continuity/velocity gradient, momentum)
-  double material_s = 0;     // EOS with history, von Mises, stress rates, artificial stress
-  double integration_s = 0;  // kicks, drifts, time-step limits, state checks
-  std::uint64_t evaluations = 0;        // rate evaluations (accepted + rejected trials)
+  double neighbours_s = 0;        // cell list, neighbour list, spatial re-sort
+  double forces_s = 0;            // the two SPH loops (continuity/velocity gradient, momentum)
+  double material_s = 0;          // EOS with history, von Mises, stress rates, artificial stress
+  double integration_s = 0;       // kicks, drifts, time-step limits, state checks
+  std::uint64_t evaluations = 0;  // rate evaluations (accepted + rejected trials)
   std::uint64_t particle_evaluations = 0;
-  std::uint64_t interactions = 0;       // neighbour-list entries summed over evaluations
+  std::uint64_t interactions = 0;  // neighbour-list entries summed over evaluations
   double total_s() const { return neighbours_s + forces_s + material_s + integration_s; }
 };
 
@@ -59,9 +59,9 @@ struct StepperOptions {
 // field): what is saved at the step start and restored on rejection, and the fields integrated
 // like v with their rates, by index into the saved list.
 inline constexpr std::array<std::vector<double> ParticleSet::*, 13> kSavedFields{
-    &ParticleSet::x,   &ParticleSet::y,       &ParticleSet::z,       &ParticleSet::vx,
-    &ParticleSet::vy,  &ParticleSet::vz,      &ParticleSet::density, &ParticleSet::pressure,
-    &ParticleSet::sxx, &ParticleSet::syy,     &ParticleSet::sxy,     &ParticleSet::sxz,
+    &ParticleSet::x,   &ParticleSet::y,   &ParticleSet::z,       &ParticleSet::vx,
+    &ParticleSet::vy,  &ParticleSet::vz,  &ParticleSet::density, &ParticleSet::pressure,
+    &ParticleSet::sxx, &ParticleSet::syy, &ParticleSet::sxy,     &ParticleSet::sxz,
     &ParticleSet::syz};
 inline constexpr std::size_t kSavedVelocity = 3, kSavedDensity = 6, kSavedPressure = 7;
 inline constexpr std::array<std::vector<double> ParticleSet::*, 3> kPositions{

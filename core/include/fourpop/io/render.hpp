@@ -17,7 +17,7 @@ struct RenderOptions {
   int height_px = 700;
   double slab_half_thickness_m = 0;  // 0 = auto: the median smoothing length
   double filling_factor_low = 0.1, filling_factor_high = 0.6;  // colour bar range
-  std::string title;                 // e.g. "t = 0.120 s"
+  std::string title;                                           // e.g. "t = 0.120 s"
   // Half the width of the field of view, m; 0 = auto: the slab's particles (with their discs)
   // fill the plot. Fixing it keeps the scale of a sequence of frames constant.
   double view_half_width_m = 0;

@@ -17,8 +17,10 @@ namespace fourpop {
 template <class F>
 decltype(auto) with_kernel(KernelType type, F&& f) {
   switch (type) {
-    case KernelType::wendland_c2: return std::forward<F>(f)(WendlandC2{});
-    case KernelType::cubic_spline: break;
+    case KernelType::wendland_c2:
+      return std::forward<F>(f)(WendlandC2{});
+    case KernelType::cubic_spline:
+      break;
   }
   return std::forward<F>(f)(CubicSpline{});
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The Sirono-type porosity model with the calibrated strength curves of Geretshauser et al.
-// (2010), docs/model.md §3: strength curves, moduli, the elastic branch with plastic history, and the
-// per-particle pressure update. Pure functions over MaterialParameters.
+// (2010), docs/model.md §3: strength curves, moduli, the elastic branch with plastic history, and
+// the per-particle pressure update. Pure functions over MaterialParameters.
 #include "fourpop/material/material_parameters.hpp"
 
 namespace fourpop {
@@ -50,8 +50,8 @@ double elastic_energy_per_mass(double filling_factor, double reference_filling_f
 PorosityHistory branch_history(double reference_filling_factor, const MaterialParameters& m);
 
 // The φ0′ whose branch passes through (φ, p), solving K(φ0′)(φ/φ0′ − 1) = p (the implicit form,
-// docs/model.md §3). Compression (p > 0) gives φ0′ < φ, tension (p < 0) φ0′ > φ. NaN where no branch
-// of the family passes through (φ, p): in compression the branches through φ reach at most
+// docs/model.md §3). Compression (p > 0) gives φ0′ < φ, tension (p < 0) φ0′ > φ. NaN where no
+// branch of the family passes through (φ, p): in compression the branches through φ reach at most
 // K(x)/(γ − 1) at x = φ(γ − 1)/γ, and Σ exceeds that close to φ_max.
 double reference_filling_factor_through(double filling_factor, double pressure,
                                         const MaterialParameters& m);

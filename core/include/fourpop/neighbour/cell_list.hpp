@@ -29,8 +29,8 @@ class CellList {
   // cell then index, so the list is the same for every thread count. With `half`, row i holds
   // only j > i: each pair once (the integrator's Verlet list, docs/numerics.md).
   void neighbours(std::span<const double> x, std::span<const double> y, std::span<const double> z,
-                  std::span<const double> h, double support_factor, int threads,
-                  NeighbourList& out, double skin = 0, bool half = false) const;
+                  std::span<const double> h, double support_factor, int threads, NeighbourList& out,
+                  double skin = 0, bool half = false) const;
 
  private:
   double cell_size_ = 0;

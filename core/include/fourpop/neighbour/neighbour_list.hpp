@@ -11,8 +11,8 @@
 namespace fourpop {
 
 struct NeighbourList {
-  std::vector<std::uint64_t> offsets;    // row i is neighbours[offsets[i] .. offsets[i+1])
-  std::vector<std::uint32_t> neighbours; // particle indices j != i
+  std::vector<std::uint64_t> offsets;     // row i is neighbours[offsets[i] .. offsets[i+1])
+  std::vector<std::uint32_t> neighbours;  // particle indices j != i
 
   std::size_t particles() const noexcept { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t interactions() const noexcept { return neighbours.size(); }

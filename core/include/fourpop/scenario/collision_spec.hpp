@@ -31,8 +31,8 @@ enum class KernelType { cubic_spline, wendland_c2 };
 // scales Π_ij by the mean of |∇·v|/(|∇·v| + |∇×v| + 10⁻⁴ c/h) and so removes it from shear flow.
 enum class ViscositySwitch { none, balsara };
 
-// The von Mises limit on S (docs/model.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on the
-// yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
+// The von Mises limit on S (docs/model.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on
+// the yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
 // only as dt → 0 and over-corrects at finite steps. Kept for comparison.
 enum class VonMisesRule { radial_return, squared_factor };
 
@@ -45,24 +45,24 @@ enum class VonMisesRule { radial_return, squared_factor };
 // are unchanged to the last bit).
 enum class TensileCorrectionScope { elastic, all };
 
-// Numerical choices (docs/model.md §4), with their defaults. `smoothing_length_factor` is h/Δx where
-// h is the smoothing length, HALF the kernel support (support radius = 2h).
+// Numerical choices (docs/model.md §4), with their defaults. `smoothing_length_factor` is h/Δx
+// where h is the smoothing length, HALF the kernel support (support radius = 2h).
 struct Numerics {
   KernelType kernel = KernelType::cubic_spline;
   double smoothing_length_factor = 1.2;  // h/Δx, 1
   double viscosity_alpha = 1.0;          // 1
   double viscosity_beta = 2.0;           // 1
   ViscositySwitch viscosity_switch = ViscositySwitch::none;
-  bool tensile_correction = true;        // Monaghan (2000) artificial stress
-  double tensile_epsilon = 0.25;         // 1
-  double tensile_exponent = 4.0;         // 1
+  bool tensile_correction = true;  // Monaghan (2000) artificial stress
+  double tensile_epsilon = 0.25;   // 1
+  double tensile_exponent = 4.0;   // 1
   TensileCorrectionScope tensile_correction_scope = TensileCorrectionScope::elastic;
-  double courant_factor = 0.3;           // 1
-  double removal_radius_m = 20.0;        // m
-  double linking_length_factor = 2.0;    // friends-of-friends linking length / h, 1
-  std::uint32_t threads = 0;             // 0 = all cores
-  double min_time_step_s = 1e-10;        // s
-  double max_relative_change = 0.02;     // per-step limit on |Δρ|/ρ, 1
+  double courant_factor = 0.3;         // 1
+  double removal_radius_m = 20.0;      // m
+  double linking_length_factor = 2.0;  // friends-of-friends linking length / h, 1
+  std::uint32_t threads = 0;           // 0 = all cores
+  double min_time_step_s = 1e-10;      // s
+  double max_relative_change = 0.02;   // per-step limit on |Δρ|/ρ, 1
   // Per-step limit on the von Mises measure of ΔS relative to (sqrt(3 J2) + Y(φ)), 1; 0 = off,
   // the default: with the radial return it is not needed for stability, and the step-size
   // convergence study (docs/numerics.md) shows it is not needed for accuracy.
@@ -72,15 +72,15 @@ struct Numerics {
   // crossings of the larger body's diameter, checked this many times per window; the populations
   // may move by this fraction of the total mass, and body-wise or closing speeds up to this
   // fraction of the impact speed count as at rest.
-  double settling_window_crossings = 2.0;      // 1
+  double settling_window_crossings = 2.0;         // 1
   std::uint32_t settling_checks_per_window = 10;  // count
-  double settling_mass_tolerance = 0.01;       // 1
-  double settling_speed_tolerance = 0.01;      // fraction of velocity_mps, 1
+  double settling_mass_tolerance = 0.01;          // 1
+  double settling_speed_tolerance = 0.01;         // fraction of velocity_mps, 1
 };
 
 struct SnapshotOptions {
-  std::string directory;     // empty = no snapshots
-  std::uint32_t count = 0;   // evenly spaced in simulated time
+  std::string directory;    // empty = no snapshots
+  std::uint32_t count = 0;  // evenly spaced in simulated time
 };
 
 struct CollisionSpec {

@@ -1,6 +1,6 @@
 #pragma once
-// Monaghan (1992) artificial viscosity, docs/model.md §4. Every argument is symmetric in i and j (the
-// caller passes pair means and v_ij·r_ij, which is the same from both sides), so Π_ij = Π_ji
+// Monaghan (1992) artificial viscosity, docs/model.md §4. Every argument is symmetric in i and j
+// (the caller passes pair means and v_ij·r_ij, which is the same from both sides), so Π_ij = Π_ji
 // bit for bit and the momentum equation stays antisymmetric.
 namespace fourpop {
 

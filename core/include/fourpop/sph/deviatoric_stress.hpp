@@ -1,6 +1,6 @@
 #pragma once
-// Hooke's law with the Jaumann rate and the von Mises limit (docs/model.md §2 and §3; Benz & Asphaug
-// 1994). The deviator is stored by its five independent components; S_zz = −S_xx − S_yy.
+// Hooke's law with the Jaumann rate and the von Mises limit (docs/model.md §2 and §3; Benz &
+// Asphaug 1994). The deviator is stored by its five independent components; S_zz = −S_xx − S_yy.
 #include <algorithm>
 #include <cmath>
 
@@ -44,11 +44,10 @@ constexpr double second_invariant(const Deviator& s) noexcept {
   return 0.5 * (s.xx * s.xx + s.yy * s.yy + zz * zz) + s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
 }
 
-// docs/model.md §3, von Mises: S → f S with the radial return f = min(Y / sqrt(3 J2), 1), which puts
-// S on the yield surface sqrt(3 J2) = Y at any step size, or the paper's squared factor
-// f = min(Y² / (3 J2), 1) (Benz & Asphaug 1994), its small-step limit, which over-corrects at
-// finite steps (sqrt(3 J2) = 2Y ends at Y/2). An infinite Y (φ >= φ_max) or a zero deviator
-// gives f = 1.
+// docs/model.md §3, von Mises: S → f S with the radial return f = min(Y / sqrt(3 J2), 1), which
+// puts S on the yield surface sqrt(3 J2) = Y at any step size, or the paper's squared factor f =
+// min(Y² / (3 J2), 1) (Benz & Asphaug 1994), its small-step limit, which over-corrects at finite
+// steps (sqrt(3 J2) = 2Y ends at Y/2). An infinite Y (φ >= φ_max) or a zero deviator gives f = 1.
 inline double von_mises_factor(double j2, double shear_strength,
                                bool radial_return = true) noexcept {
   if (!(j2 > 0) || std::isinf(shear_strength)) return 1.0;

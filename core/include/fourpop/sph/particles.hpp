@@ -1,7 +1,7 @@
 #pragma once
-// Particle state as structure-of-arrays (docs/design.md §7): one contiguous array per quantity so the
-// hot loops stream and vectorise. The set is kept in spatial (Morton) order; `id` remembers each
-// particle's index at creation.
+// Particle state as structure-of-arrays (docs/design.md §7): one contiguous array per quantity so
+// the hot loops stream and vectorise. The set is kept in spatial (Morton) order; `id` remembers
+// each particle's index at creation.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -32,17 +32,29 @@ struct ParticleSet {
   void push_back_from(const ParticleSet& other, std::size_t i);
   // Reorders every array by `order` (new position k holds old particle order[k]).
   void permute(const std::vector<std::uint32_t>& order);
-
 };
 
 // Every per-particle array of real numbers, so whole-state operations are written once and
 // cannot forget a field.
 inline constexpr std::array<std::vector<double> ParticleSet::*, 18> kParticleRealArrays{
-    &ParticleSet::x, &ParticleSet::y, &ParticleSet::z, &ParticleSet::vx, &ParticleSet::vy,
-    &ParticleSet::vz, &ParticleSet::mass, &ParticleSet::density, &ParticleSet::smoothing_length,
-    &ParticleSet::pressure, &ParticleSet::sxx, &ParticleSet::syy, &ParticleSet::sxy,
-    &ParticleSet::sxz, &ParticleSet::syz, &ParticleSet::reference_filling_factor,
-    &ParticleSet::critical_compression, &ParticleSet::critical_tension};
+    &ParticleSet::x,
+    &ParticleSet::y,
+    &ParticleSet::z,
+    &ParticleSet::vx,
+    &ParticleSet::vy,
+    &ParticleSet::vz,
+    &ParticleSet::mass,
+    &ParticleSet::density,
+    &ParticleSet::smoothing_length,
+    &ParticleSet::pressure,
+    &ParticleSet::sxx,
+    &ParticleSet::syy,
+    &ParticleSet::sxy,
+    &ParticleSet::sxz,
+    &ParticleSet::syz,
+    &ParticleSet::reference_filling_factor,
+    &ParticleSet::critical_compression,
+    &ParticleSet::critical_tension};
 
 // Calls f(a_array, b_array) for each per-particle array of a and the same array of b.
 template <class F>

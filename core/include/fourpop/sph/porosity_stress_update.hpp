@@ -1,6 +1,6 @@
 #pragma once
-// The per-particle material update after each change of ρ and S (docs/model.md §3): pressure from the
-// porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
+// The per-particle material update after each change of ρ and S (docs/model.md §3): pressure from
+// the porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
 #include <cstdint>
 #include <span>
 
@@ -26,10 +26,10 @@ struct MaterialUpdate {
 // of the stored volumetric energy (elastic_energy_per_mass on the start and end branches) is
 // booked by the regime of the update; the von Mises limit removes V (1 − f²) J2 / (2μ).
 struct MaterialDissipation {
-  double compaction_j = 0;          // on updates along Σ: plastic compaction
-  double expansion_j = 0;           // on updates along T: plastic expansion in tension
-  double elastic_residual_j = 0;    // on elastic updates: time-integration error of the branch
-  double von_mises_j = 0;           // shear energy removed by the von Mises limit
+  double compaction_j = 0;        // on updates along Σ: plastic compaction
+  double expansion_j = 0;         // on updates along T: plastic expansion in tension
+  double elastic_residual_j = 0;  // on elastic updates: time-integration error of the branch
+  double von_mises_j = 0;         // shear energy removed by the von Mises limit
   MaterialDissipation& operator+=(const MaterialDissipation& o) {
     compaction_j += o.compaction_j, expansion_j += o.expansion_j;
     elastic_residual_j += o.elastic_residual_j, von_mises_j += o.von_mises_j;

@@ -3,10 +3,10 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <stop_token>
 #include <string>
 #include <utility>
 #include <vector>
-#include <stop_token>
 
 #include "fourpop/analysis/settling.hpp"
 #include "fourpop/material/material_parameters.hpp"
@@ -20,7 +20,7 @@ struct SimulationProgress {
   double end_time_s = 0;
   std::uint64_t step = 0;
   std::uint64_t particles = 0;
-  double eta_s = 0;  // wall time left to the cap, estimated from the recent rate
+  double eta_s = 0;      // wall time left to the cap, estimated from the recent rate
   std::string settling;  // settling state of the last check: "contact", "settling 12/20 ms", ...
 };
 
@@ -68,11 +68,11 @@ struct SimulationDiagnostics {
   double energy_budget_error_j = 0;
   // Head-on restitution from the body ids: e = −(V_p − V_t)·u₀ / v0, u₀ the initial direction of
   // V_p − V_t; −1 at the start, > 0 once the bodies' centres of mass recede.
-  double restitution = 0;  // at the end
+  double restitution = 0;                                      // at the end
   std::vector<std::pair<double, double>> restitution_history;  // (t in s, e), in time order
   // Settling detection (analysis/settling.hpp).
   std::uint64_t settling_checks = 0;
-  double settling_time_s = 0;          // wall time spent in settling checks, s
+  double settling_time_s = 0;            // wall time spent in settling checks, s
   double settling_check_interval_s = 0;  // simulated time between checks, s
   double settling_window_s = 0;          // s
 };
@@ -86,7 +86,7 @@ struct SettlingResult {
   double settled_time_s = 0;  // simulated time of the first settled check, s (0 when not)
   StopReason stop_reason = StopReason::unspecified;
   NotSettledReason not_settled_reason = NotSettledReason::none;
-  std::string description;  // the last verdict in words
+  std::string description;    // the last verdict in words
   double end_time_cap_s = 0;  // the cap the run had (spec value or automatic), s
   bool automatic_cap = false;
   SettlingCriteria criteria;
@@ -110,10 +110,11 @@ struct SimulationResult {
   SettlingResult settling;
 };
 
-// Validates the spec (throws SpecError before allocating), sets up the bodies (docs/model.md §5) and
-// integrates until the first settled check after the minimum time (docs/model.md §8) or the cap
-// (spec.end_time_s, or default_end_time_cap_s when unset). Throws Cancelled when `stop` is requested (within a second) and
-// SimulationError when the step collapses or the state turns non-finite.
+// Validates the spec (throws SpecError before allocating), sets up the bodies (docs/model.md §5)
+// and integrates until the first settled check after the minimum time (docs/model.md §8) or the cap
+// (spec.end_time_s, or default_end_time_cap_s when unset). Throws Cancelled when `stop` is
+// requested (within a second) and SimulationError when the step collapses or the state turns
+// non-finite.
 SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
                           std::stop_token stop);
 

@@ -29,8 +29,8 @@ struct SphOptions {
 
 // Time derivatives, one array per quantity.
 struct SphRates {
-  std::vector<double> ax, ay, az;                                  // dv/dt, m/s²
-  std::vector<double> density_rate;                                // dρ/dt, kg/m³/s
+  std::vector<double> ax, ay, az;                                        // dv/dt, m/s²
+  std::vector<double> density_rate;                                      // dρ/dt, kg/m³/s
   std::vector<double> sxx_rate, syy_rate, sxy_rate, sxz_rate, syz_rate;  // dS/dt, Pa/s
   std::vector<double> max_viscous_mu;  // max over approaching neighbours of |μ_ij|, m/s
   std::vector<double> sound_speed;     // c_l = sqrt((K + 4μ/3)/ρ), m/s
