@@ -49,7 +49,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                                 add_cancel_command(app, context), add_list_command(app, context),
                                 add_show_command(app, context),   add_query_command(app, context),
                                 add_export_command(app, context), add_health_command(app, context),
-                                add_run_command(app, context),    add_render_command(app, context)};
+                                add_run_command(app, context),    add_render_command(app, context),
+                                add_analyse_command(app, context)};
 
   try {
     app.parse(argc, argv);

@@ -1,9 +1,13 @@
 #include "fourpop/collision.hpp"
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "fourpop/analysis/collision_analysis.hpp"
 #include "fourpop/material/material_parameters.hpp"
@@ -54,6 +58,71 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
            << (result.settling.automatic_cap ? "automatic" : "spec end_time_s") << ")";
   provenance.choices["settling.resolved"] = resolved.str();
   provenance.created_at = utc_now_rfc3339();
+  return outcome;
+}
+
+Outcome analyse_snapshot(const Snapshot& initial, const Snapshot& state, const Numerics& numerics) {
+  SimulationResult result;
+  result.initial = initial.particles;
+  result.particles = state.particles;
+  result.material = material_preset(kDefaultMaterialPreset);
+  result.material.matrix_density_kgpm3 = state.matrix_density_kgpm3;
+  const ParticleSet& start = initial.particles;
+  std::uint32_t largest_id = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    largest_id = std::max(largest_id, start.id[i]);
+    const bool target = start.body[i] == std::uint8_t(BodyId::target);
+    (target ? result.bodies.target_mass_kg : result.bodies.projectile_mass_kg) += start.mass[i];
+    ++(target ? result.bodies.target_particles : result.bodies.projectile_particles);
+  }
+  std::vector<char> present(std::size_t(largest_id) + 1, 0);
+  for (const std::uint32_t id : state.particles.id) {
+    if (id > largest_id)
+      throw std::invalid_argument("the snapshot holds particles the initial one does not");
+    present[id] = 1;
+  }
+  for (std::size_t i = 0; i < start.size(); ++i)
+    if (!present[start.id[i]]) result.removed.push_back_from(start, i);
+
+  AnalysisOptions options;
+  options.linking_length_m =
+      linking_length(state.particles.size() > 0 ? state.particles : start, numerics);
+  Outcome outcome = analyse_collision(result, options);
+  // The spec as far as the initial state tells it: per body the centre of mass, its velocity,
+  // mean φ and extent (radius = farthest particle + Δx/2), Δx from a particle's volume.
+  std::array<double, 2> mass{}, phi{}, radius{};
+  std::array<Vec3, 2> centre{}, velocity{};
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const std::size_t b = start.body[i] == std::uint8_t(BodyId::target) ? 0 : 1;
+    const double m = start.mass[i];
+    mass[b] += m;
+    phi[b] += m * start.density[i] / state.matrix_density_kgpm3;
+    centre[b] = {centre[b][0] + m * start.x[i], centre[b][1] + m * start.y[i],
+                 centre[b][2] + m * start.z[i]};
+    velocity[b] = {velocity[b][0] + m * start.vx[i], velocity[b][1] + m * start.vy[i],
+                   velocity[b][2] + m * start.vz[i]};
+  }
+  for (std::size_t b = 0; b < 2; ++b)
+    for (int k = 0; k < 3; ++k) centre[b][k] /= mass[b], velocity[b][k] /= mass[b];
+  const double spacing = start.size() ? std::cbrt(start.mass[0] / start.density[0]) : 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const std::size_t b = start.body[i] == std::uint8_t(BodyId::target) ? 0 : 1;
+    radius[b] = std::max(radius[b], std::hypot(start.x[i] - centre[b][0], start.y[i] - centre[b][1],
+                                               start.z[i] - centre[b][2]) +
+                                        0.5 * spacing);
+  }
+  CollisionSpec& spec = outcome.spec;
+  spec.target = {radius[0], phi[0] / mass[0], {0, 0, 0}};
+  spec.projectile = {radius[1], phi[1] / mass[1], {0, 0, 0}};
+  spec.velocity_mps = std::hypot(velocity[1][0] - velocity[0][0], velocity[1][1] - velocity[0][1],
+                                 velocity[1][2] - velocity[0][2]);
+  spec.lattice_spacing_m = spacing;
+  spec.end_time_s = state.time_s;
+  spec.numerics = numerics;
+  outcome.provenance.code_version = code_version();
+  outcome.provenance.numerics = numerics;
+  outcome.provenance.choices = analysis_choices(options);
+  outcome.provenance.created_at = utc_now_rfc3339();
   return outcome;
 }
 

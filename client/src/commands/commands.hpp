@@ -25,5 +25,6 @@ Command add_export_command(CLI::App& parent, Context& context);
 Command add_health_command(CLI::App& parent, Context& context);
 Command add_run_command(CLI::App& parent, Context& context);
 Command add_render_command(CLI::App& parent, Context& context);
+Command add_analyse_command(CLI::App& parent, Context& context);
 
 }  // namespace fourpop::client

@@ -4,6 +4,7 @@
 #include <stop_token>
 
 #include "fourpop/analysis/outcome.hpp"
+#include "fourpop/io/snapshot.hpp"
 #include "fourpop/sph/simulation.hpp"
 
 namespace fourpop {
@@ -12,5 +13,13 @@ namespace fourpop {
 // InvariantViolation (a bug in the analysis: the outcome is never returned).
 Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progress,
                       std::stop_token stop);
+
+// The four populations of a snapshot a run wrote (`fourpop run --snapshots`), analysed again with
+// other analysis choices (numerics.linking_length_factor). `initial` is the same run's snapshot at
+// t = 0: the initial state, the bodies and the centre-of-mass frame. Particles missing from
+// `state` are counted as removed, with their initial state (a snapshot does not keep removed
+// particles). No settling judgement: the class is that of the state as it stands. Throws
+// std::invalid_argument when `state` holds particles that `initial` does not.
+Outcome analyse_snapshot(const Snapshot& initial, const Snapshot& state, const Numerics& numerics);
 
 }  // namespace fourpop
