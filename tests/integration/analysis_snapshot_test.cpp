@@ -67,7 +67,8 @@ TEST(SnapshotAnalysis, ParticlesMissingFromTheStateCountAsRemoved) {
   Snapshot state = read_snapshot(snapshot_path(dir.path().string(), 1));
   // Drop the last three particles, as a removal radius would.
   ParticleSet kept;
-  for (std::size_t i = 0; i + 3 < state.particles.size(); ++i) kept.push_back_from(state.particles, i);
+  for (std::size_t i = 0; i + 3 < state.particles.size(); ++i)
+    kept.push_back_from(state.particles, i);
   state.particles = kept;
   const Outcome o = analyse_snapshot(initial, state, spec.numerics);
   EXPECT_GT(o.removed_mass_kg, 0.0);

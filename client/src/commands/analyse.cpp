@@ -32,8 +32,9 @@ Command add_analyse_command(CLI::App& parent, Context& context) {
       ->required()
       ->check(CLI::ExistingFile);
   command
-      ->add_option("--linking-length-factor", options->linking_length_factor,
-                   "friends-of-friends linking length in units of h (default 2, the kernel support)")
+      ->add_option(
+          "--linking-length-factor", options->linking_length_factor,
+          "friends-of-friends linking length in units of h (default 2, the kernel support)")
       ->transform(decimal_number());
 
   return {command, [options, &context]() -> int {
@@ -59,8 +60,8 @@ Command add_analyse_command(CLI::App& parent, Context& context) {
                                                       options->snapshot + "' and '" +
                                                       options->initial + "' are not one run's");
             }
-            context.streams.err << "fourpop: " << options->snapshot << " at t = "
-                                << readable(state.time_s) << " s, linking length "
+            context.streams.err << "fourpop: " << options->snapshot
+                                << " at t = " << readable(state.time_s) << " s, linking length "
                                 << readable(numerics.linking_length_factor) << " h\n";
             print_outcome(context.streams.out, api::to_proto(outcome), context.format());
             return 0;
