@@ -68,13 +68,27 @@ Outcome analyse_snapshot(const Snapshot& initial, const Snapshot& state, const N
   result.material = material_preset(kDefaultMaterialPreset);
   result.material.matrix_density_kgpm3 = state.matrix_density_kgpm3;
   const ParticleSet& start = initial.particles;
+  // One pass over the initial state: the bodies (masses, counts) for the analysis, and for the
+  // spec as far as the initial state tells it each body's centre of mass, velocity and mean φ.
+  std::array<double, 2> mass{}, phi{}, radius{};
+  std::array<std::uint64_t, 2> count{};
+  std::array<Vec3, 2> centre{}, velocity{};
   std::uint32_t largest_id = 0;
+  const auto body_of = [&](std::size_t i) {
+    return start.body[i] == std::uint8_t(BodyId::target) ? 0u : 1u;
+  };
   for (std::size_t i = 0; i < start.size(); ++i) {
     largest_id = std::max(largest_id, start.id[i]);
-    const bool target = start.body[i] == std::uint8_t(BodyId::target);
-    (target ? result.bodies.target_mass_kg : result.bodies.projectile_mass_kg) += start.mass[i];
-    ++(target ? result.bodies.target_particles : result.bodies.projectile_particles);
+    const unsigned b = body_of(i);
+    const double m = start.mass[i];
+    mass[b] += m;
+    ++count[b];
+    phi[b] += m * start.density[i] / state.matrix_density_kgpm3;
+    const double x[3] = {start.x[i], start.y[i], start.z[i]};
+    const double v[3] = {start.vx[i], start.vy[i], start.vz[i]};
+    for (int k = 0; k < 3; ++k) centre[b][k] += m * x[k], velocity[b][k] += m * v[k];
   }
+  result.bodies = {mass[0], mass[1], count[0], count[1]};
   std::vector<char> present(std::size_t(largest_id) + 1, 0);
   for (const std::uint32_t id : state.particles.id) {
     if (id > largest_id)
@@ -88,28 +102,16 @@ Outcome analyse_snapshot(const Snapshot& initial, const Snapshot& state, const N
   options.linking_length_m =
       linking_length(state.particles.size() > 0 ? state.particles : start, numerics);
   Outcome outcome = analyse_collision(result, options);
-  // The spec as far as the initial state tells it: per body the centre of mass, its velocity,
-  // mean φ and extent (radius = farthest particle + Δx/2), Δx from a particle's volume.
-  std::array<double, 2> mass{}, phi{}, radius{};
-  std::array<Vec3, 2> centre{}, velocity{};
-  for (std::size_t i = 0; i < start.size(); ++i) {
-    const std::size_t b = start.body[i] == std::uint8_t(BodyId::target) ? 0 : 1;
-    const double m = start.mass[i];
-    mass[b] += m;
-    phi[b] += m * start.density[i] / state.matrix_density_kgpm3;
-    centre[b] = {centre[b][0] + m * start.x[i], centre[b][1] + m * start.y[i],
-                 centre[b][2] + m * start.z[i]};
-    velocity[b] = {velocity[b][0] + m * start.vx[i], velocity[b][1] + m * start.vy[i],
-                   velocity[b][2] + m * start.vz[i]};
-  }
-  for (std::size_t b = 0; b < 2; ++b)
+
+  // Radius = farthest particle from the body's centre + Δx/2, Δx from a particle's volume.
+  for (unsigned b = 0; b < 2; ++b)
     for (int k = 0; k < 3; ++k) centre[b][k] /= mass[b], velocity[b][k] /= mass[b];
   const double spacing = start.size() ? std::cbrt(start.mass[0] / start.density[0]) : 0;
   for (std::size_t i = 0; i < start.size(); ++i) {
-    const std::size_t b = start.body[i] == std::uint8_t(BodyId::target) ? 0 : 1;
-    radius[b] = std::max(radius[b], std::hypot(start.x[i] - centre[b][0], start.y[i] - centre[b][1],
-                                               start.z[i] - centre[b][2]) +
-                                        0.5 * spacing);
+    const unsigned b = body_of(i);
+    const double r =
+        std::hypot(start.x[i] - centre[b][0], start.y[i] - centre[b][1], start.z[i] - centre[b][2]);
+    radius[b] = std::max(radius[b], r + 0.5 * spacing);
   }
   CollisionSpec& spec = outcome.spec;
   spec.target = {radius[0], phi[0] / mass[0], {0, 0, 0}};

@@ -11,24 +11,33 @@
 namespace fourpop {
 namespace {
 
-TEST(SnapshotAnalysis, TheLastSnapshotGivesTheRunsPopulationsAndLongerLinksMergeFragments) {
-  testing::TempDir dir;
+// The core tests' smallest collision (3 cm target, 1.5 cm projectile, Δx = 5 mm), two snapshots
+// (t = 0 and the end) in `dir`; returns the run's outcome.
+Outcome run_with_snapshots(const testing::TempDir& dir, double velocity, double end_time,
+                           std::uint32_t threads, Numerics* numerics = nullptr) {
   CollisionSpec spec;
   spec.target = {0.03, 0.35, {0, 0, 0}};
   spec.projectile = {0.015, 0.35, {0, 0, 0}};
-  spec.velocity_mps = 3.0;
+  spec.velocity_mps = velocity;
   spec.lattice_spacing_m = 0.005;
-  spec.end_time_s = 0.004;
-  spec.numerics.threads = 2;
+  spec.end_time_s = end_time;
+  spec.numerics.threads = threads;
   spec.snapshots = {dir.path().string(), 2};
-  const Outcome run = run_collision(spec, {}, {});
+  if (numerics) *numerics = spec.numerics;
+  return run_collision(spec, {}, {});
+}
+
+TEST(SnapshotAnalysis, TheLastSnapshotGivesTheRunsPopulationsAndLongerLinksMergeFragments) {
+  testing::TempDir dir;
+  Numerics numerics;
+  const Outcome run = run_with_snapshots(dir, 3.0, 0.004, 2, &numerics);
   const Snapshot initial = read_snapshot(snapshot_path(dir.path().string(), 0));
   const Snapshot last = read_snapshot(snapshot_path(dir.path().string(), 1));
   ASSERT_EQ(initial.time_s, 0.0);
   ASSERT_NEAR(last.time_s, 0.004, 1e-12);
 
   // Same state, same choices: the same populations to round-off (the sums run in another order).
-  const Outcome again = analyse_snapshot(initial, last, spec.numerics);
+  const Outcome again = analyse_snapshot(initial, last, numerics);
   const double total = run.initial.target_mass_kg + run.initial.projectile_mass_kg;
   EXPECT_NEAR(again.largest.mass_kg, run.largest.mass_kg, 1e-12 * total);
   EXPECT_NEAR(again.second.mass_kg, run.second.mass_kg, 1e-12 * total);
@@ -42,7 +51,7 @@ TEST(SnapshotAnalysis, TheLastSnapshotGivesTheRunsPopulationsAndLongerLinksMerge
   EXPECT_NE(again.classification.broad, BroadClass::unresolved);
 
   // Friends-of-friends with a longer linking length can only join fragments.
-  Numerics longer = spec.numerics, shorter = spec.numerics;
+  Numerics longer = numerics, shorter = numerics;
   longer.linking_length_factor = 3.0;
   shorter.linking_length_factor = 1.0;
   const Outcome joined = analyse_snapshot(initial, last, longer);
@@ -54,15 +63,8 @@ TEST(SnapshotAnalysis, TheLastSnapshotGivesTheRunsPopulationsAndLongerLinksMerge
 
 TEST(SnapshotAnalysis, ParticlesMissingFromTheStateCountAsRemoved) {
   testing::TempDir dir;
-  CollisionSpec spec;
-  spec.target = {0.03, 0.35, {0, 0, 0}};
-  spec.projectile = {0.015, 0.35, {0, 0, 0}};
-  spec.velocity_mps = 1.0;
-  spec.lattice_spacing_m = 0.005;
-  spec.end_time_s = 0.001;
-  spec.numerics.threads = 1;
-  spec.snapshots = {dir.path().string(), 2};
-  run_collision(spec, {}, {});
+  Numerics numerics;
+  run_with_snapshots(dir, 1.0, 0.001, 1, &numerics);
   const Snapshot initial = read_snapshot(snapshot_path(dir.path().string(), 0));
   Snapshot state = read_snapshot(snapshot_path(dir.path().string(), 1));
   // Drop the last three particles, as a removal radius would.
@@ -70,7 +72,7 @@ TEST(SnapshotAnalysis, ParticlesMissingFromTheStateCountAsRemoved) {
   for (std::size_t i = 0; i + 3 < state.particles.size(); ++i)
     kept.push_back_from(state.particles, i);
   state.particles = kept;
-  const Outcome o = analyse_snapshot(initial, state, spec.numerics);
+  const Outcome o = analyse_snapshot(initial, state, numerics);
   EXPECT_GT(o.removed_mass_kg, 0.0);
   EXPECT_NEAR(o.removed_mass_kg, 3 * initial.particles.mass.back(), 1e-12);
 }
