@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
@@ -54,12 +56,88 @@ enum class Pass { gradient_and_momentum, gradient, momentum_with_switch };
 
 struct PassInput {
   const NeighbourList* list;
-  const PairInput* gathered;
+  const PairInput* gathered;       // n particles, then the sentinel at index n
   const double* balsara;           // f_i, only for Pass::momentum_with_switch
   const std::uint8_t* prescribed;  // may be null
   Flags flags;
   PairSums* sums;
 };
+
+// A row is evaluated in blocks of kBlock neighbours: their records are transposed to fields ×
+// lanes, so that the SIMD loop reads each field of all its lanes with unit-stride loads instead
+// of gathering it lane by lane. A row's last block is padded with the index of a sentinel record
+// (far away, massless: every term it forms is exactly zero), so no scalar remainder runs, and
+// each lane sums the same entries for every vector width. 16 lanes (two AVX-512 vectors) give
+// the out-of-order core two independent sqrt/division chains: 5 % faster than 8 (measured).
+constexpr std::size_t kBlock = 16;
+constexpr std::size_t kFields = sizeof(PairInput) / sizeof(double);
+struct alignas(64) PairBlock {
+  double f[kFields][kBlock];
+};
+
+// Field indices of PairInput in a PairBlock.
+enum Field : std::size_t {
+  kX = offsetof(PairInput, x) / 8,
+  kY = offsetof(PairInput, y) / 8,
+  kZ = offsetof(PairInput, z) / 8,
+  kH = offsetof(PairInput, h) / 8,
+  kVx = offsetof(PairInput, vx) / 8,
+  kVy = offsetof(PairInput, vy) / 8,
+  kVz = offsetof(PairInput, vz) / 8,
+  kMass = offsetof(PairInput, mass) / 8,
+  kVolume = offsetof(PairInput, volume) / 8,
+  kRho = offsetof(PairInput, rho) / 8,
+  kC = offsetof(PairInput, c) / 8,
+  kSpacing = offsetof(PairInput, spacing) / 8,
+  kS = offsetof(PairInput, s) / 8,  // then yy, zz, xy, xz, yz
+  kR = offsetof(PairInput, r) / 8,
+};
+static_assert(kFields % 4 == 0 && kBlock % 4 == 0);
+
+// Four doubles as one value; GCC lowers its shuffles to whatever each clone's vector unit has.
+using Quad = double __attribute__((vector_size(32)));
+
+// block.f[k][l] = field k of record idx[l]: the records are read four fields at a time and
+// transposed four by four (two shuffle stages), which is cheaper than 24 lane-by-lane gathers.
+[[gnu::always_inline]] inline void load_block(const PairInput* in, const std::uint32_t* idx,
+                                              PairBlock& block) {
+  for (std::size_t l0 = 0; l0 < kBlock; l0 += 4) {
+    const double* r0 = reinterpret_cast<const double*>(in + idx[l0]);
+    const double* r1 = reinterpret_cast<const double*>(in + idx[l0 + 1]);
+    const double* r2 = reinterpret_cast<const double*>(in + idx[l0 + 2]);
+    const double* r3 = reinterpret_cast<const double*>(in + idx[l0 + 3]);
+    for (std::size_t k = 0; k < kFields; k += 4) {
+      Quad a0, a1, a2, a3;
+      std::memcpy(&a0, r0 + k, sizeof a0);
+      std::memcpy(&a1, r1 + k, sizeof a1);
+      std::memcpy(&a2, r2 + k, sizeof a2);
+      std::memcpy(&a3, r3 + k, sizeof a3);
+      const Quad t0 = __builtin_shufflevector(a0, a1, 0, 4, 2, 6);  // a0k a1k a0k+2 a1k+2
+      const Quad t1 = __builtin_shufflevector(a0, a1, 1, 5, 3, 7);
+      const Quad t2 = __builtin_shufflevector(a2, a3, 0, 4, 2, 6);
+      const Quad t3 = __builtin_shufflevector(a2, a3, 1, 5, 3, 7);
+      const Quad f0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);  // field k of the four
+      const Quad f1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+      const Quad f2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+      const Quad f3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+      std::memcpy(&block.f[k][l0], &f0, sizeof f0);
+      std::memcpy(&block.f[k + 1][l0], &f1, sizeof f1);
+      std::memcpy(&block.f[k + 2][l0], &f2, sizeof f2);
+      std::memcpy(&block.f[k + 3][l0], &f3, sizeof f3);
+    }
+  }
+}
+
+// Row i's running sums, one per lane of a block, added across lanes in a fixed order at the end.
+struct alignas(64) LaneSums {
+  double g[9][kBlock], s[3][kBlock], t[3][kBlock], v[3][kBlock], mu[kBlock];
+};
+
+inline double lane_total(const double (&lanes)[kBlock]) {
+  double total = 0;
+  for (double x : lanes) total += x;
+  return total;
+}
 
 // Rows [begin, end) of the full list. Row i's sums are reduced over its neighbours j in SIMD
 // lanes: every pair term is formed from i's side only, with branch-free selects for the
@@ -74,79 +152,98 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
   const double half_support = f.half_support;
   const std::uint64_t* offsets = input.list->offsets.data();
   const std::uint32_t* neighbours = input.list->neighbours.data();
+  const std::uint32_t sentinel = std::uint32_t(input.list->particles());
   const PairInput* in = input.gathered;
   const double* vf = input.balsara;
+  PairBlock block;
+  LaneSums acc;
   for (std::size_t i = begin; i < end; ++i) {
     if (input.prescribed && input.prescribed[i]) continue;  // its rates are zero
     const PairInput& a = in[i];
-    double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0, g6 = 0, g7 = 0, g8 = 0;
-    double sx = 0, sy = 0, sz = 0, tx = 0, ty = 0, tz = 0, vx = 0, vy = 0, vz = 0, mu_max = 0;
-#pragma omp simd reduction(+ : g0, g1, g2, g3, g4, g5, g6, g7, g8, sx, sy, sz, tx, ty, tz, vx, \
-                               vy, vz) reduction(max : mu_max)
-    for (std::uint64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-      const PairInput& b = in[neighbours[k]];
-      const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      // The skin's extra pairs: outside the support |r| < 2h̄ (the cell list's own test) a
-      // pair adds nothing.
-      const double support = half_support * (a.h + b.h);
-      const bool inside = r2 < support * support;
-      const double r = std::sqrt(r2);
-      const double hij = 0.5 * (a.h + b.h);
-      const double inv_h = 1.0 / hij;
-      const double q = r * inv_h;
-      const double inv_h2 = inv_h * inv_h;
-      // ∇_i W_ij = F r_ij.
-      const double F = inside ? K::norm * inv_h2 * inv_h2 * inv_h * K::shape_slope_over_q(q) : 0.0;
-      const double dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
-      if constexpr (kGradient) {
-        // docs/model.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij.
-        const double s = -b.volume * F;
-        g0 += s * dvx * dx, g1 += s * dvx * dy, g2 += s * dvx * dz;
-        g3 += s * dvy * dx, g4 += s * dvy * dy, g5 += s * dvy * dz;
-        g6 += s * dvz * dx, g7 += s * dvz * dy, g8 += s * dvz * dz;
+    const std::uint32_t* first = neighbours + offsets[i];
+    const std::size_t length = offsets[i + 1] - offsets[i];
+    acc = LaneSums{};
+    for (std::size_t k0 = 0; k0 < length; k0 += kBlock) {
+      // The last block is padded with the sentinel.
+      std::uint32_t tail[kBlock];
+      const std::uint32_t* row = first + k0;
+      if (k0 + kBlock > length) {
+        for (std::size_t l = 0; l < kBlock; ++l) tail[l] = k0 + l < length ? row[l] : sentinel;
+        row = tail;
       }
-      if constexpr (kMomentum) {
-        // docs/model.md §4, momentum: m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j) − Π_ij I)·∇_i W_ij.
-        // Every pair quantity is symmetric in i and j, so j's row forms the opposite force.
-        double mu;
-        double viscosity =
-            monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, hij, 0.5 * (a.c + b.c),
-                               0.5 * (a.rho + b.rho), alpha, beta, mu);
-        if constexpr (kBalsara) viscosity *= 0.5 * (vf[i] + vf[neighbours[k]]);
-        mu_max = std::max(mu_max, inside ? -mu : 0.0);
-        const double si = b.mass * F;
-        const double txx = a.s.xx + b.s.xx, tyy = a.s.yy + b.s.yy, tzz = a.s.zz + b.s.zz;
-        const double txy = a.s.xy + b.s.xy, txz = a.s.xz + b.s.xz, tyz = a.s.yz + b.s.yz;
-        sx += si * (txx * dx + txy * dy + txz * dz);
-        sy += si * (txy * dx + tyy * dy + tyz * dz);
-        sz += si * (txz * dx + tyz * dy + tzz * dz);
-        if constexpr (kTensile != Tensile::off) {
-          // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing. A
-          // pair with R_i = R_j = 0 (both compressed) adds exactly zero; so does one whose
-          // mean spacing lies beyond the support, where no weight can be formed.
-          const double reference = K::shape(0.5 * (a.spacing + b.spacing) * inv_h);
-          const double ratio = reference > 0 ? K::shape(q) / reference : 0.0;
-          const double ratio2 = ratio * ratio;
-          const double w = si * (kTensile == Tensile::exponent_four ? ratio2 * ratio2
-                                                                    : std::pow(ratio, exponent));
-          const double qxx = a.r.xx + b.r.xx, qyy = a.r.yy + b.r.yy, qzz = a.r.zz + b.r.zz;
-          const double qxy = a.r.xy + b.r.xy, qxz = a.r.xz + b.r.xz, qyz = a.r.yz + b.r.yz;
-          tx += w * (qxx * dx + qxy * dy + qxz * dz);
-          ty += w * (qxy * dx + qyy * dy + qyz * dz);
-          tz += w * (qxz * dx + qyz * dy + qzz * dz);
+      load_block(in, row, block);
+      const auto& b = block.f;
+#pragma omp simd
+      for (std::size_t l = 0; l < kBlock; ++l) {
+        const double dx = a.x - b[kX][l], dy = a.y - b[kY][l], dz = a.z - b[kZ][l];
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        // The skin's extra pairs: outside the support |r| < 2h̄ (the cell list's own test) a
+        // pair adds nothing.
+        const double support = half_support * (a.h + b[kH][l]);
+        const bool inside = r2 < support * support;
+        const double r = std::sqrt(r2);
+        const double hij = 0.5 * (a.h + b[kH][l]);
+        const double inv_h = 1.0 / hij;
+        const double q = r * inv_h;
+        const double inv_h2 = inv_h * inv_h;
+        // ∇_i W_ij = F r_ij.
+        const double F =
+            inside ? K::norm * inv_h2 * inv_h2 * inv_h * K::shape_slope_over_q(q) : 0.0;
+        const double dvx = a.vx - b[kVx][l], dvy = a.vy - b[kVy][l], dvz = a.vz - b[kVz][l];
+        if constexpr (kGradient) {
+          // docs/model.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij.
+          const double s = -b[kVolume][l] * F;
+          acc.g[0][l] += s * dvx * dx, acc.g[1][l] += s * dvx * dy, acc.g[2][l] += s * dvx * dz;
+          acc.g[3][l] += s * dvy * dx, acc.g[4][l] += s * dvy * dy, acc.g[5][l] += s * dvy * dz;
+          acc.g[6][l] += s * dvz * dx, acc.g[7][l] += s * dvz * dy, acc.g[8][l] += s * dvz * dz;
         }
-        const double v = si * viscosity;
-        vx -= v * dx, vy -= v * dy, vz -= v * dz;
+        if constexpr (kMomentum) {
+          // docs/model.md §4, momentum: m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j) − Π_ij I)·∇_i
+          // W_ij. Every pair quantity is symmetric in i and j, so j's row forms the opposite force.
+          double mu;
+          double viscosity =
+              monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, hij, 0.5 * (a.c + b[kC][l]),
+                                 0.5 * (a.rho + b[kRho][l]), alpha, beta, mu);
+          if constexpr (kBalsara) viscosity *= 0.5 * (vf[i] + vf[row[l]]);
+          acc.mu[l] = std::max(acc.mu[l], inside ? -mu : 0.0);
+          const double si = b[kMass][l] * F;
+          const double txx = a.s.xx + b[kS][l], tyy = a.s.yy + b[kS + 1][l];
+          const double tzz = a.s.zz + b[kS + 2][l], txy = a.s.xy + b[kS + 3][l];
+          const double txz = a.s.xz + b[kS + 4][l], tyz = a.s.yz + b[kS + 5][l];
+          acc.s[0][l] += si * (txx * dx + txy * dy + txz * dz);
+          acc.s[1][l] += si * (txy * dx + tyy * dy + tyz * dz);
+          acc.s[2][l] += si * (txz * dx + tyz * dy + tzz * dz);
+          if constexpr (kTensile != Tensile::off) {
+            // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing. A
+            // pair with R_i = R_j = 0 (both compressed) adds exactly zero; so does one whose
+            // mean spacing lies beyond the support, where no weight can be formed.
+            const double reference = K::shape(0.5 * (a.spacing + b[kSpacing][l]) * inv_h);
+            const double ratio = reference > 0 ? K::shape(q) / reference : 0.0;
+            const double ratio2 = ratio * ratio;
+            const double w = si * (kTensile == Tensile::exponent_four ? ratio2 * ratio2
+                                                                      : std::pow(ratio, exponent));
+            const double qxx = a.r.xx + b[kR][l], qyy = a.r.yy + b[kR + 1][l];
+            const double qzz = a.r.zz + b[kR + 2][l], qxy = a.r.xy + b[kR + 3][l];
+            const double qxz = a.r.xz + b[kR + 4][l], qyz = a.r.yz + b[kR + 5][l];
+            acc.t[0][l] += w * (qxx * dx + qxy * dy + qxz * dz);
+            acc.t[1][l] += w * (qxy * dx + qyy * dy + qyz * dz);
+            acc.t[2][l] += w * (qxz * dx + qyz * dy + qzz * dz);
+          }
+          const double v = si * viscosity;
+          acc.v[0][l] -= v * dx, acc.v[1][l] -= v * dy, acc.v[2][l] -= v * dz;
+        }
       }
     }
     PairSums& o = input.sums[i];
-    if constexpr (kGradient) o.g = {{{g0, g1, g2}, {g3, g4, g5}, {g6, g7, g8}}};
+    if constexpr (kGradient)
+      for (int c = 0; c < 9; ++c) o.g.t[c / 3][c % 3] = lane_total(acc.g[c]);
     if constexpr (kMomentum) {
-      o.as[0] = sx, o.as[1] = sy, o.as[2] = sz;
-      o.at[0] = tx, o.at[1] = ty, o.at[2] = tz;
-      o.av[0] = vx, o.av[1] = vy, o.av[2] = vz;
-      o.mu = mu_max;
+      for (int c = 0; c < 3; ++c) {
+        o.as[c] = lane_total(acc.s[c]);
+        o.at[c] = lane_total(acc.t[c]);
+        o.av[c] = lane_total(acc.v[c]);
+      }
+      o.mu = *std::max_element(acc.mu, acc.mu + kBlock);
     }
   }
 }
@@ -178,8 +275,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
                       SphRates& rates) {
   const std::size_t n = p.size();
   rates.resize(n);
-  w.gathered.resize(n);
-  if (options.balsara_switch) w.balsara.resize(n);
+  w.gathered.resize(n + 1);
+  if (options.balsara_switch) w.balsara.assign(n + 1, 0.0);
   w.shear_modulus.resize(n);
   w.velocity_gradient.resize(n);
   const Flags f{options.tensile_correction && options.tensile_epsilon > 0,
@@ -219,6 +316,22 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     // docs/model.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
     g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
   }
+
+  // The rows' padding: a massless record 10⁵⁰ m away, outside every support, with zero stress.
+  w.gathered[n] = PairInput{.x = 1e50,
+                            .y = 1e50,
+                            .z = 1e50,
+                            .h = 0,
+                            .vx = 0,
+                            .vy = 0,
+                            .vz = 0,
+                            .mass = 0,
+                            .volume = 0,
+                            .rho = 1,
+                            .c = 0,
+                            .spacing = 0,
+                            .s = {},
+                            .r = {}};
 
   // ∇v (and in the same pass the momentum equation, unless the Balsara factor needs ∇v first).
   w.sums.resize(n);
