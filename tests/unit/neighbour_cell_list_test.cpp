@@ -88,6 +88,30 @@ TEST(CellList, SpreadOverTheRemovalSphere) {
   EXPECT_LE(cells.occupied_cells(), p.x.size());
 }
 
+// The integrator's use: a skin, so cells wider than the support, where whole cells beyond the
+// reach of a particle are skipped; and points beyond 2²¹ cells from the origin, whose clamped
+// coordinates put them outside their cell's box (no cell may be skipped for them).
+TEST(CellList, WithASkinAndClampedCoordinates) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 0.03), hs(0.0015, 0.002);
+  Points p;
+  for (int i = 0; i < 3000; ++i) p.add(u(rng), u(rng), u(rng), hs(rng));
+  // 2²¹ cells of 4.4 mm are 9.2 km: a pair of points at 15 km and one at 20 km.
+  p.add(15000.0, 0.01, 0.01, 0.002);
+  p.add(15000.001, 0.01, 0.01, 0.002);
+  p.add(20000.0, 0.01, 0.01, 0.002);
+  const double support = 2.0, skin = 0.0004;
+  const double max_h = *std::max_element(p.h.begin(), p.h.end());
+  CellList cells;
+  cells.build(p.x, p.y, p.z, support * max_h + skin);
+  for (int threads : {1, 2}) {
+    NeighbourList fast;
+    cells.neighbours(p.x, p.y, p.z, p.h, support, threads, fast, skin);
+    const NeighbourList slow = brute_force_neighbours(p.x, p.y, p.z, p.h, support, skin);
+    EXPECT_EQ(rows(fast), rows(slow));
+  }
+}
+
 TEST(CellList, SameListForAnyThreadCount) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 0.04);
