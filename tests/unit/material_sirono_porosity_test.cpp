@@ -102,6 +102,10 @@ struct Path {
     const PorosityUpdate trial = update_porosity(phi, history, kSio2, kDenseEnd, false);
     EXPECT_EQ(trial.pressure, u.pressure) << phi;
     EXPECT_EQ(trial.regime, u.regime) << phi;
+    // Each update carries K(φ0′) of the branch it returns, whether it reset it or not.
+    EXPECT_EQ(u.reference_bulk_modulus, bulk_modulus(u.history.reference_filling_factor, kSio2));
+    EXPECT_EQ(trial.reference_bulk_modulus,
+              bulk_modulus(trial.history.reference_filling_factor, kSio2));
     history = u.history;
     EXPECT_LT(history.critical_tension, history.reference_filling_factor);
     EXPECT_GT(history.critical_compression, history.reference_filling_factor);

@@ -139,10 +139,15 @@ double elastic_pressure(double phi, double reference, const MaterialParameters& 
 
 // ∫ p_el(φ) dV per unit mass with V = 1/(ρ_s φ): K(φ0′)/ρ_s ∫ (1/(φ0′ x) − 1/x²) dx.
 double elastic_energy_per_mass(double phi, double reference, const MaterialParameters& m) {
+  return elastic_energy_per_mass(phi, reference, bulk_modulus(reference, m), m);
+}
+
+double elastic_energy_per_mass(double phi, double reference, double reference_bulk_modulus,
+                               const MaterialParameters& m) {
   const double strain = (phi - reference) / reference;
   // log1p and the grouped 1/φ − 1/φ0′ keep the O(strain²) result accurate.
   const double bracket = (std::log1p(strain) - strain / (1.0 + strain)) / reference;
-  return bulk_modulus(reference, m) / m.matrix_density_kgpm3 * bracket;
+  return reference_bulk_modulus / m.matrix_density_kgpm3 * bracket;
 }
 
 // docs/model.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′, φc− solves p_el(φ) = T(φ) below it. Both
@@ -219,6 +224,7 @@ CompactionLimit compaction_limit(const MaterialParameters& m) {
   limit.branch = branch_history(reference_filling_factor_through(lo, limit.pressure, m), m);
   // Tangent to the convex Σ, the branch lies below Σ everywhere: it never meets it again.
   limit.branch.critical_compression = std::numeric_limits<double>::infinity();
+  limit.branch_bulk_modulus = bulk_modulus(limit.branch.reference_filling_factor, m);
   return limit;
 }
 
@@ -239,11 +245,13 @@ std::optional<PorosityUpdate> plastic_update(double phi, double pressure, Porosi
                                              const MaterialParameters& m, bool reset_history) {
   const double reference = reference_filling_factor_through(phi, pressure, m);
   if (!std::isfinite(reference)) return std::nullopt;
-  if (!reset_history) return PorosityUpdate{pressure, history, regime};
+  if (!reset_history)
+    return PorosityUpdate{pressure, history, regime,
+                          bulk_modulus(history.reference_filling_factor, m)};
   PorosityHistory reset = branch_history(reference, m);
   (regime == PorosityRegime::plastic_compaction ? reset.critical_compression
                                                 : reset.critical_tension) = phi;
-  return PorosityUpdate{pressure, reset, regime};
+  return PorosityUpdate{pressure, reset, regime, bulk_modulus(reference, m)};
 }
 
 }  // namespace
@@ -260,8 +268,9 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
                                PorosityRegime::plastic_compaction, history, m, reset_history);
     } else if (history.critical_compression < limit.filling_factor) {
       // The path runs along Σ to φ_t and on along the densest branch.
-      return {elastic_pressure(phi, limit.branch.reference_filling_factor, m), limit.branch,
-              PorosityRegime::plastic_compaction};
+      const double reference = limit.branch.reference_filling_factor;
+      return {limit.branch_bulk_modulus * (phi / reference - 1.0), limit.branch,
+              PorosityRegime::plastic_compaction, limit.branch_bulk_modulus};
     }
     // A branch that meets Σ only beyond φ_t (reached through tension resets): Σ is stiffer than
     // it there, so the trial pressure stays below Σ: elastic.
@@ -270,8 +279,10 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
                              history, m, reset_history);
   }
   if (plastic) return *plastic;
-  return {elastic_pressure(phi, history.reference_filling_factor, m), history,
-          PorosityRegime::elastic};
+  // docs/model.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1), as elastic_pressure.
+  const double reference = history.reference_filling_factor;
+  const double modulus = bulk_modulus(reference, m);
+  return {modulus * (phi / reference - 1.0), history, PorosityRegime::elastic, modulus};
 }
 
 }  // namespace fourpop

@@ -34,10 +34,18 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   if (start) {
     const double mass = p.mass[i], rho0 = start->density[i];
     const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
+    // K(φ0′) of the end branch comes with the update; the start branch is the same one unless
+    // the update reset it.
+    const double start_reference = history.reference_filling_factor;
+    const double end_reference = update.history.reference_filling_factor;
+    const double start_modulus = end_reference == start_reference
+                                     ? update.reference_bulk_modulus
+                                     : bulk_modulus(start_reference, material);
     const double stored_change =
-        mass * (elastic_energy_per_mass(phi, update.history.reference_filling_factor, material) -
-                elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3,
-                                        history.reference_filling_factor, material));
+        mass *
+        (elastic_energy_per_mass(phi, end_reference, update.reference_bulk_modulus, material) -
+         elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3, start_reference,
+                                 start_modulus, material));
     switch (update.regime) {
       case PorosityRegime::plastic_compaction:
         lost.compaction_j = work - stored_change;

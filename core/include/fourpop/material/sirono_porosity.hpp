@@ -45,6 +45,9 @@ double elastic_pressure(double filling_factor, double reference_filling_factor,
 // ∫ p_el dV along the branch from φ0′, = K(φ0′)/ρ_s [ln(φ/φ0′)/φ0′ + 1/φ − 1/φ0′] ≥ 0.
 double elastic_energy_per_mass(double filling_factor, double reference_filling_factor,
                                const MaterialParameters& m);
+// The same with K(φ0′) given (a PorosityUpdate carries it), saving its exp and log.
+double elastic_energy_per_mass(double filling_factor, double reference_filling_factor,
+                               double reference_bulk_modulus, const MaterialParameters& m);
 
 // φc± of the branch through φ0′ (both recomputed together, docs/model.md §3).
 PorosityHistory branch_history(double reference_filling_factor, const MaterialParameters& m);
@@ -63,9 +66,10 @@ double reference_filling_factor_through(double filling_factor, double pressure,
 // is the densest one compaction can reach; loading beyond φ_t continues elastically on it, across
 // φ_max, so p stays continuous, non-decreasing and finite (≈ 0.56 and 20 kPa for the SiO2 dust).
 struct CompactionLimit {
-  double filling_factor;   // φ_t, 1
-  double pressure;         // Σ(φ_t), Pa
-  PorosityHistory branch;  // the branch through (φ_t, Σ(φ_t)); its φc+ is +∞
+  double filling_factor;       // φ_t, 1
+  double pressure;             // Σ(φ_t), Pa
+  PorosityHistory branch;      // the branch through (φ_t, Σ(φ_t)); its φc+ is +∞
+  double branch_bulk_modulus;  // K(φ0′) of that branch, Pa
 };
 
 // φ_t and its branch, found by bisection on dΣ/dφ − K(φ0′)/φ0′ (once per run: it costs a few
@@ -81,6 +85,7 @@ struct PorosityUpdate {
   double pressure;          // Pa
   PorosityHistory history;  // the history to commit if the step is accepted
   PorosityRegime regime;
+  double reference_bulk_modulus;  // K(φ0′) of that history's branch, Pa
 };
 
 // docs/model.md §3, the porosity EOS with history: pressure at φ and the (possibly reset) history.
