@@ -241,13 +241,11 @@ namespace {
 // while T rises, so the crossing is exact (a search could miss the narrow window above Σ next to
 // φ_t). Empty where the implicit reset has no root.
 std::optional<PorosityUpdate> plastic_update(double phi, double pressure, PorosityRegime regime,
-                                             const PorosityHistory& history,
+                                             const PorosityHistory& history, double history_modulus,
                                              const MaterialParameters& m, bool reset_history) {
   const double reference = reference_filling_factor_through(phi, pressure, m);
   if (!std::isfinite(reference)) return std::nullopt;
-  if (!reset_history)
-    return PorosityUpdate{pressure, history, regime,
-                          bulk_modulus(history.reference_filling_factor, m)};
+  if (!reset_history) return PorosityUpdate{pressure, history, regime, history_modulus};
   PorosityHistory reset = branch_history(reference, m);
   (regime == PorosityRegime::plastic_compaction ? reset.critical_compression
                                                 : reset.critical_tension) = phi;
@@ -261,11 +259,19 @@ std::optional<PorosityUpdate> plastic_update(double phi, double pressure, Porosi
 PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
                                const MaterialParameters& m, const CompactionLimit& limit,
                                bool reset_history) {
+  return update_porosity(phi, history, bulk_modulus(history.reference_filling_factor, m), m, limit,
+                         reset_history);
+}
+
+PorosityUpdate update_porosity(double phi, const PorosityHistory& history, double history_modulus,
+                               const MaterialParameters& m, const CompactionLimit& limit,
+                               bool reset_history) {
   std::optional<PorosityUpdate> plastic;
   if (phi > history.critical_compression) {
     if (phi <= limit.filling_factor) {
-      plastic = plastic_update(phi, compressive_strength(phi, m),
-                               PorosityRegime::plastic_compaction, history, m, reset_history);
+      plastic =
+          plastic_update(phi, compressive_strength(phi, m), PorosityRegime::plastic_compaction,
+                         history, history_modulus, m, reset_history);
     } else if (history.critical_compression < limit.filling_factor) {
       // The path runs along Σ to φ_t and on along the densest branch.
       const double reference = limit.branch.reference_filling_factor;
@@ -276,13 +282,13 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history,
     // it there, so the trial pressure stays below Σ: elastic.
   } else if (phi < history.critical_tension) {
     plastic = plastic_update(phi, tensile_strength(phi, m), PorosityRegime::plastic_expansion,
-                             history, m, reset_history);
+                             history, history_modulus, m, reset_history);
   }
   if (plastic) return *plastic;
   // docs/model.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1), as elastic_pressure.
   const double reference = history.reference_filling_factor;
-  const double modulus = bulk_modulus(reference, m);
-  return {modulus * (phi / reference - 1.0), history, PorosityRegime::elastic, modulus};
+  return {history_modulus * (phi / reference - 1.0), history, PorosityRegime::elastic,
+          history_modulus};
 }
 
 }  // namespace fourpop

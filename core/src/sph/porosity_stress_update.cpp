@@ -19,7 +19,8 @@ constexpr std::size_t kChunk = 512;
 // Particle i's update: the EOS with history, then the von Mises limit. Returns its energy
 // channels when `start` is given (a committed update), else zeros.
 MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const MaterialUpdate& model,
-                                    bool commit_history, const StepStart* start) {
+                                    bool commit_history, BranchModulusCache* cache,
+                                    const StepStart* start) {
   MaterialDissipation lost;
   const MaterialParameters& material = model.parameters;
   const double rho = p.density[i];
@@ -29,23 +30,27 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   const double phi = rho / material.matrix_density_kgpm3;
   const PorosityHistory history{p.reference_filling_factor[i], p.critical_compression[i],
                                 p.critical_tension[i]};
+  double modulus;  // K(φ0′) of the particle's branch
+  if (cache && cache->reference_filling_factor[i] == history.reference_filling_factor) {
+    modulus = cache->bulk_modulus[i];
+  } else {
+    modulus = bulk_modulus(history.reference_filling_factor, material);
+    if (cache) {
+      cache->reference_filling_factor[i] = history.reference_filling_factor;
+      cache->bulk_modulus[i] = modulus;
+    }
+  }
   const PorosityUpdate update =
-      update_porosity(phi, history, material, model.compaction, commit_history);
+      update_porosity(phi, history, modulus, material, model.compaction, commit_history);
   if (start) {
     const double mass = p.mass[i], rho0 = start->density[i];
     const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
-    // K(φ0′) of the end branch comes with the update; the start branch is the same one unless
-    // the update reset it.
-    const double start_reference = history.reference_filling_factor;
-    const double end_reference = update.history.reference_filling_factor;
-    const double start_modulus = end_reference == start_reference
-                                     ? update.reference_bulk_modulus
-                                     : bulk_modulus(start_reference, material);
+    // K(φ0′) of the end branch comes with the update.
     const double stored_change =
-        mass *
-        (elastic_energy_per_mass(phi, end_reference, update.reference_bulk_modulus, material) -
-         elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3, start_reference,
-                                 start_modulus, material));
+        mass * (elastic_energy_per_mass(phi, update.history.reference_filling_factor,
+                                        update.reference_bulk_modulus, material) -
+                elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3,
+                                        history.reference_filling_factor, modulus, material));
     switch (update.regime) {
       case PorosityRegime::plastic_compaction:
         lost.compaction_j = work - stored_change;
@@ -84,9 +89,13 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
 
 void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
-                               int threads, const StepStart* start,
+                               int threads, BranchModulusCache* cache, const StepStart* start,
                                MaterialDissipation* dissipation) {
   const std::size_t n = p.size();
+  if (cache && cache->reference_filling_factor.size() != n) {
+    cache->reference_filling_factor.assign(n, std::nan(""));  // equal to no φ0′
+    cache->bulk_modulus.assign(n, 0.0);
+  }
   const bool account = commit_history && start && dissipation;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<MaterialDissipation> chunk_sums(account ? chunks : 0);
@@ -95,7 +104,7 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
     MaterialDissipation sums;
     for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i)
       if (prescribed.empty() || !prescribed[i])
-        sums += update_particle(p, i, model, commit_history, account ? start : nullptr);
+        sums += update_particle(p, i, model, commit_history, cache, account ? start : nullptr);
     if (account) chunk_sums[c] = sums;
   }
   for (const MaterialDissipation& sums : chunk_sums) *dissipation += sums;

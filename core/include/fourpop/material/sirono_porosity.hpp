@@ -102,5 +102,10 @@ struct PorosityUpdate {
 PorosityUpdate update_porosity(double filling_factor, const PorosityHistory& history,
                                const MaterialParameters& m, const CompactionLimit& limit,
                                bool reset_history = true);
+// The same with K(φ0′) of `history` given (it costs an exp and a log; the per-particle update
+// remembers it while a particle stays on its branch).
+PorosityUpdate update_porosity(double filling_factor, const PorosityHistory& history,
+                               double reference_bulk_modulus, const MaterialParameters& m,
+                               const CompactionLimit& limit, bool reset_history = true);
 
 }  // namespace fourpop

@@ -3,6 +3,7 @@
 // the porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
@@ -46,13 +47,23 @@ struct StepStart {
 // particle's branch) plus shear V S:S/(4μ) = V J2/(2μ).
 double stored_elastic_energy(const ParticleSet& particles, const MaterialParameters& material);
 
+// K(φ0′) per particle with the φ0′ it was computed for. An elastic particle keeps its branch for
+// many steps, and K costs an exp and a log at each of its two updates per step. An entry is used
+// only where its φ0′ equals the particle's (K is a function of φ0′ alone), so it stays right
+// through re-sorts, resets, rejected steps and removals; a stale entry is recomputed.
+struct BranchModulusCache {
+  std::vector<double> reference_filling_factor, bulk_modulus;
+};
+
 // Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±)
 // is written back only when `commit_history` is true: trial stages of a step pass false, so a
 // rejected or predicted state never changes it (docs/model.md §3).
 // With `start` and `dissipation` on a committing update, the energy it dissipated is added.
+// `cache` (may be null) remembers K(φ0′) between calls; the results are the same without it.
 void update_pressure_and_yield(ParticleSet& particles, const MaterialUpdate& material,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
-                               int threads, const StepStart* start = nullptr,
+                               int threads, BranchModulusCache* cache = nullptr,
+                               const StepStart* start = nullptr,
                                MaterialDissipation* dissipation = nullptr);
 
 }  // namespace fourpop
