@@ -150,48 +150,60 @@ double elastic_energy_per_mass(double phi, double reference, double reference_bu
   return reference_bulk_modulus / m.matrix_density_kgpm3 * bracket;
 }
 
-// docs/model.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′, φc− solves p_el(φ) = T(φ) below it. Both
-// are recomputed together for every branch.
-PorosityHistory branch_history(double reference, const MaterialParameters& m) {
-  PorosityHistory history{reference, std::numeric_limits<double>::infinity(), 0.0};
-  const double k = bulk_modulus(reference, m);
+namespace {
+
+// docs/model.md §3: φc+ solves p_el(φ) = Σ(φ) above φ0′ on the branch through φ0′ with modulus
+// k = K(φ0′); +∞ where the branch never meets Σ below φ_max.
+double branch_critical_compression(double reference, double k, const MaterialParameters& m) {
+  if (!(reference < m.filling_factor_max)) return std::numeric_limits<double>::infinity();
   const double elastic_slope = k / reference;
+  auto excess = [&](double phi) {
+    return std::pair{k * (phi / reference - 1.0) - compressive_strength(phi, m),
+                     elastic_slope - compressive_strength_slope(phi, m)};
+  };
+  const double first_order = reference * compressive_strength(reference, m) / k;
+  // Σ is infinite at φ_max: stop just short of it so the bracket test stays finite.
+  const double limit = std::nextafter(m.filling_factor_max, 0.0);
+  auto [lo, hi] = bracket_first_crossing(excess, reference, 0.5 * first_order, limit);
+  if (!std::isfinite(lo)) return std::numeric_limits<double>::infinity();
+  return safeguarded_newton(excess, lo, hi, reference + first_order);
+}
 
-  if (reference < m.filling_factor_max) {
-    auto excess = [&](double phi) {
-      return std::pair{k * (phi / reference - 1.0) - compressive_strength(phi, m),
-                       elastic_slope - compressive_strength_slope(phi, m)};
-    };
-    const double first_order = reference * compressive_strength(reference, m) / k;
-    // Σ is infinite at φ_max: stop just short of it so the bracket test stays finite.
-    const double limit = std::nextafter(m.filling_factor_max, 0.0);
-    auto [lo, hi] = bracket_first_crossing(excess, reference, 0.5 * first_order, limit);
-    if (std::isfinite(lo))
-      history.critical_compression = safeguarded_newton(excess, lo, hi, reference + first_order);
-  }
-
+// φc− solves p_el(φ) = T(φ) below φ0′; 0 where the branch never meets T.
+double branch_critical_tension(double reference, double k, const MaterialParameters& m) {
+  const double elastic_slope = k / reference;
   auto shortfall = [&](double phi) {
     return std::pair{k * (phi / reference - 1.0) - tensile_strength(phi, m),
                      elastic_slope - tensile_strength(phi, m) * m.tensile_strength_slope * kLn10};
   };
   const double first_order = reference * -tensile_strength(reference, m) / k;
   auto [lo, hi] = bracket_first_crossing(shortfall, reference, -0.5 * first_order, 0.0);
-  if (std::isfinite(lo))
-    history.critical_tension = safeguarded_newton(shortfall, lo, hi, reference - first_order);
-  return history;
+  if (!std::isfinite(lo)) return 0.0;
+  return safeguarded_newton(shortfall, lo, hi, reference - first_order);
 }
 
-// docs/model.md §3, the implicit reset: K(φ0′)(φ/φ0′ − 1) = p solved for φ0′.
-double reference_filling_factor_through(double phi, double pressure, const MaterialParameters& m) {
-  if (pressure == 0) return phi;
+// p_el − p as a function of x = φ0′ for the branches through φ, scale (φ x^(γ−1) − x^γ) − p,
+// and its slope: the residual of the implicit reset (docs/model.md §3).
+auto reset_residual(double phi, double pressure, const MaterialParameters& m) {
   const double gamma = m.bulk_modulus_exponent;
   const double scale = m.bulk_modulus_rbd_pa / power(m.filling_factor_rbd, gamma);
-  // p_el as a function of x = φ0′: scale (φ x^(γ−1) − x^γ).
-  auto residual = [&](double x) {
+  return [=](double x) {
     const double x_gm2 = power(x, gamma - 2);
     return std::pair{scale * x_gm2 * x * (phi - x) - pressure,
                      scale * x_gm2 * ((gamma - 1) * phi - gamma * x)};
   };
+}
+
+// The reset's bracket [lo, hi] and its first-order guess; lo is NaN where no branch passes
+// through (φ, p).
+struct ResetBracket {
+  double lo, hi, guess;
+};
+
+template <class Residual>
+ResetBracket reset_bracket(double phi, double pressure, const Residual& residual,
+                           const MaterialParameters& m) {
+  const double gamma = m.bulk_modulus_exponent;
   // Evaluating K at φ (the explicit form) is the first-order guess, accurate to the elastic
   // window (< 1 %); Newton refines it.
   const double guess = phi / (1.0 + pressure / bulk_modulus(phi, m));
@@ -199,8 +211,31 @@ double reference_filling_factor_through(double phi, double pressure, const Mater
   // Compression: the branch family peaks at x = φ(γ−1)/γ, the stiffest branch through φ.
   const double limit = pressure > 0 ? (gamma > 1 ? phi * (gamma - 1) / gamma : 0.0) : 1.0;
   auto [lo, hi] = bracket_first_crossing(residual, phi, first_step, limit);
-  if (!std::isfinite(lo)) return std::nan("");
-  return safeguarded_newton(residual, lo, hi, guess);
+  return {lo, hi, guess};
+}
+
+// Whether some branch passes through (φ, p): the reset's bracket exists (its root then does).
+bool reset_exists(double phi, double pressure, const MaterialParameters& m) {
+  if (pressure == 0) return true;
+  return std::isfinite(reset_bracket(phi, pressure, reset_residual(phi, pressure, m), m).lo);
+}
+
+}  // namespace
+
+// docs/model.md §3: φc+ and φc− of the branch through φ0′, both recomputed together.
+PorosityHistory branch_history(double reference, const MaterialParameters& m) {
+  const double k = bulk_modulus(reference, m);
+  return {reference, branch_critical_compression(reference, k, m),
+          branch_critical_tension(reference, k, m)};
+}
+
+// docs/model.md §3, the implicit reset: K(φ0′)(φ/φ0′ − 1) = p solved for φ0′.
+double reference_filling_factor_through(double phi, double pressure, const MaterialParameters& m) {
+  if (pressure == 0) return phi;
+  const auto residual = reset_residual(phi, pressure, m);
+  const ResetBracket bracket = reset_bracket(phi, pressure, residual, m);
+  if (!std::isfinite(bracket.lo)) return std::nan("");
+  return safeguarded_newton(residual, bracket.lo, bracket.hi, bracket.guess);
 }
 
 // docs/model.md §3, the dense end: φ_t solves dΣ/dφ = K(φ0′)/φ0′ on Σ. Below φ_t Σ is the softer of
@@ -243,13 +278,21 @@ namespace {
 std::optional<PorosityUpdate> plastic_update(double phi, double pressure, PorosityRegime regime,
                                              const PorosityHistory& history, double history_modulus,
                                              const MaterialParameters& m, bool reset_history) {
+  // Without the reset only its existence decides the regime: the bracket, no root.
+  if (!reset_history) {
+    if (!reset_exists(phi, pressure, m)) return std::nullopt;
+    return PorosityUpdate{pressure, history, regime, history_modulus};
+  }
   const double reference = reference_filling_factor_through(phi, pressure, m);
   if (!std::isfinite(reference)) return std::nullopt;
-  if (!reset_history) return PorosityUpdate{pressure, history, regime, history_modulus};
-  PorosityHistory reset = branch_history(reference, m);
-  (regime == PorosityRegime::plastic_compaction ? reset.critical_compression
-                                                : reset.critical_tension) = phi;
-  return PorosityUpdate{pressure, reset, regime, bulk_modulus(reference, m)};
+  // The new branch meets the curve it was reset on at φ itself: only the other crossing is
+  // searched.
+  const double k = bulk_modulus(reference, m);
+  const PorosityHistory reset =
+      regime == PorosityRegime::plastic_compaction
+          ? PorosityHistory{reference, phi, branch_critical_tension(reference, k, m)}
+          : PorosityHistory{reference, branch_critical_compression(reference, k, m), phi};
+  return PorosityUpdate{pressure, reset, regime, k};
 }
 
 }  // namespace
