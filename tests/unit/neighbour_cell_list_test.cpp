@@ -112,6 +112,29 @@ TEST(CellList, WithASkinAndClampedCoordinates) {
   }
 }
 
+// The integrator's pruned list: the entries of a list with a wide skin that are within a
+// narrower one now are the list the narrower skin gives, in the same order, for any thread count.
+TEST(NeighbourList, PruneKeepsExactlyThePairsWithinTheNarrowerSkin) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0, 0.03), hs(0.0015, 0.002);
+  Points p;
+  for (int i = 0; i < 3000; ++i) p.add(u(rng), u(rng), u(rng), hs(rng));
+  const double support = 2.0, wide = 0.0008, narrow = 0.0001;
+  const double max_h = *std::max_element(p.h.begin(), p.h.end());
+  CellList cells;
+  cells.build(p.x, p.y, p.z, support * max_h + wide);
+  NeighbourList verlet, direct;
+  cells.neighbours(p.x, p.y, p.z, p.h, support, 1, verlet, wide);
+  cells.neighbours(p.x, p.y, p.z, p.h, support, 1, direct, narrow);
+  ASSERT_LT(direct.interactions(), verlet.interactions());
+  for (int threads : {1, 2, 3}) {
+    NeighbourList pruned;
+    prune(verlet, p.x, p.y, p.z, p.h, support, narrow, threads, pruned);
+    EXPECT_EQ(pruned.offsets, direct.offsets);
+    EXPECT_EQ(pruned.neighbours, direct.neighbours);
+  }
+}
+
 TEST(CellList, SameListForAnyThreadCount) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 0.04);

@@ -67,9 +67,9 @@ struct PassInput {
 // lanes, so that the SIMD loop reads each field of all its lanes with unit-stride loads instead
 // of gathering it lane by lane. A row's last block is padded with the index of a sentinel record
 // (far away, massless: every term it forms is exactly zero), so no scalar remainder runs, and
-// each lane sums the same entries for every vector width. 16 lanes (two AVX-512 vectors) give
-// the out-of-order core two independent sqrt/division chains: 5 % faster than 8 (measured).
-constexpr std::size_t kBlock = 16;
+// each lane sums the same entries for every vector width. 8 lanes (one AVX-512 vector): on the
+// pruned list (~52 entries a row) 16 measured no faster, having more padding to evaluate.
+constexpr std::size_t kBlock = 8;
 constexpr std::size_t kFields = sizeof(PairInput) / sizeof(double);
 struct alignas(64) PairBlock {
   double f[kFields][kBlock];

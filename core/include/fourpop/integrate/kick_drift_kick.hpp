@@ -100,6 +100,11 @@ class KickDriftKick {
   // set was re-sorted). 0.1 lists ~1.4× the interacting pairs (the extra ones add nothing: r < 2h̄
   // in the loops) and lets the list live ~25 steps at 1 m/s (docs/numerics.md, "Verlet list").
   static constexpr double kSkinFraction = 0.1;
+  // The pruned list's skin, as the same fraction: the pair pass runs on the entries of the
+  // Verlet list within 2h̄ + this skin, refiltered when some particle has moved half of it since
+  // (docs/numerics.md, "Verlet list"). Fewer skin pairs per pass, at a filter over the Verlet
+  // list each time the pruned list expires.
+  static constexpr double kPrunedSkinFraction = 0.01;
 
   KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                 const Numerics& numerics, StepperOptions options = {});
@@ -126,8 +131,8 @@ class KickDriftKick {
   int threads() const noexcept { return threads_; }
   // Threads used for the current particle count.
   int team() const noexcept { return p_.size() < kSerialBelow ? 1 : threads_; }
-  // The HALF Verlet list of the last evaluation: row i holds the j > i that were within
-  // 2h̄ + skin at its last build (test r < 2h̄ for the interacting pairs).
+  // The full Verlet list of the last evaluation: row i holds every j that was within 2h̄ + skin
+  // at its last build (test r < 2h̄ for the interacting pairs).
   const NeighbourList& neighbour_list() const noexcept { return list_; }
   std::uint64_t neighbour_list_builds() const noexcept { return list_builds_; }
   const SphRates& rates() const noexcept { return rates_; }
@@ -138,7 +143,9 @@ class KickDriftKick {
 
  private:
   void evaluate_rates(SphRates& out);
-  bool list_outlived() const;
+  // The largest displacement since (x0, y0, z0), less the common shift of all particles.
+  double largest_displacement(const std::vector<double>& x0, const std::vector<double>& y0,
+                              const std::vector<double>& z0) const;
   void resort();
   void save_start();
   void restore_start();
@@ -161,6 +168,10 @@ class KickDriftKick {
   bool list_valid_ = false;
   double skin_ = 0;
   std::vector<double> list_x_, list_y_, list_z_;  // positions at the list's build
+  NeighbourList pruned_;  // the entries of list_ within 2h̄ + pruned_skin_ at the prune
+  bool pruned_valid_ = false;
+  double pruned_skin_ = 0;
+  std::vector<double> pruned_x_, pruned_y_, pruned_z_;  // positions at the prune
   std::uint64_t list_builds_ = 0;
   SphWorkspace work_;
   SphRates rates_;  // at the start of the step

@@ -20,4 +20,12 @@ struct NeighbourList {
   }
 };
 
+// The entries of `list` whose pair is now within support_factor · (h_i + h_j)/2 + skin, in their
+// order: the integrator's pruned list, taken from its Verlet list with a smaller skin
+// (docs/numerics.md, "Verlet list"). Rows are filtered in parallel on `threads` threads; the
+// result is the same for every thread count.
+void prune(const NeighbourList& list, std::span<const double> x, std::span<const double> y,
+           std::span<const double> z, std::span<const double> h, double support_factor, double skin,
+           int threads, NeighbourList& out);
+
 }  // namespace fourpop
