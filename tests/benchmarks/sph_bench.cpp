@@ -76,7 +76,7 @@ void BM_PaperGeometryStep(benchmark::State& state) {
       double(stepper.neighbour_list_builds() - builds_before) / steps;
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(double(particle_steps), benchmark::Counter::kIsRate);
-  // Per entry of the integrator's Verlet list (skin pairs included).
+  // Per entry of the list the pair pass ran on (the pruned list: its skin pairs included).
   state.counters["ns_per_list_entry"] =
       1e9 * total / double(after.interactions - before.interactions);
   state.counters["list_entries_per_particle"] =

@@ -114,6 +114,7 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
     const bool have_pruned = have_list && pruned_valid_ && pruned_x_.size() == n;
     const bool pruned_outlived =
         !have_pruned || !(2 * largest_displacement(pruned_x_, pruned_y_, pruned_z_) < pruned_skin_);
+    if (have_list && list_uses_ > 0) pair_drift_ = since_build / double(list_uses_);
     if (!(since_build < skin_) || (pruned_outlived && !(since_build < skin_ - pruned_skin_))) {
       const double support = support_factor_ * largest_smoothing_length(p_);
       skin_ = kSkinFraction * support;
@@ -123,25 +124,33 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
                         skin_);
       list_x_ = p_.x, list_y_ = p_.y, list_z_ = p_.z;
       list_valid_ = true;
+      list_uses_ = 0;
       ++list_builds_;
       pruned_valid_ = false;
     }
-    if (!pruned_valid_ || pruned_outlived) {
+    ++list_uses_;
+    // A new pruned list, where the recent drift lets it serve enough evaluations; else the
+    // pass runs on the Verlet list itself (a fast approach).
+    if ((!pruned_valid_ || pruned_outlived) &&
+        (pair_drift_ == 0 || pruned_skin_ > kPrunedListMinUses * pair_drift_)) {
       prune(list_, p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, pruned_skin_, team(),
             pruned_);
       pruned_x_ = p_.x, pruned_y_ = p_.y, pruned_z_ = p_.z;
       pruned_valid_ = true;
+    } else if (pruned_outlived) {
+      pruned_valid_ = false;
     }
   }
   times_.neighbours_s += seconds_since(start);
 
   start = Clock::now();
-  solid_body_rates(p_, material_.parameters, pruned_, support_factor_, sph_, options_.prescribed,
+  const NeighbourList& pairs = pruned_valid_ || n == 0 ? pruned_ : list_;
+  solid_body_rates(p_, material_.parameters, pairs, support_factor_, sph_, options_.prescribed,
                    team(), work_, out);
   times_.forces_s += seconds_since(start);
   times_.evaluations += 1;
   times_.particle_evaluations += n;
-  times_.interactions += pruned_.interactions();
+  times_.interactions += pairs.interactions();
 }
 
 void KickDriftKick::resort() {

@@ -9,8 +9,8 @@
 namespace fourpop {
 
 void prune(const NeighbourList& list, std::span<const double> x, std::span<const double> y,
-           std::span<const double> z, std::span<const double> h, double support_factor,
-           double skin, int threads, NeighbourList& out) {
+           std::span<const double> z, std::span<const double> h, double support_factor, double skin,
+           int threads, NeighbourList& out) {
   const std::size_t n = list.particles();
   const double half_support = 0.5 * support_factor;
   out.offsets.assign(n + 1, 0);

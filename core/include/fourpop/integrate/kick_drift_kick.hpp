@@ -102,9 +102,11 @@ class KickDriftKick {
   static constexpr double kSkinFraction = 0.1;
   // The pruned list's skin, as the same fraction: the pair pass runs on the entries of the
   // Verlet list within 2h̄ + this skin, refiltered when some particle has moved half of it since
-  // (docs/numerics.md, "Verlet list"). Fewer skin pairs per pass, at a filter over the Verlet
-  // list each time the pruned list expires.
-  static constexpr double kPrunedSkinFraction = 0.01;
+  // (docs/numerics.md, "Pruned list"). Fewer skin pairs per pass, at a filter over the Verlet
+  // list each time the pruned list expires: worth it only when a pruned list serves at least
+  // kPrunedListMinUses evaluations, as the particles' recent displacements predict.
+  static constexpr double kPrunedSkinFraction = 0.015;
+  static constexpr double kPrunedListMinUses = 3;
 
   KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                 const Numerics& numerics, StepperOptions options = {});
@@ -171,6 +173,10 @@ class KickDriftKick {
   NeighbourList pruned_;  // the entries of list_ within 2h̄ + pruned_skin_ at the prune
   bool pruned_valid_ = false;
   double pruned_skin_ = 0;
+  // Evaluations since the Verlet list's build, and the largest pair displacement per evaluation
+  // over that list's life (m): what predicts a pruned list's life.
+  std::uint64_t list_uses_ = 0;
+  double pair_drift_ = 0;
   std::vector<double> pruned_x_, pruned_y_, pruned_z_;  // positions at the prune
   std::uint64_t list_builds_ = 0;
   SphWorkspace work_;
