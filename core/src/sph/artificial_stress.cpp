@@ -1,27 +1,62 @@
 #include "fourpop/sph/artificial_stress.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace fourpop {
 
+namespace {
+
+// (σ − a I)(σ − b I) = σ² − (a + b) σ + a b I: a polynomial in σ, so symmetric.
+SymmetricTensor3 product_of_shifts(const SymmetricTensor3& s, double a, double b) {
+  const double sum = a + b, prod = a * b;
+  return {s.xx * s.xx + s.xy * s.xy + s.xz * s.xz - sum * s.xx + prod,
+          s.xy * s.xy + s.yy * s.yy + s.yz * s.yz - sum * s.yy + prod,
+          s.xz * s.xz + s.yz * s.yz + s.zz * s.zz - sum * s.zz + prod,
+          s.xx * s.xy + s.xy * s.yy + s.xz * s.yz - sum * s.xy,
+          s.xx * s.xz + s.xy * s.yz + s.xz * s.zz - sum * s.xz,
+          s.xy * s.xz + s.yy * s.yz + s.yz * s.zz - sum * s.yz};
+}
+
+}  // namespace
+
+// R = Σ_a R_a P_a over the principal stresses σ_a > 0, with the spectral projectors
+// P_a = Π_{b≠a} (σ − σ_b I)/(σ_a − σ_b), so no eigenvectors are needed. The eigenvalues are the
+// trigonometric solution of the characteristic cubic (Smith 1961). Where one principal stress
+// is tensile, R = R_1 P_1; where two are, R = −(ε/ρ²)(σ − σ_3 P_3); where all are, R = −(ε/ρ²) σ.
+// Each projector is weighted by a principal stress no larger than its denominators' gaps
+// (σ_1 ≤ σ_1 − σ_2 when σ_2 ≤ 0, and likewise for P_3), so near-equal principal stresses cost
+// no accuracy: R is exact to round-off of |σ| ε/ρ².
 SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, double epsilon) {
-  Eigen::Matrix3d sigma;
-  sigma << s.xx, s.xy, s.xz, s.xy, s.yy, s.yz, s.xz, s.yz, s.zz;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(sigma);
-  const Eigen::Vector3d principal = solver.eigenvalues();
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  bool tensile = false;
   const double scale = -epsilon / (density * density);
-  for (int a = 0; a < 3; ++a)
-    if (principal[a] > 0) {
-      r[a] = scale * principal[a];
-      tensile = true;
-    }
-  if (!tensile) return {};
-  const Eigen::Matrix3d& q = solver.eigenvectors();
-  const Eigen::Matrix3d out = q * r.asDiagonal() * q.transpose();
-  return {out(0, 0), out(1, 1), out(2, 2), out(0, 1), out(0, 2), out(1, 2)};
+  const double mean = s.trace() / 3;
+  const double dxx = s.xx - mean, dyy = s.yy - mean, dzz = s.zz - mean;
+  const double off = s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
+  const double p2 = (dxx * dxx + dyy * dyy + dzz * dzz + 2 * off) / 6;
+  if (!(p2 > 0))
+    return mean > 0 ? SymmetricTensor3{scale * mean, scale * mean, scale * mean, 0, 0, 0}
+                    : SymmetricTensor3{};
+  const double p = std::sqrt(p2);
+  // det(σ − mean I) / (2 p³), in [−1, 1] up to round-off.
+  const double det = dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) +
+                     s.xz * (s.xy * s.yz - dyy * s.xz);
+  const double r = std::clamp(det / (2 * p2 * p), -1.0, 1.0);
+  const double angle = std::acos(r) / 3;
+  const double s1 = mean + 2 * p * std::cos(angle);  // σ_1 ≥ σ_2 ≥ σ_3
+  const double s3 = mean + 2 * p * std::cos(angle + 2 * std::numbers::pi / 3);
+  const double s2 = 3 * mean - s1 - s3;
+  if (!(s1 > 0)) return {};
+  if (s3 > 0) return s * scale;
+  if (!(s2 > 0)) {
+    const double weight = scale * s1 / ((s1 - s2) * (s1 - s3));
+    return product_of_shifts(s, s2, s3) * weight;
+  }
+  const double weight = s3 / ((s3 - s1) * (s3 - s2));
+  const SymmetricTensor3 p3 = product_of_shifts(s, s1, s2);
+  return SymmetricTensor3{s.xx - weight * p3.xx, s.yy - weight * p3.yy, s.zz - weight * p3.zz,
+                          s.xy - weight * p3.xy, s.xz - weight * p3.xz, s.yz - weight * p3.yz} *
+         scale;
 }
 
 }  // namespace fourpop
