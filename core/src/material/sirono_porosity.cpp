@@ -109,7 +109,8 @@ double tensile_strength(double phi, const MaterialParameters& m) {
 }
 
 bool at_tensile_yield(double pressure, double filling_factor, const MaterialParameters& m) {
-  const double t = tensile_strength(filling_factor, m);  // < 0
+  if (!(pressure < 0)) return false;  // T < 0: no exp for a particle in compression
+  const double t = tensile_strength(filling_factor, m);
   return pressure <= t * (1 - 1e-9);
 }
 
