@@ -115,7 +115,11 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
     const bool pruned_outlived =
         !have_pruned || !(2 * largest_displacement(pruned_x_, pruned_y_, pruned_z_) < pruned_skin_);
     if (have_list && list_uses_ > 0) pair_drift_ = since_build / double(list_uses_);
-    if (!(since_build < skin_) || (pruned_outlived && !(since_build < skin_ - pruned_skin_))) {
+    // A new pruned list only where the recent drift lets it serve enough evaluations; else the
+    // pass runs on the Verlet list itself (a fast approach).
+    const bool prune_pays = pair_drift_ == 0 || pruned_skin_ > kPrunedListMinUses * pair_drift_;
+    if (!(since_build < skin_) ||
+        (pruned_outlived && prune_pays && !(since_build < skin_ - pruned_skin_))) {
       const double support = support_factor_ * largest_smoothing_length(p_);
       skin_ = kSkinFraction * support;
       pruned_skin_ = kPrunedSkinFraction * support;
@@ -129,10 +133,7 @@ void KickDriftKick::evaluate_rates(SphRates& out) {
       pruned_valid_ = false;
     }
     ++list_uses_;
-    // A new pruned list, where the recent drift lets it serve enough evaluations; else the
-    // pass runs on the Verlet list itself (a fast approach).
-    if ((!pruned_valid_ || pruned_outlived) &&
-        (pair_drift_ == 0 || pruned_skin_ > kPrunedListMinUses * pair_drift_)) {
+    if ((!pruned_valid_ || pruned_outlived) && prune_pays) {
       prune(list_, p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, pruned_skin_, team(),
             pruned_);
       pruned_x_ = p_.x, pruned_y_ = p_.y, pruned_z_ = p_.z;

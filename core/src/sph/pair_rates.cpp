@@ -1,11 +1,11 @@
 // The integrator's fast path for the SPH right-hand sides (docs/model.md §4; docs/numerics.md,
-// "Throughput"): the same equations as continuity_velocity_gradient.cpp, solid_body_rates.cpp and
-// momentum_equation.cpp, on a FULL Verlet list (pairs the skin added beyond the support 2h̄
-// contribute zero), with the per-particle fields gathered into one record and, without the
-// Balsara switch, continuity, ∇v and momentum in ONE pass over the pairs (σ/ρ², R, c and Δp
-// depend on the state only, not on ∇v). Each row is reduced over its neighbours in SIMD lanes
-// and writes only its own sums, so rows need no locks or per-thread buffers and the result is
-// the same for every thread count.
+// "One pair pass"): the same equations as continuity_velocity_gradient.cpp,
+// solid_body_rates.cpp and momentum_equation.cpp, on a FULL list with a skin (the integrator's
+// Verlet list or its pruned copy: pairs beyond the support 2h̄ contribute zero), with the
+// per-particle fields gathered into one record and, without the Balsara switch, continuity, ∇v
+// and momentum in ONE pass over the pairs (σ/ρ², R, c and Δp depend on the state only, not on
+// ∇v). Each row is reduced over its neighbours in SIMD lanes and writes only its own sums, so
+// rows need no locks or per-thread buffers and the result is the same for every thread count.
 #include "fourpop/sph/pair_rates.hpp"
 
 #include <algorithm>
@@ -198,8 +198,8 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
           acc.g[6][l] += s * dvz * dx, acc.g[7][l] += s * dvz * dy, acc.g[8][l] += s * dvz * dz;
         }
         if constexpr (kMomentum) {
-          // docs/model.md §4, momentum: m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j) − Π_ij I)·∇_i
-          // W_ij. Every pair quantity is symmetric in i and j, so j's row forms the opposite force.
+          // docs/model.md §4, momentum: m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j) − Π_ij I) · ∇W.
+          // Every pair quantity is symmetric in i and j, so j's row forms the opposite force.
           double mu;
           double viscosity =
               monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, hij, 0.5 * (a.c + b[kC][l]),
