@@ -5,9 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "rows_in_parallel.hpp"
 
 namespace fourpop {
 namespace {
@@ -143,85 +141,56 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
     xs[k] = x[i], ys[k] = y[i], zs[k] = z[i], hs[k] = h[i];
   }
 
-  out.offsets.assign(n + 1, 0);
-  const int team = std::max(threads, 1);
-  std::vector<std::vector<std::uint32_t>> chunks(static_cast<std::size_t>(team));
-  std::vector<std::size_t> chunk_begin(static_cast<std::size_t>(team) + 1, n);
   const double half_support = 0.5 * support_factor;
-#pragma omp parallel num_threads(team)
-  {
-#ifdef _OPENMP
-    const int t = omp_get_thread_num();
-    const int used = omp_get_num_threads();
-#else
-    const int t = 0;
-    const int used = 1;
-#endif
-    // Static contiguous blocks of particles: thread t's rows are consecutive in the output.
-    const std::size_t begin = n * std::size_t(t) / std::size_t(used);
-    const std::size_t end = n * std::size_t(t + 1) / std::size_t(used);
-    chunk_begin[std::size_t(t)] = begin;
-    auto& local = chunks[std::size_t(t)];
-    local.resize((end - begin) * 80);  // ~52 neighbours, ~75 with the integrator's skin
-    std::size_t filled = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double xi = x[i], yi = y[i], zi = z[i], hi = h[i];
-      const std::size_t cell = particle_cell_[i];
-      const std::uint32_t* cell_ranges = &ranges[cell * 54];
-      // The distance from i to each of the 27 cells, per axis: 0 for its own column, else the
-      // gap to the near face. A cell farther than the largest support of i (with the largest h
-      // of any j) holds no neighbour and is skipped; at cells of one support that is about a
-      // quarter of the candidates. An axis where i lies outside its cell's box (a clamped
-      // coordinate) skips nothing.
-      const double reach = half_support * (hi + max_h) + skin;
-      const double margin = 1e-9 * cell_size_;
-      double gap[3][3];
-      const double position[3] = {xi, yi, zi};
-      for (int axis = 0; axis < 3; ++axis) {
-        const double lo =
-            origin_[axis] + double(compact_bits(cell_keys_[cell] >> axis)) * cell_size_;
-        const double below = position[axis] - lo, above = lo + cell_size_ - position[axis];
-        const bool inside = below >= 0 && above >= 0;
-        gap[axis][0] = inside ? std::max(0.0, below - margin) : 0.0;
-        gap[axis][1] = 0;
-        gap[axis][2] = inside ? std::max(0.0, above - margin) : 0.0;
-      }
-      std::size_t candidates = 0;
-      for (int slot = 0; slot < 27; ++slot)
-        candidates += cell_ranges[2 * slot + 1] - cell_ranges[2 * slot];
-      if (local.size() < filled + candidates) local.resize(2 * (filled + candidates));
-      std::uint32_t* row = local.data() + filled;
-      std::size_t count = 0;
-      int slot = 0;
-      for (int dz = 0; dz < 3; ++dz)
-        for (int dy = 0; dy < 3; ++dy)
-          for (int dx = 0; dx < 3; ++dx, ++slot) {
-            const double gx = gap[0][dx], gy = gap[1][dy], gz = gap[2][dz];
-            if (gx * gx + gy * gy + gz * gz >= reach * reach) continue;
-            const std::uint32_t b = cell_ranges[2 * slot], e = cell_ranges[2 * slot + 1];
-            // Branch-free: every candidate is written, the count advances for neighbours only.
-            for (std::uint32_t k = b; k < e; ++k) {
-              const double ddx = xi - xs[k], ddy = yi - ys[k], ddz = zi - zs[k];
-              const double support = half_support * (hi + hs[k]) + skin;
-              const std::uint32_t j = sorted_[k];
-              row[count] = j;
-              count += (ddx * ddx + ddy * ddy + ddz * ddz < support * support) & (j != i);
-            }
-          }
-      filled += count;
-      out.offsets[i + 1] = count;
+  const double margin = 1e-9 * cell_size_;
+  auto candidates = [&](std::size_t i) {
+    const std::uint32_t* cell_ranges = &ranges[std::size_t(particle_cell_[i]) * 54];
+    std::size_t count = 0;
+    for (int slot = 0; slot < 27; ++slot)
+      count += cell_ranges[2 * slot + 1] - cell_ranges[2 * slot];
+    return count;
+  };
+  auto fill = [&](std::size_t i, std::uint32_t* row) {
+    const double xi = x[i], yi = y[i], zi = z[i], hi = h[i];
+    const std::size_t cell = particle_cell_[i];
+    const std::uint32_t* cell_ranges = &ranges[cell * 54];
+    // The distance from i to each of the 27 cells, per axis: 0 for its own column, else the
+    // gap to the near face. A cell farther than the largest support of i (with the largest h
+    // of any j) holds no neighbour and is skipped; at cells of one support that is about a
+    // quarter of the candidates. An axis where i lies outside its cell's box (a clamped
+    // coordinate) skips nothing.
+    const double reach = half_support * (hi + max_h) + skin;
+    double gap[3][3];
+    const double position[3] = {xi, yi, zi};
+    for (int axis = 0; axis < 3; ++axis) {
+      const double lo = origin_[axis] + double(compact_bits(cell_keys_[cell] >> axis)) * cell_size_;
+      const double below = position[axis] - lo, above = lo + cell_size_ - position[axis];
+      const bool inside = below >= 0 && above >= 0;
+      gap[axis][0] = inside ? std::max(0.0, below - margin) : 0.0;
+      gap[axis][1] = 0;
+      gap[axis][2] = inside ? std::max(0.0, above - margin) : 0.0;
     }
-    local.resize(filled);
-  }
-  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
-  out.neighbours.resize(out.offsets[n]);
-#pragma omp parallel for schedule(static, 1) num_threads(team)
-  for (int t = 0; t < team; ++t) {
-    const auto& local = chunks[std::size_t(t)];
-    if (!local.empty())
-      std::copy(local.begin(), local.end(),
-                out.neighbours.begin() + std::ptrdiff_t(out.offsets[chunk_begin[std::size_t(t)]]));
-  }
+    std::size_t count = 0;
+    int slot = 0;
+    for (int dz = 0; dz < 3; ++dz)
+      for (int dy = 0; dy < 3; ++dy)
+        for (int dx = 0; dx < 3; ++dx, ++slot) {
+          const double gx = gap[0][dx], gy = gap[1][dy], gz = gap[2][dz];
+          if (gx * gx + gy * gy + gz * gz >= reach * reach) continue;
+          const std::uint32_t b = cell_ranges[2 * slot], e = cell_ranges[2 * slot + 1];
+          // Branch-free: every candidate is written, the count advances for neighbours only.
+          for (std::uint32_t k = b; k < e; ++k) {
+            const double ddx = xi - xs[k], ddy = yi - ys[k], ddz = zi - zs[k];
+            const double support = half_support * (hi + hs[k]) + skin;
+            const std::uint32_t j = sorted_[k];
+            row[count] = j;
+            count += (ddx * ddx + ddy * ddy + ddz * ddz < support * support) & (j != i);
+          }
+        }
+    return count;
+  };
+  // ~52 neighbours a row, ~75 with the integrator's skin.
+  write_rows_in_parallel(n, threads, 80, candidates, fill, out);
 }
 
 }  // namespace fourpop
