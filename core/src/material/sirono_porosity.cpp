@@ -135,7 +135,11 @@ double shear_modulus(double phi, const MaterialParameters& m) {
 
 // docs/model.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1).
 double elastic_pressure(double phi, double reference, const MaterialParameters& m) {
-  return bulk_modulus(reference, m) * (phi / reference - 1.0);
+  return elastic_pressure(phi, reference, bulk_modulus(reference, m));
+}
+
+double elastic_pressure(double phi, double reference, double reference_bulk_modulus) {
+  return reference_bulk_modulus * (phi / reference - 1.0);
 }
 
 // ∫ p_el(φ) dV per unit mass with V = 1/(ρ_s φ): K(φ0′)/ρ_s ∫ (1/(φ0′ x) − 1/x²) dx.
@@ -159,7 +163,7 @@ double branch_critical_compression(double reference, double k, const MaterialPar
   if (!(reference < m.filling_factor_max)) return std::numeric_limits<double>::infinity();
   const double elastic_slope = k / reference;
   auto excess = [&](double phi) {
-    return std::pair{k * (phi / reference - 1.0) - compressive_strength(phi, m),
+    return std::pair{elastic_pressure(phi, reference, k) - compressive_strength(phi, m),
                      elastic_slope - compressive_strength_slope(phi, m)};
   };
   const double first_order = reference * compressive_strength(reference, m) / k;
@@ -174,7 +178,7 @@ double branch_critical_compression(double reference, double k, const MaterialPar
 double branch_critical_tension(double reference, double k, const MaterialParameters& m) {
   const double elastic_slope = k / reference;
   auto shortfall = [&](double phi) {
-    return std::pair{k * (phi / reference - 1.0) - tensile_strength(phi, m),
+    return std::pair{elastic_pressure(phi, reference, k) - tensile_strength(phi, m),
                      elastic_slope - tensile_strength(phi, m) * m.tensile_strength_slope * kLn10};
   };
   const double first_order = reference * -tensile_strength(reference, m) / k;
@@ -318,9 +322,9 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history, doubl
                          history, history_modulus, m, reset_history);
     } else if (history.critical_compression < limit.filling_factor) {
       // The path runs along Σ to φ_t and on along the densest branch.
-      const double reference = limit.branch.reference_filling_factor;
-      return {limit.branch_bulk_modulus * (phi / reference - 1.0), limit.branch,
-              PorosityRegime::plastic_compaction, limit.branch_bulk_modulus};
+      return {
+          elastic_pressure(phi, limit.branch.reference_filling_factor, limit.branch_bulk_modulus),
+          limit.branch, PorosityRegime::plastic_compaction, limit.branch_bulk_modulus};
     }
     // A branch that meets Σ only beyond φ_t (reached through tension resets): Σ is stiffer than
     // it there, so the trial pressure stays below Σ: elastic.
@@ -329,10 +333,8 @@ PorosityUpdate update_porosity(double phi, const PorosityHistory& history, doubl
                              history, history_modulus, m, reset_history);
   }
   if (plastic) return *plastic;
-  // docs/model.md §3, p_el(φ) = K(φ0′) (φ/φ0′ − 1), as elastic_pressure.
-  const double reference = history.reference_filling_factor;
-  return {history_modulus * (phi / reference - 1.0), history, PorosityRegime::elastic,
-          history_modulus};
+  return {elastic_pressure(phi, history.reference_filling_factor, history_modulus), history,
+          PorosityRegime::elastic, history_modulus};
 }
 
 }  // namespace fourpop

@@ -40,6 +40,9 @@ struct PorosityHistory {
 // docs/model.md §3, elastic branch p_el(φ) = K(φ0′) (φ/φ0′ − 1) (Pa).
 double elastic_pressure(double filling_factor, double reference_filling_factor,
                         const MaterialParameters& m);
+// The same with K(φ0′) given (the update, the cache and the crossing searches have it).
+double elastic_pressure(double filling_factor, double reference_filling_factor,
+                        double reference_bulk_modulus);
 
 // Elastic energy stored per unit mass on the branch through φ0′ at φ (J/kg): the pressure work
 // ∫ p_el dV along the branch from φ0′, = K(φ0′)/ρ_s [ln(φ/φ0′)/φ0′ + 1/φ − 1/φ0′] ≥ 0.
