@@ -29,6 +29,11 @@ SymmetricTensor3 product_of_shifts(const SymmetricTensor3& s, double a, double b
 // (σ_1 ≤ σ_1 − σ_2 when σ_2 ≤ 0, and likewise for P_3), so near-equal principal stresses cost
 // no accuracy: R is exact to round-off of |σ| ε/ρ².
 SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, double epsilon) {
+  // No principal stress is positive when every Gershgorin disc lies in (−∞, 0]: R = 0 exactly,
+  // without solving the cubic (compressed dust).
+  if (s.xx + std::abs(s.xy) + std::abs(s.xz) <= 0 && s.yy + std::abs(s.xy) + std::abs(s.yz) <= 0 &&
+      s.zz + std::abs(s.xz) + std::abs(s.yz) <= 0)
+    return {};
   const double scale = -epsilon / (density * density);
   const double mean = s.trace() / 3;
   const double dxx = s.xx - mean, dyy = s.yy - mean, dzz = s.zz - mean;

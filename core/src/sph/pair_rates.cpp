@@ -15,7 +15,6 @@
 
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
-#include "fourpop/sph/artificial_stress.hpp"
 #include "fourpop/sph/artificial_viscosity.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
@@ -33,13 +32,6 @@
 
 namespace fourpop {
 namespace {
-
-// No eigenvalue of σ is positive when every Gershgorin disc lies in (−∞, 0]: then R = 0 exactly
-// (artificial_stress returns zero), and the eigen-decomposition is skipped (compressed dust).
-bool certainly_not_tensile(const SymmetricTensor3& s) {
-  return s.xx + std::abs(s.xy) + std::abs(s.xz) <= 0 &&
-         s.yy + std::abs(s.xy) + std::abs(s.yz) <= 0 && s.zz + std::abs(s.xz) + std::abs(s.yz) <= 0;
-}
 
 struct Flags {
   bool tensile, exponent_four, balsara;
@@ -291,7 +283,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
 
   // Per particle, from the state alone: c_l, σ/ρ², R, Δp (as in stress_rates_and_stress_terms
   // and continuity_and_velocity_gradient), gathered with x, v, m, h into one record. Dynamic
-  // chunks: the tensile particles (an eigen-decomposition each) cluster in space.
+  // chunks: the tensile particles (a cubic solved each) cluster in space.
 #pragma omp parallel for schedule(dynamic, 512) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
@@ -308,11 +300,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
     const SymmetricTensor3 sigma = SymmetricTensor3::stress(p.pressure[i], p.deviator(i));
     g.s = sigma * (1.0 / (rho * rho));
-    g.r = {};
-    if (f.tensile && !certainly_not_tensile(sigma) &&
-        !(options.tensile_scope == TensileCorrectionScope::elastic &&
-          at_tensile_yield(p.pressure[i], phi, material)))
-      g.r = artificial_stress(sigma, rho, options.tensile_epsilon);
+    g.r = particle_artificial_stress(sigma, p.pressure[i], rho, options, material);
     // docs/model.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
     g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
   }

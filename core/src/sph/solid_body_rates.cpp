@@ -44,6 +44,16 @@ void SphRates::permute(const std::vector<std::uint32_t>& order) {
   });
 }
 
+SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, double pressure,
+                                            double density, const SphOptions& options,
+                                            const MaterialParameters& material) {
+  if (!(options.tensile_correction && options.tensile_epsilon > 0)) return {};
+  if (options.tensile_scope == TensileCorrectionScope::elastic &&
+      at_tensile_yield(pressure, density / material.matrix_density_kgpm3, material))
+    return {};
+  return artificial_stress(stress, density, options.tensile_epsilon);
+}
+
 void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameters& material,
                                    const SphOptions& options,
                                    std::span<const std::uint8_t> prescribed, int threads,
@@ -88,10 +98,7 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     w.stress_over_rho2[i] = sigma * (1.0 / (rho * rho));
     if (tensile)
       w.artificial_stress[i] =
-          options.tensile_scope == TensileCorrectionScope::elastic &&
-                  at_tensile_yield(p.pressure[i], rho / material.matrix_density_kgpm3, material)
-              ? SymmetricTensor3{}
-              : artificial_stress(sigma, rho, options.tensile_epsilon);
+          particle_artificial_stress(sigma, p.pressure[i], rho, options, material);
   }
 }
 

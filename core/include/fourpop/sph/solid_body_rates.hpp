@@ -82,6 +82,13 @@ struct SphWorkspace {
   std::vector<double> viscosity_factor;
 };
 
+// R of a particle with stress σ, pressure p and filling factor φ as the options ask for it
+// (docs/model.md §4): zero with the correction off, and with scope `elastic` where the particle
+// fails in tension (p on T(φ)); else artificial_stress. Both rate paths take R from here.
+SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, double pressure,
+                                            double density, const SphOptions& options,
+                                            const MaterialParameters& material);
+
 // Per particle: sound speed, dS/dt (Hooke + Jaumann), σ/ρ² and artificial stress.
 void stress_rates_and_stress_terms(const ParticleSet& particles, const MaterialParameters& material,
                                    const SphOptions& options,
