@@ -84,38 +84,49 @@ enum Field : std::size_t {
   kS = offsetof(PairInput, s) / 8,  // then yy, zz, xy, xz, yz
   kR = offsetof(PairInput, r) / 8,
 };
-static_assert(kFields % 4 == 0 && kBlock % 4 == 0);
+static_assert(kFields % 4 == 0);
 
-// Four doubles as one value; GCC lowers its shuffles to whatever each clone's vector unit has.
+// Four and eight doubles as one value; GCC lowers their shuffles to whatever each clone's
+// vector unit has.
 using Quad = double __attribute__((vector_size(32)));
+using Oct = double __attribute__((vector_size(64)));
+static_assert(kBlock == 8, "load_block writes one Oct per field");
+
+// Records r0..r3's doubles k..k+3, transposed: out[c] = field k + c of the four.
+[[gnu::always_inline]] inline void transpose_quads(const double* r0, const double* r1,
+                                                   const double* r2, const double* r3,
+                                                   std::size_t k, Quad (&out)[4]) {
+  Quad a0, a1, a2, a3;
+  std::memcpy(&a0, r0 + k, sizeof a0);
+  std::memcpy(&a1, r1 + k, sizeof a1);
+  std::memcpy(&a2, r2 + k, sizeof a2);
+  std::memcpy(&a3, r3 + k, sizeof a3);
+  const Quad t0 = __builtin_shufflevector(a0, a1, 0, 4, 2, 6);  // a0k a1k a0k+2 a1k+2
+  const Quad t1 = __builtin_shufflevector(a0, a1, 1, 5, 3, 7);
+  const Quad t2 = __builtin_shufflevector(a2, a3, 0, 4, 2, 6);
+  const Quad t3 = __builtin_shufflevector(a2, a3, 1, 5, 3, 7);
+  out[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  out[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  out[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+}
 
 // block.f[k][l] = field k of record idx[l]: the records are read four fields at a time and
 // transposed four by four (two shuffle stages), which is cheaper than 24 lane-by-lane gathers.
+// Each field's eight lanes are stored as ONE value, so that the SIMD loop's load of a field
+// is forwarded from a single store (a wide load spanning two narrower stores waits until both
+// have reached the cache: it cost a tenth of the pass).
 [[gnu::always_inline]] inline void load_block(const PairInput* in, const std::uint32_t* idx,
                                               PairBlock& block) {
-  for (std::size_t l0 = 0; l0 < kBlock; l0 += 4) {
-    const double* r0 = reinterpret_cast<const double*>(in + idx[l0]);
-    const double* r1 = reinterpret_cast<const double*>(in + idx[l0 + 1]);
-    const double* r2 = reinterpret_cast<const double*>(in + idx[l0 + 2]);
-    const double* r3 = reinterpret_cast<const double*>(in + idx[l0 + 3]);
-    for (std::size_t k = 0; k < kFields; k += 4) {
-      Quad a0, a1, a2, a3;
-      std::memcpy(&a0, r0 + k, sizeof a0);
-      std::memcpy(&a1, r1 + k, sizeof a1);
-      std::memcpy(&a2, r2 + k, sizeof a2);
-      std::memcpy(&a3, r3 + k, sizeof a3);
-      const Quad t0 = __builtin_shufflevector(a0, a1, 0, 4, 2, 6);  // a0k a1k a0k+2 a1k+2
-      const Quad t1 = __builtin_shufflevector(a0, a1, 1, 5, 3, 7);
-      const Quad t2 = __builtin_shufflevector(a2, a3, 0, 4, 2, 6);
-      const Quad t3 = __builtin_shufflevector(a2, a3, 1, 5, 3, 7);
-      const Quad f0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);  // field k of the four
-      const Quad f1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
-      const Quad f2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
-      const Quad f3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
-      std::memcpy(&block.f[k][l0], &f0, sizeof f0);
-      std::memcpy(&block.f[k + 1][l0], &f1, sizeof f1);
-      std::memcpy(&block.f[k + 2][l0], &f2, sizeof f2);
-      std::memcpy(&block.f[k + 3][l0], &f3, sizeof f3);
+  const double* r[kBlock];
+  for (std::size_t l = 0; l < kBlock; ++l) r[l] = reinterpret_cast<const double*>(in + idx[l]);
+  for (std::size_t k = 0; k < kFields; k += 4) {
+    Quad low[4], high[4];
+    transpose_quads(r[0], r[1], r[2], r[3], k, low);
+    transpose_quads(r[4], r[5], r[6], r[7], k, high);
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Oct field = __builtin_shufflevector(low[c], high[c], 0, 1, 2, 3, 4, 5, 6, 7);
+      std::memcpy(&block.f[k + c][0], &field, sizeof field);
     }
   }
 }
