@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "fourpop/error.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
@@ -89,6 +90,32 @@ TEST(SironoPorosity, InfiniteStrengthAtAndAboveMaximumWithoutNaNDownstream) {
   const PorosityHistory h = branch_history(0.5799, kSio2);
   EXPECT_FALSE(std::isnan(h.critical_compression));
   EXPECT_GT(h.critical_compression, 0.5799);
+}
+
+// The stress update skips Y(φ) below this bound, so it must never exceed Y anywhere in the
+// range: checked on a fine grid for the preset and for materials whose |T| falls with φ (b < 0)
+// or whose Σ is flat (Δ = 0). For b >= 0 the bound is Y at the lower end, the same formula.
+TEST(SironoPorosity, ShearStrengthLowerBoundHoldsOverTheRange) {
+  MaterialParameters falling = kSio2, flat = kSio2;
+  falling.tensile_strength_slope = -3.0;
+  flat.compressive_power = 0.0;
+  for (const MaterialParameters* m : {&kSio2, &std::as_const(falling), &std::as_const(flat)}) {
+    for (double lowest : {0.05, 0.15, 0.34, 0.45, 0.579}) {
+      for (double width : {0.0, 1e-4, 0.01, 0.2}) {
+        const double highest = lowest + width;
+        const double bound = shear_strength_lower_bound(lowest, highest, *m);
+        SCOPED_TRACE(testing::Message()
+                     << lowest << " " << highest << " b " << m->tensile_strength_slope);
+        for (int k = 0; k <= 100; ++k) {
+          EXPECT_LE(bound, shear_strength(lowest + width * k / 100.0, *m) * (1 + 1e-14));
+        }
+        if (m->tensile_strength_slope >= 0) {
+          EXPECT_EQ(bound, shear_strength(lowest, *m));
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(std::isinf(shear_strength_lower_bound(0.58, 0.6, kSio2)));
 }
 
 // Drives φ along a path through update_porosity, committing the history every step, as the

@@ -123,6 +123,16 @@ double shear_strength(double phi, const MaterialParameters& m) {
   return std::sqrt(m.compressive_mean_pressure_pa) * std::exp(0.5 * exponent);
 }
 
+// Y² = Σ(φ) |T(φ)| >= Σ(lowest) min(|T(lowest)|, |T(highest)|): Σ's bracket u grows with φ and
+// Δ >= 0, and |T| = 10^(a + b φ) is monotonic, rising for b >= 0. The same formula as Y(φ).
+double shear_strength_lower_bound(double lowest, double highest, const MaterialParameters& m) {
+  if (lowest >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
+  const double phi_t = m.tensile_strength_slope >= 0 ? lowest : highest;
+  const double exponent = m.compressive_power * kLn10 * std::log(compressive_bracket(lowest, m)) +
+                          kLn10 * (m.tensile_strength_offset + m.tensile_strength_slope * phi_t);
+  return std::sqrt(m.compressive_mean_pressure_pa) * std::exp(0.5 * exponent);
+}
+
 // docs/model.md §3, K(φ) = K0 (φ/φ_RBD)^γ.
 double bulk_modulus(double phi, const MaterialParameters& m) {
   return m.bulk_modulus_rbd_pa * power(phi / m.filling_factor_rbd, m.bulk_modulus_exponent);

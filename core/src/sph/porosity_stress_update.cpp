@@ -18,9 +18,11 @@ constexpr std::size_t kChunk = 512;
 
 // Particle i's update: the EOS with history, then the von Mises limit. Returns its energy
 // channels when `start` is given (a committed update), else zeros.
+// `yield_floor` is a lower bound of Y(φ) for this particle's φ: a particle whose √(3 J2) lies
+// below it does not yield, and its Y(φ) (a log and an exp) is not formed.
 MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const MaterialUpdate& model,
                                     bool commit_history, BranchModulusCache* cache,
-                                    const StepStart* start) {
+                                    const StepStart* start, double yield_floor) {
   MaterialDissipation lost;
   const MaterialParameters& material = model.parameters;
   const double rho = p.density[i];
@@ -71,6 +73,7 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   }
   // docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor.
   const double j2 = second_invariant(p.deviator(i));
+  if (3.0 * j2 <= yield_floor * yield_floor) return lost;  // von_mises_factor would give 1
   const double f = von_mises_factor(j2, shear_strength(phi, material),
                                     model.von_mises_rule == VonMisesRule::radial_return);
   if (f < 1.0) {
@@ -101,10 +104,25 @@ void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
   std::vector<MaterialDissipation> chunk_sums(account ? chunks : 0);
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+    // The chunk's range of φ (neighbouring particles: a narrow one) bounds Y(φ) from below;
+    // 1e-12 below the bound covers the rounding of the two formulas.
+    double lowest = INFINITY, highest = -INFINITY;
+    for (std::size_t i = begin; i < end; ++i)
+      if (p.density[i] > 0 && std::isfinite(p.density[i])) {
+        lowest = std::min(lowest, p.density[i]);
+        highest = std::max(highest, p.density[i]);
+      }
+    const double rho_s = model.parameters.matrix_density_kgpm3;
+    const double yield_floor =
+        lowest > highest ? 0.0
+                         : (1 - 1e-12) * shear_strength_lower_bound(lowest / rho_s, highest / rho_s,
+                                                                    model.parameters);
     MaterialDissipation sums;
-    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i)
+    for (std::size_t i = begin; i < end; ++i)
       if (prescribed.empty() || !prescribed[i])
-        sums += update_particle(p, i, model, commit_history, cache, account ? start : nullptr);
+        sums += update_particle(p, i, model, commit_history, cache, account ? start : nullptr,
+                                yield_floor);
     if (account) chunk_sums[c] = sums;
   }
   for (const MaterialDissipation& sums : chunk_sums) *dissipation += sums;

@@ -22,6 +22,10 @@ bool at_tensile_yield(double pressure, double filling_factor, const MaterialPara
 // docs/model.md §3, Y(φ) = sqrt(Σ |T|): shear strength (Pa); +∞ where Σ is.
 double shear_strength(double filling_factor, const MaterialParameters& m);
 
+// A lower bound of Y(φ) over lowest <= φ <= highest, from Y at the ends (Σ never decreases with
+// φ, |T| is monotonic): a stress update skips Y(φ) for a particle whose J2 lies below it.
+double shear_strength_lower_bound(double lowest, double highest, const MaterialParameters& m);
+
 // docs/model.md §3, K(φ) = K0 (φ/φ_RBD)^γ (Pa).
 double bulk_modulus(double filling_factor, const MaterialParameters& m);
 
