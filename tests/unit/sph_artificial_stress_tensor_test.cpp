@@ -84,5 +84,31 @@ TEST(ArtificialStressTensor, EqualAndNearlyEqualPrincipalStresses) {
     for (int k = 0; k < 50; ++k) expect_principal_form(rotation(rng), principal, 1e-7);
 }
 
+// Definite stresses skip the cubic (Sylvester's criterion): R is then exactly 0 or exactly
+// −(ε/ρ²) σ. A principal stress of either sign 10⁻¹⁰ or 10⁻¹² of the others, beside the criterion's
+// margins, must still be resolved to the 1e-12 of the distinct case (it is 100 times that).
+TEST(ArtificialStressTensor, DefiniteStressesExactlyAndSmallPrincipalStressesResolved) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(1.0, 1e4);
+  const double rho = 1200, epsilon = 0.25;
+  for (int k = 0; k < 500; ++k) {
+    const Matrix q = rotation(rng);
+    const SymmetricTensor3 compressed = from_principal(q, {-u(rng), -u(rng), -u(rng)});
+    const SymmetricTensor3 zero = artificial_stress(compressed, rho, epsilon);
+    EXPECT_EQ(zero.xx, 0.0);
+    EXPECT_EQ(zero.yz, 0.0);
+    const SymmetricTensor3 stretched = from_principal(q, {u(rng), u(rng), u(rng)});
+    const SymmetricTensor3 all = artificial_stress(stretched, rho, epsilon);
+    const SymmetricTensor3 want = stretched * (-epsilon / (rho * rho));
+    EXPECT_EQ(all.xx, want.xx);
+    EXPECT_EQ(all.xy, want.xy);
+    EXPECT_EQ(all.yz, want.yz);
+    for (double small : {1e-6, -1e-6, 1e-8, -1e-8}) {
+      expect_principal_form(q, {-1e4, -3e3, small}, 1e-12);
+      expect_principal_form(q, {1e4, 3e3, small}, 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fourpop

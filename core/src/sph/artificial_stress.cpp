@@ -35,6 +35,21 @@ SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, do
       s.zz + std::abs(s.xz) + std::abs(s.yz) <= 0)
     return {};
   const double scale = -epsilon / (density * density);
+  // Sylvester's criterion on the leading minors xx, xx yy − xy², det σ: alternating in sign, σ is
+  // negative definite (R = 0); all positive, positive definite (R = −(ε/ρ²) σ). The margins,
+  // 10⁻¹⁰ of the matching power of M = max |σ_ab|, lie far above the minors' rounding (~10⁻¹⁵),
+  // so a state they pass has every |σ_a| >= |det|/(3M)² > 10⁻¹¹ M: the cubic would give the same
+  // R bit for bit.
+  const double m = std::max({std::abs(s.xx), std::abs(s.yy), std::abs(s.zz), std::abs(s.xy),
+                             std::abs(s.xz), std::abs(s.yz)});
+  const double minor2 = s.xx * s.yy - s.xy * s.xy;
+  const double det = s.xx * (s.yy * s.zz - s.yz * s.yz) - s.xy * (s.xy * s.zz - s.yz * s.xz) +
+                     s.xz * (s.xy * s.yz - s.yy * s.xz);
+  const double margin2 = 1e-10 * m * m, margin3 = margin2 * m;
+  if (minor2 > margin2) {
+    if (s.xx < 0 && det < -margin3) return {};
+    if (s.xx > 0 && det > margin3) return s * scale;
+  }
   const double mean = s.trace() / 3;
   const double dxx = s.xx - mean, dyy = s.yy - mean, dzz = s.zz - mean;
   const double off = s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
@@ -44,9 +59,9 @@ SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, do
                     : SymmetricTensor3{};
   const double p = std::sqrt(p2);
   // det(σ − mean I) / (2 p³), in [−1, 1] up to round-off.
-  const double det = dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) +
-                     s.xz * (s.xy * s.yz - dyy * s.xz);
-  const double r = std::clamp(det / (2 * p2 * p), -1.0, 1.0);
+  const double det_deviator = dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) +
+                              s.xz * (s.xy * s.yz - dyy * s.xz);
+  const double r = std::clamp(det_deviator / (2 * p2 * p), -1.0, 1.0);
   const double angle = std::acos(r) / 3;
   const double s1 = mean + 2 * p * std::cos(angle);  // σ_1 ≥ σ_2 ≥ σ_3
   const double s3 = mean + 2 * p * std::cos(angle + 2 * std::numbers::pi / 3);
