@@ -175,12 +175,34 @@ void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
   }
 }
 
+namespace {
+
+// to[f] = from[f] for every field, in one parallel region with a static loop per field (the
+// copies are memory-bound, so both threads' bandwidth counts).
+template <class To, class From>
+void copy_fields(To&& to, From&& from, std::size_t fields, std::size_t n, int threads) {
+  for (std::size_t f = 0; f < fields; ++f) to(f).resize(n);
+#pragma omp parallel num_threads(threads)
+  for (std::size_t f = 0; f < fields; ++f) {
+    double* out = to(f).data();
+    const double* in = from(f).data();
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) out[i] = in[i];
+  }
+}
+
+}  // namespace
+
 void KickDriftKick::save_start() {
-  for (std::size_t f = 0; f < kSavedFields.size(); ++f) saved_[f] = p_.*kSavedFields[f];
+  copy_fields([&](std::size_t f) -> std::vector<double>& { return saved_[f]; },
+              [&](std::size_t f) -> const std::vector<double>& { return p_.*kSavedFields[f]; },
+              kSavedFields.size(), p_.size(), team());
 }
 
 void KickDriftKick::restore_start() {
-  for (std::size_t f = 0; f < kSavedFields.size(); ++f) p_.*kSavedFields[f] = saved_[f];
+  copy_fields([&](std::size_t f) -> std::vector<double>& { return p_.*kSavedFields[f]; },
+              [&](std::size_t f) -> const std::vector<double>& { return saved_[f]; },
+              kSavedFields.size(), p_.size(), team());
 }
 
 double KickDriftKick::step(double max_dt) {
