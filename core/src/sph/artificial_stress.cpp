@@ -1,8 +1,8 @@
 #include "fourpop/sph/artificial_stress.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <numbers>
 
 namespace fourpop {
 
@@ -17,6 +17,22 @@ SymmetricTensor3 product_of_shifts(const SymmetricTensor3& s, double a, double b
           s.xx * s.xy + s.xy * s.yy + s.xz * s.yz - sum * s.xy,
           s.xx * s.xz + s.xy * s.yz + s.xz * s.zz - sum * s.xz,
           s.xy * s.xz + s.yy * s.yz + s.yz * s.zz - sum * s.yz};
+}
+
+// The roots of the Chebyshev cubic 4c³ − 3c = r, |r| <= 1, largest first: with σ − mean I
+// = 2p C and r = det C/… (Smith 1961) they are the principal stresses' cosines cos((acos r +
+// 2πk)/3), here without acos and cos. The root of largest magnitude (in [√3/2, 1] for r >= 0,
+// its mirror for r < 0) is simple, f' = 12c² − 3 >= 6 there, so Newton's method from a
+// quadratic fit (through r = 0, ½, 1; error < 6e-4) converges quadratically: 5e-4 → 4e-7 →
+// 3e-13 → round-off in three steps. The other two solve c² + c c_1 + c_1² − 3/4 = 0 (the roots sum
+// to 0 and their pairwise products to −3/4); they merge where r → ±1, as every closed form's do.
+std::array<double, 3> chebyshev_roots(double r) {
+  const double a = std::abs(r);
+  double c = 0.8660254037844386 + a * (0.160696 - 0.026721 * a);
+  for (int k = 0; k < 3; ++k) c -= (c * (4 * c * c - 3) - a) / (12 * c * c - 3);
+  const double spread = std::sqrt(std::max(0.0, 3 * (1 - c) * (1 + c)));
+  if (r >= 0) return {c, 0.5 * (spread - c), -0.5 * (spread + c)};
+  return {0.5 * (spread + c), 0.5 * (c - spread), -c};
 }
 
 }  // namespace
@@ -62,9 +78,9 @@ SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, do
   const double det_deviator = dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) +
                               s.xz * (s.xy * s.yz - dyy * s.xz);
   const double r = std::clamp(det_deviator / (2 * p2 * p), -1.0, 1.0);
-  const double angle = std::acos(r) / 3;
-  const double s1 = mean + 2 * p * std::cos(angle);  // σ_1 ≥ σ_2 ≥ σ_3
-  const double s3 = mean + 2 * p * std::cos(angle + 2 * std::numbers::pi / 3);
+  const std::array<double, 3> c = chebyshev_roots(r);
+  const double s1 = mean + 2 * p * c[0];  // σ_1 ≥ σ_2 ≥ σ_3
+  const double s3 = mean + 2 * p * c[2];
   const double s2 = 3 * mean - s1 - s3;
   if (!(s1 > 0)) return {};
   if (s3 > 0) return s * scale;
