@@ -295,14 +295,17 @@ double KickDriftKick::step(double max_dt) {
     times_.material_s += seconds_since(start);
     start = Clock::now();
     check_finite("accepted step");
-    auto trapezoid = [&](const std::vector<double>& at_start, const std::vector<double>& at_end) {
-      double sum = 0;
-      for (std::size_t i = 0; i < n; ++i) sum += at_start[i] + at_end[i];
-      return half_dt * sum;
-    };
-    channels_.stress_work_j += trapezoid(r.stress_power, t.stress_power);
-    channels_.artificial_stress_work_j += trapezoid(r.tensile_power, t.tensile_power);
-    channels_.viscous_work_j += trapezoid(r.viscous_power, t.viscous_power);
+    // The work of each force channel over the step, by the trapezoid rule (one pass, in
+    // particle order).
+    double stress = 0, tensile = 0, viscous = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      stress += r.stress_power[i] + t.stress_power[i];
+      tensile += r.tensile_power[i] + t.tensile_power[i];
+      viscous += r.viscous_power[i] + t.viscous_power[i];
+    }
+    channels_.stress_work_j += half_dt * stress;
+    channels_.artificial_stress_work_j += half_dt * tensile;
+    channels_.viscous_work_j += half_dt * viscous;
     std::swap(rates_, trial_);
     limit_ = trial_limit;
     time_ += dt;
