@@ -44,11 +44,11 @@ void expect_same_state(const ParticleSet& a, const ParticleSet& b) {
   }
 }
 
-TEST(PorosityStressUpdate, ModulusCacheChangesNoValue) {
+TEST(PorosityStressUpdate, MaterialCacheChangesNoValue) {
   const MaterialUpdate model(kSio2, VonMisesRule::radial_return);
   ParticleSet plain = dust(200), cached = dust(200);
-  BranchModulusCache cache;
-  auto step = [&](ParticleSet& p, BranchModulusCache* c, MaterialDissipation& lost) {
+  MaterialCache cache;
+  auto step = [&](ParticleSet& p, MaterialCache* c, MaterialDissipation& lost) {
     const std::vector<double> density = p.density, pressure = p.pressure;
     for (double& rho : p.density) rho *= 1.002;  // a little further along each path
     update_pressure_and_yield(p, model, {}, false, 1, c);
@@ -56,11 +56,12 @@ TEST(PorosityStressUpdate, ModulusCacheChangesNoValue) {
     update_pressure_and_yield(p, model, {}, true, 1, c, &start, &lost);
   };
   MaterialDissipation lost_plain, lost_cached;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 6; ++k) {
     step(plain, nullptr, lost_plain);
     step(cached, &cache, lost_cached);
     expect_same_state(plain, cached);
-    // Reordered, the cache's entries no longer belong to their particles.
+    // Reordered every other step, the cache's entries no longer belong to their particles.
+    if (k % 2 == 1) continue;
     std::vector<std::uint32_t> order(plain.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(order.size() - 1 - i);
     plain.permute(order);

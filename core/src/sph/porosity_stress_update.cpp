@@ -21,7 +21,7 @@ constexpr std::size_t kChunk = 512;
 // `yield_floor` is a lower bound of Y(φ) for this particle's φ: a particle whose √(3 J2) lies
 // below it does not yield, and its Y(φ) (a log and an exp) is not formed.
 MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const MaterialUpdate& model,
-                                    bool commit_history, BranchModulusCache* cache,
+                                    bool commit_history, MaterialCache* cache,
                                     const StepStart* start, double yield_floor) {
   MaterialDissipation lost;
   const MaterialParameters& material = model.parameters;
@@ -47,12 +47,22 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   if (start) {
     const double mass = p.mass[i], rho0 = start->density[i];
     const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
-    // K(φ0′) of the end branch comes with the update.
-    const double stored_change =
-        mass * (elastic_energy_per_mass(phi, update.history.reference_filling_factor,
-                                        update.reference_bulk_modulus, material) -
-                elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3,
-                                        history.reference_filling_factor, modulus, material));
+    // K(φ0′) of the end branch comes with the update; the start term is usually the previous
+    // committed update's end term.
+    const double stored_end = elastic_energy_per_mass(phi, update.history.reference_filling_factor,
+                                                      update.reference_bulk_modulus, material);
+    const bool start_cached = cache && cache->energy_density[i] == rho0 &&
+                              cache->energy_reference[i] == history.reference_filling_factor;
+    const double stored_start =
+        start_cached ? cache->energy_per_mass[i]
+                     : elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3,
+                                               history.reference_filling_factor, modulus, material);
+    if (cache && commit_history) {
+      cache->energy_density[i] = rho;
+      cache->energy_reference[i] = update.history.reference_filling_factor;
+      cache->energy_per_mass[i] = stored_end;
+    }
+    const double stored_change = mass * (stored_end - stored_start);
     switch (update.regime) {
       case PorosityRegime::plastic_compaction:
         lost.compaction_j = work - stored_change;
@@ -92,12 +102,15 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
 
 void update_pressure_and_yield(ParticleSet& p, const MaterialUpdate& model,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
-                               int threads, BranchModulusCache* cache, const StepStart* start,
+                               int threads, MaterialCache* cache, const StepStart* start,
                                MaterialDissipation* dissipation) {
   const std::size_t n = p.size();
   if (cache && cache->reference_filling_factor.size() != n) {
     cache->reference_filling_factor.assign(n, std::nan(""));  // equal to no φ0′
     cache->bulk_modulus.assign(n, 0.0);
+    cache->energy_density.assign(n, std::nan(""));  // equal to no ρ
+    cache->energy_reference.assign(n, std::nan(""));
+    cache->energy_per_mass.assign(n, 0.0);
   }
   const bool account = commit_history && start && dissipation;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;

@@ -47,22 +47,27 @@ struct StepStart {
 // particle's branch) plus shear V S:S/(4μ) = V J2/(2μ).
 double stored_elastic_energy(const ParticleSet& particles, const MaterialParameters& material);
 
-// K(φ0′) per particle with the φ0′ it was computed for. An elastic particle keeps its branch for
-// many steps, and K costs an exp and a log at each of its two updates per step. An entry is used
-// only where its φ0′ equals the particle's (K is a function of φ0′ alone), so it stays right
-// through re-sorts, resets, rejected steps and removals; a stale entry is recomputed.
-struct BranchModulusCache {
+// Per particle, what the updates can reuse. Each entry is used only where the arguments it was
+// computed for equal the particle's, so it stays right through re-sorts, resets, rejected steps
+// and removals; a stale entry is recomputed, and the results are those of computing everything.
+struct MaterialCache {
+  // K(φ0′) with the φ0′ it was computed for: an elastic particle keeps its branch for many
+  // steps, and K costs an exp and a log at each of its two updates per step.
   std::vector<double> reference_filling_factor, bulk_modulus;
+  // The stored elastic energy per mass of the last committed update, with its ρ and φ0′: the
+  // next committed update's start term (a log1p) wherever both still match.
+  std::vector<double> energy_density, energy_reference, energy_per_mass;
 };
 
 // Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±)
 // is written back only when `commit_history` is true: trial stages of a step pass false, so a
 // rejected or predicted state never changes it (docs/model.md §3).
 // With `start` and `dissipation` on a committing update, the energy it dissipated is added.
-// `cache` (may be null) remembers K(φ0′) between calls; the results are the same without it.
+// `cache` (may be null) carries reusable values between calls; the results are the same
+// without it.
 void update_pressure_and_yield(ParticleSet& particles, const MaterialUpdate& material,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
-                               int threads, BranchModulusCache* cache = nullptr,
+                               int threads, MaterialCache* cache = nullptr,
                                const StepStart* start = nullptr,
                                MaterialDissipation* dissipation = nullptr);
 
