@@ -16,17 +16,14 @@ namespace fourpop {
 
 // Rows 0..n−1 of `out`. bound(i) is at least the number of entries of row i; fill(i, row)
 // writes them to `row` (which has room for bound(i)) and returns how many it wrote. Each
-// thread's buffer (out.scratch, kept between calls) has room for at least `expected_per_row`
-// entries a row and grows as needed; it never shrinks.
+// thread's buffer starts with room for `expected_per_row` entries a row and grows as needed.
 template <class Bound, class Fill>
 void write_rows_in_parallel(std::size_t n, int threads, std::size_t expected_per_row,
                             const Bound& bound, const Fill& fill, NeighbourList& out) {
   out.offsets.assign(n + 1, 0);
   const int team = std::max(threads, 1);
-  auto& buffers = out.scratch;
-  if (buffers.size() < std::size_t(team)) buffers.resize(std::size_t(team));
+  std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(team));
   std::vector<std::size_t> first_row(static_cast<std::size_t>(team) + 1, n);
-  std::vector<std::size_t> written(static_cast<std::size_t>(team), 0);
 #pragma omp parallel num_threads(team)
   {
 #ifdef _OPENMP
@@ -40,8 +37,7 @@ void write_rows_in_parallel(std::size_t n, int threads, std::size_t expected_per
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(used);
     first_row[std::size_t(t)] = begin;
     auto& local = buffers[std::size_t(t)];
-    if (local.size() < (end - begin) * expected_per_row)
-      local.resize((end - begin) * expected_per_row);
+    local.resize((end - begin) * expected_per_row);
     std::size_t filled = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t room = bound(i);
@@ -50,14 +46,14 @@ void write_rows_in_parallel(std::size_t n, int threads, std::size_t expected_per
       filled += count;
       out.offsets[i + 1] = count;
     }
-    written[std::size_t(t)] = filled;
+    local.resize(filled);
   }
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.neighbours.resize(out.offsets[n]);
 #pragma omp parallel for schedule(static, 1) num_threads(team)
   for (int t = 0; t < team; ++t) {
     const auto& local = buffers[std::size_t(t)];
-    std::copy(local.begin(), local.begin() + std::ptrdiff_t(written[std::size_t(t)]),
+    std::copy(local.begin(), local.end(),
               out.neighbours.begin() + std::ptrdiff_t(out.offsets[first_row[std::size_t(t)]]));
   }
 }

@@ -12,9 +12,6 @@ namespace fourpop {
 struct NeighbourList {
   std::vector<std::uint64_t> offsets;     // row i is neighbours[offsets[i] .. offsets[i+1])
   std::vector<std::uint32_t> neighbours;  // particle indices j != i
-  // The row writer's per-thread buffers, kept so that rewriting the list reuses their memory
-  // (no page faults and no zero-filling of megabytes at every rebuild); not part of the list.
-  std::vector<std::vector<std::uint32_t>> scratch;
 
   std::size_t particles() const noexcept { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t interactions() const noexcept { return neighbours.size(); }
