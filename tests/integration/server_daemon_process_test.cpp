@@ -146,7 +146,10 @@ TEST(ServerDaemonProcess, SigtermPutsTheRunningJobBackInTheQueueAndExitsZero) {
   Api api(port);
   ASSERT_TRUE(api.wait_up());
   auto spec = testing::tiny_spec(1.0);
-  spec.end_time_s = 50.0;  // would run for a long time
+  spec.end_time_s = 50.0;  // would run for a long time...
+  // ...were it not for settling, which ends it after a few seconds (sooner, the faster the
+  // core): with a zero speed tolerance no check is ever calm, so it runs until stopped.
+  spec.numerics.settling_speed_tolerance = 0.0;
   const std::string id = api.submit(spec);
   ASSERT_TRUE(eventually([&] { return api.state(id) == v1::RUNNING; }));
   const auto start = std::chrono::steady_clock::now();
