@@ -53,7 +53,7 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   if (!options_.prescribed.empty() && options_.prescribed.size() != p_.size())
     throw std::invalid_argument("KickDriftKick: prescribed flags must match the particle count");
   if (options_.resort_interval > 0) resort();
-  update_pressure_and_yield(p_, material_, options_.prescribed, true, team(), &modulus_cache_);
+  update_pressure_and_yield(p_, material_, options_.prescribed, true, team(), &material_cache_);
   if (options_.boundary_update) options_.boundary_update(p_);
   evaluate_rates(rates_);
   check_finite("initial state");
@@ -248,7 +248,7 @@ double KickDriftKick::step(double max_dt) {
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
-    update_pressure_and_yield(p_, material_, fixed, false, team(), &modulus_cache_);
+    update_pressure_and_yield(p_, material_, fixed, false, team(), &material_cache_);
     times_.material_s += seconds_since(start);
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
@@ -290,7 +290,7 @@ double KickDriftKick::step(double max_dt) {
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
     const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
-    update_pressure_and_yield(p_, material_, fixed, true, team(), &modulus_cache_, &step_start,
+    update_pressure_and_yield(p_, material_, fixed, true, team(), &material_cache_, &step_start,
                               &channels_.material);
     times_.material_s += seconds_since(start);
     start = Clock::now();

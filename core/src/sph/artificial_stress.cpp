@@ -19,13 +19,14 @@ SymmetricTensor3 product_of_shifts(const SymmetricTensor3& s, double a, double b
           s.xy * s.xz + s.yy * s.yz + s.yz * s.zz - sum * s.yz};
 }
 
-// The roots of the Chebyshev cubic 4c³ − 3c = r, |r| <= 1, largest first: with σ − mean I
-// = 2p C and r = det C/… (Smith 1961) they are the principal stresses' cosines cos((acos r +
-// 2πk)/3), here without acos and cos. The root of largest magnitude (in [√3/2, 1] for r >= 0,
-// its mirror for r < 0) is simple, f' = 12c² − 3 >= 6 there, so Newton's method from a
-// quadratic fit (through r = 0, ½, 1; error < 6e-4) converges quadratically: 5e-4 → 4e-7 →
-// 3e-13 → round-off in three steps. The other two solve c² + c c_1 + c_1² − 3/4 = 0 (the roots sum
-// to 0 and their pairwise products to −3/4); they merge where r → ±1, as every closed form's do.
+// The roots of the Chebyshev cubic 4c³ − 3c = r, |r| <= 1, largest first. The principal
+// stresses are mean + 2p c_k with r = det(σ − mean I)/(2p³) (Smith 1961), and the roots are
+// cos((acos r + 2πk)/3); here they are found without acos and cos. The root of largest magnitude
+// (in [√3/2, 1] for r >= 0, its mirror for r < 0) is simple, f' = 12c² − 3 >= 6 there, so Newton's
+// method from a quadratic fit (through r = 0, ½, 1; error < 6e-4) converges quadratically: 5e-4 →
+// 4e-7 → 3e-13 → round-off in three steps. The other two solve c² + c c_1 + c_1² − 3/4 = 0 (the
+// roots sum to 0 and their pairwise products to −3/4); they merge where r → ±1, as every closed
+// form's do.
 std::array<double, 3> chebyshev_roots(double r) {
   const double a = std::abs(r);
   double c = 0.8660254037844386 + a * (0.160696 - 0.026721 * a);

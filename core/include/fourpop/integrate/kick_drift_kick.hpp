@@ -158,7 +158,7 @@ class KickDriftKick {
 
   ParticleSet& p_;
   MaterialUpdate material_;
-  MaterialCache modulus_cache_;
+  MaterialCache material_cache_;
   Numerics numerics_;
   SphOptions sph_;
   StepperOptions options_;
