@@ -14,8 +14,16 @@ constexpr double kLn10 = std::numbers::ln10;
 
 // The powers of this model are written as exp(y ln x): the EOS runs several times per particle
 // and step, and exp and log together cost about half of one std::pow. The result differs from
-// std::pow by a few ulp (|y ln x| ≤ ~10 here), far below every tolerance of the model.
+// std::pow by a few ulp (|y ln x| ≤ ~10 here), far below every tolerance of the model. A small
+// whole exponent (the SiO2 dust's γ = 4, so K(φ) and the reset residual's x^(γ−2)) is
+// multiplied out instead, by squaring: no exp or log at all, and at most a few ulp as well.
 double power(double x, double y) {
+  if (x >= 0 && y >= 0 && y <= 16 && y == std::floor(y)) {
+    double result = 1, factor = x;
+    for (unsigned e = unsigned(y); e != 0; e >>= 1, factor *= factor)
+      if (e & 1u) result *= factor;
+    return result;
+  }
   return std::exp(y * std::log(x));
 }
 
