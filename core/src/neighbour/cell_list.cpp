@@ -5,10 +5,23 @@
 #include <numeric>
 #include <stdexcept>
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "rows_in_parallel.hpp"
 
 namespace fourpop {
 namespace {
+
+// What the candidate filter reads: the coordinates and h in cell order, the particle indices
+// in that order, and particle i.
+struct CandidateInput {
+  const double *xs, *ys, *zs, *hs;
+  const std::uint32_t* sorted;
+  double xi, yi, zi, hi, half_support, skin;
+  std::uint32_t i;
+};
 
 constexpr std::uint32_t kMaxCellCoordinate = (1u << 21) - 1;
 
@@ -42,6 +55,53 @@ std::uint32_t cell_coordinate(double x, double origin, double inv_cell) noexcept
   if (c >= double(kMaxCellCoordinate)) return kMaxCellCoordinate;
   return std::uint32_t(c);
 }
+
+// Appends to `row` the sorted_[k] of candidates k in [b, e) within `support_of(k)` of i (and not
+// i itself), in order; returns how many. The scalar form, for every CPU:
+std::size_t append_within_scalar(const CandidateInput& c, std::uint32_t b, std::uint32_t e,
+                                 std::uint32_t* row) {
+  std::size_t count = 0;
+  // Branch-free: every candidate is written, the count advances for neighbours only.
+  for (std::uint32_t k = b; k < e; ++k) {
+    const double ddx = c.xi - c.xs[k], ddy = c.yi - c.ys[k], ddz = c.zi - c.zs[k];
+    const double support = c.half_support * (c.hi + c.hs[k]) + c.skin;
+    const std::uint32_t j = c.sorted[k];
+    row[count] = j;
+    count += (ddx * ddx + ddy * ddy + ddz * ddz < support * support) & (j != c.i);
+  }
+  return count;
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// The same with AVX-512 (F and VL), eight candidates at a time: the kept indices are
+// compress-stored in order. The arithmetic is the scalar form's, operation for operation (no FMA),
+// so the list is the same bit for bit.
+__attribute__((target("avx512f,avx512vl"))) std::size_t append_within_avx512(
+    const CandidateInput& c, std::uint32_t b, std::uint32_t e, std::uint32_t* row) {
+  const __m512d xi = _mm512_set1_pd(c.xi), yi = _mm512_set1_pd(c.yi), zi = _mm512_set1_pd(c.zi);
+  const __m512d hi = _mm512_set1_pd(c.hi), half = _mm512_set1_pd(c.half_support);
+  const __m512d skin = _mm512_set1_pd(c.skin);
+  const __m256i self = _mm256_set1_epi32(int(c.i));
+  std::size_t count = 0;
+  for (std::uint32_t k = b; k < e; k += 8) {
+    const __mmask8 valid = e - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (e - k)) - 1);
+    const __m512d dx = _mm512_sub_pd(xi, _mm512_maskz_loadu_pd(valid, c.xs + k));
+    const __m512d dy = _mm512_sub_pd(yi, _mm512_maskz_loadu_pd(valid, c.ys + k));
+    const __m512d dz = _mm512_sub_pd(zi, _mm512_maskz_loadu_pd(valid, c.zs + k));
+    const __m512d support = _mm512_add_pd(
+        _mm512_mul_pd(half, _mm512_add_pd(hi, _mm512_maskz_loadu_pd(valid, c.hs + k))), skin);
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m256i j = _mm256_maskz_loadu_epi32(valid, c.sorted + k);
+    const __mmask8 keep =
+        _mm512_mask_cmp_pd_mask(valid, r2, _mm512_mul_pd(support, support), _CMP_LT_OQ) &
+        _mm256_cmpneq_epi32_mask(j, self);
+    _mm256_mask_compressstoreu_epi32(row + count, keep, j);
+    count += std::size_t(__builtin_popcount(keep));
+  }
+  return count;
+}
+#endif
 
 }  // namespace
 
@@ -143,6 +203,13 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
 
   const double half_support = 0.5 * support_factor;
   const double margin = 1e-9 * cell_size_;
+#if defined(__GNUC__) && defined(__x86_64__)
+  const auto append = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
+                          ? append_within_avx512
+                          : append_within_scalar;
+#else
+  const auto append = append_within_scalar;
+#endif
   auto candidates = [&](std::size_t i) {
     const std::uint32_t* cell_ranges = &ranges[std::size_t(particle_cell_[i]) * 54];
     std::size_t count = 0;
@@ -152,6 +219,9 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
   };
   auto fill = [&](std::size_t i, std::uint32_t* row) {
     const double xi = x[i], yi = y[i], zi = z[i], hi = h[i];
+    const CandidateInput input{
+        xs.data(), ys.data(), zs.data(), hs.data(),    sorted_.data(), xi,
+        yi,        zi,        hi,        half_support, skin,           std::uint32_t(i)};
     const std::size_t cell = particle_cell_[i];
     const std::uint32_t* cell_ranges = &ranges[cell * 54];
     // The distance from i to each of the 27 cells, per axis: 0 for its own column, else the
@@ -178,14 +248,7 @@ void CellList::neighbours(std::span<const double> x, std::span<const double> y,
           const double gx = gap[0][dx], gy = gap[1][dy], gz = gap[2][dz];
           if (gx * gx + gy * gy + gz * gz >= reach * reach) continue;
           const std::uint32_t b = cell_ranges[2 * slot], e = cell_ranges[2 * slot + 1];
-          // Branch-free: every candidate is written, the count advances for neighbours only.
-          for (std::uint32_t k = b; k < e; ++k) {
-            const double ddx = xi - xs[k], ddy = yi - ys[k], ddz = zi - zs[k];
-            const double support = half_support * (hi + hs[k]) + skin;
-            const std::uint32_t j = sorted_[k];
-            row[count] = j;
-            count += (ddx * ddx + ddy * ddy + ddz * ddz < support * support) & (j != i);
-          }
+          count += append(input, b, e, row + count);
         }
     return count;
   };
