@@ -56,8 +56,8 @@ std::uint32_t cell_coordinate(double x, double origin, double inv_cell) noexcept
   return std::uint32_t(c);
 }
 
-// Appends to `row` the sorted_[k] of candidates k in [b, e) within `support_of(k)` of i (and not
-// i itself), in order; returns how many. The scalar form, for every CPU:
+// Appends to `row` the sorted[k] of candidates k in [b, e) within the pair's support plus the
+// skin of i (and not i itself), in order; returns how many. The scalar form, for every CPU:
 std::size_t append_within_scalar(const CandidateInput& c, std::uint32_t b, std::uint32_t e,
                                  std::uint32_t* row) {
   std::size_t count = 0;
@@ -74,8 +74,8 @@ std::size_t append_within_scalar(const CandidateInput& c, std::uint32_t b, std::
 
 #if defined(__GNUC__) && defined(__x86_64__)
 // The same with AVX-512 (F and VL), eight candidates at a time: the kept indices are
-// compress-stored in order. The arithmetic is the scalar form's, operation for operation (no FMA),
-// so the list is the same bit for bit.
+// compress-stored in order. The arithmetic is the scalar form's, operation for operation (no FMA;
+// the default build's scalar form has none either), so the list is the same bit for bit.
 __attribute__((target("avx512f,avx512vl"))) std::size_t append_within_avx512(
     const CandidateInput& c, std::uint32_t b, std::uint32_t e, std::uint32_t* row) {
   const __m512d xi = _mm512_set1_pd(c.xi), yi = _mm512_set1_pd(c.yi), zi = _mm512_set1_pd(c.zi);
