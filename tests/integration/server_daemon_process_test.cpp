@@ -63,12 +63,14 @@ class Api {
         },
         timeout);
   }
-  std::string submit(const CollisionSpec& spec) {
+  // The spec without its numerics (the daemon's defaults apply), or with just `numerics`.
+  std::string submit(const CollisionSpec& spec, const v1::Numerics* numerics = nullptr) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + 10s);
     v1::SubmitCollisionRequest request;
     *request.mutable_spec() = api::to_proto(spec);
     request.mutable_spec()->clear_numerics();
+    if (numerics) *request.mutable_spec()->mutable_numerics() = *numerics;
     v1::SubmitCollisionResponse response;
     const auto status = stub_->SubmitCollision(&context, request, &response);
     EXPECT_TRUE(status.ok()) << status.error_message();
@@ -147,10 +149,11 @@ TEST(ServerDaemonProcess, SigtermPutsTheRunningJobBackInTheQueueAndExitsZero) {
   ASSERT_TRUE(api.wait_up());
   auto spec = testing::tiny_spec(1.0);
   spec.end_time_s = 50.0;  // would run for a long time...
-  // ...were it not for settling, which ends it after a few seconds (sooner, the faster the
-  // core): with a zero speed tolerance no check is ever calm, so it runs until stopped.
-  spec.numerics.settling_speed_tolerance = 0.0;
-  const std::string id = api.submit(spec);
+  // ...were it not for settling, which ends it after about 2 s (sooner, the faster the core):
+  // with a zero speed tolerance no check is ever calm, so it runs until stopped.
+  v1::Numerics never_settles;
+  never_settles.set_settling_speed_tolerance(0.0);
+  const std::string id = api.submit(spec, &never_settles);
   ASSERT_TRUE(eventually([&] { return api.state(id) == v1::RUNNING; }));
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(stop_with_sigterm(daemon), 0) << daemon.log();
