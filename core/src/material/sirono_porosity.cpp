@@ -122,23 +122,29 @@ bool at_tensile_yield(double pressure, double filling_factor, const MaterialPara
   return pressure <= t * (1 - 1e-9);
 }
 
-// docs/model.md §3, Y(φ) = sqrt(Σ(φ) |T(φ)|) = sqrt(p_m) exp(½ (Δ ln10 ln u + ln10 (a + b φ))):
-// one log and one exp (it runs at every stress update of every particle).
-double shear_strength(double phi, const MaterialParameters& m) {
-  if (phi >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
-  const double exponent = m.compressive_power * kLn10 * std::log(compressive_bracket(phi, m)) +
-                          kLn10 * (m.tensile_strength_offset + m.tensile_strength_slope * phi);
+namespace {
+
+// sqrt(Σ(φ_Σ) |T(φ_T)|) = sqrt(p_m) exp(½ (Δ ln10 ln u(φ_Σ) + ln10 (a + b φ_T))): one log and one
+// exp; +∞ where Σ is.
+double strength_root(double phi_sigma, double phi_tension, const MaterialParameters& m) {
+  if (phi_sigma >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
+  const double exponent =
+      m.compressive_power * kLn10 * std::log(compressive_bracket(phi_sigma, m)) +
+      kLn10 * (m.tensile_strength_offset + m.tensile_strength_slope * phi_tension);
   return std::sqrt(m.compressive_mean_pressure_pa) * std::exp(0.5 * exponent);
 }
 
+}  // namespace
+
+// docs/model.md §3, Y(φ) = sqrt(Σ(φ) |T(φ)|) (it runs at every stress update of every particle).
+double shear_strength(double phi, const MaterialParameters& m) {
+  return strength_root(phi, phi, m);
+}
+
 // Y² = Σ(φ) |T(φ)| >= Σ(lowest) min(|T(lowest)|, |T(highest)|): Σ's bracket u grows with φ and
-// Δ >= 0, and |T| = 10^(a + b φ) is monotonic, rising for b >= 0. The same formula as Y(φ).
+// Δ >= 0, and |T| = 10^(a + b φ) is monotonic, rising for b >= 0.
 double shear_strength_lower_bound(double lowest, double highest, const MaterialParameters& m) {
-  if (lowest >= m.filling_factor_max) return std::numeric_limits<double>::infinity();
-  const double phi_t = m.tensile_strength_slope >= 0 ? lowest : highest;
-  const double exponent = m.compressive_power * kLn10 * std::log(compressive_bracket(lowest, m)) +
-                          kLn10 * (m.tensile_strength_offset + m.tensile_strength_slope * phi_t);
-  return std::sqrt(m.compressive_mean_pressure_pa) * std::exp(0.5 * exponent);
+  return strength_root(lowest, m.tensile_strength_slope >= 0 ? lowest : highest, m);
 }
 
 // docs/model.md §3, K(φ) = K0 (φ/φ_RBD)^γ.
