@@ -175,34 +175,20 @@ void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
   }
 }
 
-namespace {
-
-// to[f] = from[f] for every field, in one parallel region with a static loop per field (the
-// copies are memory-bound, so both threads' bandwidth counts).
-template <class To, class From>
-void copy_fields(To&& to, From&& from, std::size_t fields, std::size_t n, int threads) {
-  for (std::size_t f = 0; f < fields; ++f) to(f).resize(n);
-#pragma omp parallel num_threads(threads)
-  for (std::size_t f = 0; f < fields; ++f) {
-    double* out = to(f).data();
-    const double* in = from(f).data();
+void KickDriftKick::copy_start(bool save) {
+  const std::size_t n = p_.size();
+  if (save)
+    for (std::vector<double>& field : saved_) field.resize(n);
+      // One parallel region, a static loop per field: the copies are memory-bound, so both
+      // threads' bandwidth counts.
+#pragma omp parallel num_threads(team())
+  for (std::size_t f = 0; f < kSavedFields.size(); ++f) {
+    double* live = (p_.*kSavedFields[f]).data();
+    double* out = save ? saved_[f].data() : live;
+    const double* in = save ? live : saved_[f].data();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) out[i] = in[i];
   }
-}
-
-}  // namespace
-
-void KickDriftKick::save_start() {
-  copy_fields([&](std::size_t f) -> std::vector<double>& { return saved_[f]; },
-              [&](std::size_t f) -> const std::vector<double>& { return p_.*kSavedFields[f]; },
-              kSavedFields.size(), p_.size(), team());
-}
-
-void KickDriftKick::restore_start() {
-  copy_fields([&](std::size_t f) -> std::vector<double>& { return p_.*kSavedFields[f]; },
-              [&](std::size_t f) -> const std::vector<double>& { return saved_[f]; },
-              kSavedFields.size(), p_.size(), team());
 }
 
 double KickDriftKick::step(double max_dt) {
@@ -211,7 +197,7 @@ double KickDriftKick::step(double max_dt) {
   const std::size_t n = p_.size();
   const std::span<const std::uint8_t> fixed = options_.prescribed;
   auto start = Clock::now();
-  save_start();
+  copy_start(true);
   times_.integration_s += seconds_since(start);
   double dt = std::min(proposed_dt_, max_dt);
   TimeStepLimiter set_by = proposed_dt_ <= max_dt ? proposed_by_ : TimeStepLimiter::end;
@@ -263,7 +249,7 @@ double KickDriftKick::step(double max_dt) {
     if (dt > kRejectionRatio * trial_limit.dt_s) {
       // The rates at the end of the step demand a smaller step: retry from the saved start.
       start = Clock::now();
-      restore_start();
+      copy_start(false);
       ++rejected_;
       limit_ = trial_limit;
       dt = trial_limit.dt_s;

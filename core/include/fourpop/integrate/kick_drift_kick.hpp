@@ -149,8 +149,9 @@ class KickDriftKick {
   double largest_displacement(const std::vector<double>& x0, const std::vector<double>& y0,
                               const std::vector<double>& z0) const;
   void resort();
-  void save_start();
-  void restore_start();
+  // Copies the kSavedFields between the particles and saved_: into saved_ when `save` (the
+  // step's start), back from it otherwise (a rejected step), on all threads.
+  void copy_start(bool save);
   void check_finite(const char* stage) const;
   // Reorders the particles, their current rates and the prescribed flags together.
   void reorder(const std::vector<std::uint32_t>& order);
