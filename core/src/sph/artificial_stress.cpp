@@ -41,7 +41,7 @@ std::array<double, 3> chebyshev_roots(double r) {
 
 // R = Σ_a R_a P_a over the principal stresses σ_a > 0, with the spectral projectors
 // P_a = Π_{b≠a} (σ − σ_b I)/(σ_a − σ_b), so no eigenvectors are needed. The eigenvalues are the
-// trigonometric solution of the characteristic cubic (Smith 1961). Where one principal stress
+// roots of the characteristic cubic (chebyshev_roots above). Where one principal stress
 // is tensile, R = R_1 P_1; where two are, R = −(ε/ρ²)(σ − σ_3 P_3); where all are, R = −(ε/ρ²) σ.
 // Each projector is weighted by a principal stress no larger than its denominators' gaps
 // (σ_1 ≤ σ_1 − σ_2 when σ_2 ≤ 0, and likewise for P_3), so near-equal principal stresses cost

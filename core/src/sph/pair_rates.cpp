@@ -115,7 +115,7 @@ static_assert(kBlock == 8, "load_block writes one Oct per field");
 // transposed four by four (two shuffle stages), which is cheaper than 24 lane-by-lane gathers.
 // Each field's eight lanes are stored as ONE value, so that the SIMD loop's load of a field
 // is forwarded from a single store (a wide load spanning two narrower stores waits until both
-// have reached the cache: it cost a tenth of the pass).
+// have reached the cache: it cost a sixth of the forces phase).
 [[gnu::always_inline]] inline void load_block(const PairInput* in, const std::uint32_t* idx,
                                               PairBlock& block) {
   const double* r[kBlock];
