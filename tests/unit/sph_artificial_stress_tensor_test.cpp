@@ -84,6 +84,20 @@ TEST(ArtificialStressTensor, EqualAndNearlyEqualPrincipalStresses) {
     for (int k = 0; k < 50; ++k) expect_principal_form(rotation(rng), principal, 1e-7);
 }
 
+// The principal stresses come from Newton's method on the Chebyshev cubic 4c³ − 3c = r, from a
+// cubic fit of its largest root. Moving the middle principal stress from the smallest to the
+// largest sweeps r = det(σ − mean I)/(2p³) over all of [−1, 1], so every start the fit gives is
+// checked, to the 1e-12 of distinct principal stresses away from the ends (where two merge and
+// the 1e-7 of a double root applies).
+TEST(ArtificialStressTensor, PrincipalStressesAcrossTheWholeRangeOfTheCubic) {
+  std::mt19937_64 rng(31);
+  for (int k = 1; k < 400; ++k) {
+    const double middle = -300 + 1100 * k / 400.0;  // from σ_3 = −300 to σ_1 = 800
+    const bool apart = middle > -290 && middle < 790;
+    expect_principal_form(rotation(rng), {800, middle, -300}, apart ? 1e-12 : 1e-7);
+  }
+}
+
 // Definite stresses skip the cubic (Sylvester's criterion): R is then exactly 0 or exactly
 // −(ε/ρ²) σ. A principal stress of either sign 10⁻¹⁰ or 10⁻¹² of the others, beside the criterion's
 // margins, must still be resolved to the 1e-12 of the distinct case (it is 100 times that).
