@@ -148,7 +148,10 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << readable(d.artificial_stress_work_j()) << ", stored "
       << readable(d.stored_elastic_energy_j()) << ", budget error "
       << readable(d.energy_budget_error_j()) << "\n"
-      << "  restitution at the end " << readable(d.restitution()) << "\n";
+      << "  restitution at the end " << readable(d.restitution()) << "; peak stored elastic "
+      << readable(d.peak_stored_elastic_energy_j()) << " J; neck over the run: min p/|T| "
+      << readable(d.neck_min_pressure_over_tensile_strength()) << ", max tension/|T| "
+      << readable(d.neck_max_tension_over_tensile_strength()) << "\n";
 
   const auto& p = o.provenance();
   if (!p.code_version().empty() || !p.created_at().empty()) {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "fourpop/analysis/contact_neck.hpp"
 #include "fourpop/analysis/settling.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
@@ -70,6 +71,13 @@ struct SimulationDiagnostics {
   // V_p − V_t; −1 at the start, > 0 once the bodies' centres of mass recede.
   double restitution = 0;                                      // at the end
   std::vector<std::pair<double, double>> restitution_history;  // (t in s, e), in time order
+  // The contact neck and the stored elastic energy (analysis/contact_neck.hpp), sampled with the
+  // restitution, and their extremes over the samples and the end state: the lowest p/|T(φ)|
+  // and the highest σ₁/|T(φ)| at the neck, and the most elastic energy stored at once.
+  std::vector<ContactSample> contact_history;
+  double neck_min_pressure_over_tensile_strength = 0;
+  double neck_max_tension_over_tensile_strength = 0;
+  double peak_stored_elastic_energy_j = 0;
   // Settling detection (analysis/settling.hpp).
   std::uint64_t settling_checks = 0;
   double settling_time_s = 0;            // wall time spent in settling checks, s
