@@ -10,6 +10,7 @@
 #include "fourpop/integrate/kick_drift_kick.hpp"
 #include "fourpop/integrate/time_step_limits.hpp"
 #include "fourpop/io/snapshot.hpp"
+#include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
 #include "fourpop/sph/conserved_quantities.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
@@ -90,6 +91,21 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
                 ? "; Balsara (1995) switch, pair mean of |∇·v|/(|∇·v| + "
                   "|∇×v| + 1e-4 c/h)"
                 : "; no switch")},
+      {"viscosity_signal_speed",
+       std::string(viscosity_signal_speed_name(n.viscosity_signal_speed)) +
+           (n.viscosity_signal_speed == ViscositySignalSpeed::longitudinal
+                ? ": c̄ = pair mean of c_l = sqrt((K + 4μ/3)/ρ)"
+            : n.viscosity_signal_speed == ViscositySignalSpeed::bulk
+                ? ": c̄ = pair mean of sqrt(K/ρ)"
+                : ": c̄ = pair mean of sqrt(dΣ/dρ) (at most sqrt(K/ρ)) on the compaction "
+                  "branch, sqrt(K/ρ) elsewhere")},
+      {"tensile_failure",
+       n.tensile_failure_strain
+           ? "on: dust whose plastic expansion on T(φ) since its last compaction exceeds " +
+                 number(*n.tensile_failure_strain) +
+                 " has failed: p = max(p_el, 0) with φ0′ following φ in tension, S = 0 (Y = "
+                 "sqrt(Σ·0)); compaction on Σ heals it"
+           : "off: p = T(φ) however far the dust expands (the paper's model)"},
       {"tensile_correction",
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
                                   ", n = " + number(n.tensile_exponent) +
@@ -193,6 +209,8 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   double settling_wall = 0;
 
   KickDriftKick stepper(result.particles, material, spec.numerics);
+  const double support_factor = SmoothingKernel(spec.numerics.kernel).support_factor();
+  const int threads = stepper.threads();
   const double stored0 = stored_elastic_energy(result.initial, material);
   // The initial approach direction of V_p − V_t, for the restitution.
   Vec3 approach{0, 0, 0};
@@ -263,6 +281,8 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
       result.diagnostics.restitution_history.emplace_back(
           stepper.time(),
           restitution(result.particles, result.removed, approach, spec.velocity_mps));
+      result.diagnostics.contact_history.push_back(
+          sample_contact(result.particles, material, support_factor, stepper.time(), threads));
       next_restitution = stepper.time() + restitution_interval;
     }
     if (stepper.time() >= next_check * (1 - 1e-12)) {
@@ -354,6 +374,24 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
       kinetic0 - kinetic1 -
       (d.viscous_dissipation_j - d.artificial_stress_work_j - channels.stress_work_j);
   d.restitution = restitution(result.particles, result.removed, approach, spec.velocity_mps);
+  // The extremes of the contact samples, the end state included (its stored energy is d's).
+  // Without any sample that had a neck, both neck extremes stay 0.
+  d.peak_stored_elastic_energy_j = d.stored_elastic_energy_j;
+  bool any_neck = false;
+  for (const ContactSample& c : d.contact_history) {
+    d.peak_stored_elastic_energy_j =
+        std::max(d.peak_stored_elastic_energy_j, c.stored_elastic_energy_j);
+    if (!c.neck_particles) continue;
+    d.neck_min_pressure_over_tensile_strength =
+        any_neck ? std::min(d.neck_min_pressure_over_tensile_strength,
+                            c.min_pressure_over_tensile_strength)
+                 : c.min_pressure_over_tensile_strength;
+    d.neck_max_tension_over_tensile_strength =
+        any_neck ? std::max(d.neck_max_tension_over_tensile_strength,
+                            c.max_tension_over_tensile_strength)
+                 : c.max_tension_over_tensile_strength;
+    any_neck = true;
+  }
   d.mean_time_step_s = d.steps ? d.simulated_time_s / double(d.steps) : 0;
   d.mean_courant_time_step_s = d.steps ? stepper.courant_limit_sum() / double(d.steps) : 0;
   for (std::size_t k = 0; k < kTimeStepLimiters; ++k)

@@ -57,6 +57,9 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_von_mises_rule()) out.von_mises_rule = von_mises_rule_from_name(n.von_mises_rule());
   if (n.has_viscosity_switch())
     out.viscosity_switch = viscosity_switch_from_name(n.viscosity_switch());
+  if (n.has_viscosity_signal_speed())
+    out.viscosity_signal_speed = viscosity_signal_speed_from_name(n.viscosity_signal_speed());
+  if (n.has_tensile_failure_strain()) out.tensile_failure_strain = n.tensile_failure_strain();
   if (n.has_settling_window_crossings())
     out.settling_window_crossings = n.settling_window_crossings();
   if (n.has_settling_checks_per_window())
@@ -84,6 +87,8 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_max_stress_change(n.max_stress_change);
   out->set_von_mises_rule(von_mises_rule_name(n.von_mises_rule));
   out->set_viscosity_switch(viscosity_switch_name(n.viscosity_switch));
+  out->set_viscosity_signal_speed(viscosity_signal_speed_name(n.viscosity_signal_speed));
+  if (n.tensile_failure_strain) out->set_tensile_failure_strain(*n.tensile_failure_strain);
   out->set_settling_window_crossings(n.settling_window_crossings);
   out->set_settling_checks_per_window(n.settling_checks_per_window);
   out->set_settling_mass_tolerance(n.settling_mass_tolerance);
@@ -313,6 +318,19 @@ v1::Outcome to_proto(const Outcome& o) {
     sample->set_time_s(time);
     sample->set_restitution(restitution);
   }
+  for (const ContactSample& c : o.diagnostics.contact_history) {
+    auto* sample = d->add_contact_history();
+    sample->set_time_s(c.time_s);
+    sample->set_neck_particles(c.neck_particles);
+    sample->set_min_pressure_over_tensile_strength(c.min_pressure_over_tensile_strength);
+    sample->set_max_tension_over_tensile_strength(c.max_tension_over_tensile_strength);
+    sample->set_stored_elastic_energy_j(c.stored_elastic_energy_j);
+  }
+  d->set_neck_min_pressure_over_tensile_strength(
+      o.diagnostics.neck_min_pressure_over_tensile_strength);
+  d->set_neck_max_tension_over_tensile_strength(
+      o.diagnostics.neck_max_tension_over_tensile_strength);
+  d->set_peak_stored_elastic_energy_j(o.diagnostics.peak_stored_elastic_energy_j);
   d->set_settling_checks(o.diagnostics.settling_checks);
   d->set_settling_time_s(o.diagnostics.settling_time_s);
   d->set_settling_check_interval_s(o.diagnostics.settling_check_interval_s);

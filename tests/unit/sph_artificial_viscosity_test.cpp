@@ -1,7 +1,11 @@
 // docs/model.md §4, artificial viscosity, and the Balsara (1995) switch of docs/numerics.md.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/sph/artificial_viscosity.hpp"
+#include "fourpop/sph/solid_body_rates.hpp"
 
 namespace fourpop {
 namespace {
@@ -25,6 +29,27 @@ TEST(ArtificialViscosity, BalsaraFactorSeparatesCompressionFromRotation) {
   EXPECT_DOUBLE_EQ(balsara_factor(0.0, 50.0, c, h), 0.0);
   EXPECT_NEAR(balsara_factor(-50.0, 50.0, c, h), 0.5, 1e-3);
   EXPECT_DOUBLE_EQ(balsara_factor(30.0, 10.0, c, h), balsara_factor(-30.0, 10.0, c, h));
+}
+
+// The signal speeds of docs/model.md §4 at φ = 0.35 on the initial branch (φc+ ≈ 0.3507): c_l,
+// sqrt(K/ρ) = 13.80 m/s (docs/model.md §3 table), and on the compaction branch the plastic
+// speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s), far slower at this φ.
+TEST(ArtificialViscosity, SignalSpeedsAreLongitudinalBulkAndPlasticOnTheCompactionBranch) {
+  const MaterialParameters m = material_preset(kDefaultMaterialPreset);
+  const double phi = 0.35, rho = phi * m.matrix_density_kgpm3;
+  const double k = bulk_modulus(phi, m), c_l = std::sqrt((k + 4 * shear_modulus(phi, m) / 3) / rho);
+  const double elastic_branch = branch_history(phi, m).critical_compression;  // φc+ > φ
+  SphOptions options;
+  EXPECT_EQ(viscosity_signal_speed(rho, elastic_branch, k, c_l, options, m), c_l);
+  options.viscosity_signal_speed = ViscositySignalSpeed::bulk;
+  EXPECT_NEAR(viscosity_signal_speed(rho, elastic_branch, k, c_l, options, m), 13.80, 0.005);
+  options.viscosity_signal_speed = ViscositySignalSpeed::plastic;
+  // Elastic: the bulk speed.
+  EXPECT_NEAR(viscosity_signal_speed(rho, elastic_branch, k, c_l, options, m), 13.80, 0.005);
+  // On Σ (the state sits at its own φc+).
+  const double plastic = std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
+  EXPECT_DOUBLE_EQ(viscosity_signal_speed(rho, phi, k, c_l, options, m), plastic);
+  EXPECT_LT(plastic, 0.2 * 13.80);
 }
 
 }  // namespace

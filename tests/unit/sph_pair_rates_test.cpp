@@ -57,13 +57,14 @@ void expect_close(const std::vector<double>& fast, const std::vector<double>& re
   EXPECT_GT(scale, 0) << name << " is identically zero: the comparison would not test it";
 }
 
-void compare(bool balsara) {
+SphRates compare(bool balsara, ViscositySignalSpeed speed = ViscositySignalSpeed::longitudinal) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
   const ParticleSet p = perturbed_sphere(m);
   std::vector<std::uint8_t> prescribed(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); i += 7) prescribed[i] = 1;
   SphOptions options;
   options.balsara_switch = balsara;
+  options.viscosity_signal_speed = speed;
   double max_h = 0;
   for (double h : p.smoothing_length) max_h = std::max(max_h, h);
 
@@ -80,7 +81,7 @@ void compare(bool balsara) {
   cells.build(p.x, p.y, p.z, 2.0 * max_h + skin);
   NeighbourList listed;
   cells.neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0, 2, listed, skin);
-  ASSERT_GT(listed.interactions(), full.interactions() + full.interactions() / 2);
+  EXPECT_GT(listed.interactions(), full.interactions() + full.interactions() / 2);
   SphRates one_thread;
   for (int threads : {1, 2}) {
     SphWorkspace work;
@@ -91,9 +92,9 @@ void compare(bool balsara) {
       one_thread = fast;
     else
       for (std::size_t i = 0; i < p.size(); ++i) {
-        ASSERT_EQ(fast.ax[i], one_thread.ax[i]);
-        ASSERT_EQ(fast.sxy_rate[i], one_thread.sxy_rate[i]);
-        ASSERT_EQ(fast.density_rate[i], one_thread.density_rate[i]);
+        EXPECT_EQ(fast.ax[i], one_thread.ax[i]);
+        EXPECT_EQ(fast.sxy_rate[i], one_thread.sxy_rate[i]);
+        EXPECT_EQ(fast.density_rate[i], one_thread.density_rate[i]);
       }
     expect_close(fast.ax, ref.ax, "ax");
     expect_close(fast.ay, ref.ay, "ay");
@@ -106,14 +107,16 @@ void compare(bool balsara) {
     expect_close(fast.syz_rate, ref.syz_rate, "syz_rate");
     expect_close(fast.max_viscous_mu, ref.max_viscous_mu, "max_viscous_mu");
     expect_close(fast.sound_speed, ref.sound_speed, "sound_speed");
+    expect_close(fast.viscosity_speed, ref.viscosity_speed, "viscosity_speed");
     expect_close(fast.stress_power, ref.stress_power, "stress_power");
     expect_close(fast.tensile_power, ref.tensile_power, "tensile_power");
     expect_close(fast.viscous_power, ref.viscous_power, "viscous_power");
     for (std::size_t i = 0; i < p.size(); ++i)
       if (prescribed[i]) {
-        ASSERT_EQ(fast.ax[i], 0.0);
+        EXPECT_EQ(fast.ax[i], 0.0);
       }
   }
+  return one_thread;
 }
 
 TEST(PairRates, VerletListWithASkinMatchesTheReference) {
@@ -122,6 +125,30 @@ TEST(PairRates, VerletListWithASkinMatchesTheReference) {
 
 TEST(PairRates, VerletListWithASkinMatchesTheReferenceWithBalsara) {
   compare(true);
+}
+
+// The viscosity's signal speed (docs/model.md §4) reaches both paths alike, and changes only
+// the viscosity: bulk and plastic speeds are slower than c_l, so less power is removed.
+TEST(PairRates, EverySignalSpeedMatchesTheReferenceAndChangesOnlyTheViscosity) {
+  const SphRates longitudinal = compare(false);
+  const SphRates bulk = compare(false, ViscositySignalSpeed::bulk);
+  const SphRates plastic = compare(false, ViscositySignalSpeed::plastic);
+  double power[3] = {0, 0, 0};  // Σ m v·a_visc < 0: the viscosity removes energy
+  for (std::size_t i = 0; i < longitudinal.ax.size(); ++i) {
+    // The stress part of the power is the total less the other two: equal to round-off.
+    EXPECT_NEAR(bulk.stress_power[i], longitudinal.stress_power[i],
+                1e-9 * std::abs(longitudinal.stress_power[i]) + 1e-15);
+    EXPECT_EQ(bulk.sxy_rate[i], longitudinal.sxy_rate[i]);
+    EXPECT_EQ(plastic.density_rate[i], longitudinal.density_rate[i]);
+    EXPECT_LE(bulk.viscosity_speed[i], longitudinal.viscosity_speed[i]);
+    EXPECT_LE(plastic.viscosity_speed[i], bulk.viscosity_speed[i]);
+    power[0] += longitudinal.viscous_power[i];
+    power[1] += bulk.viscous_power[i];
+    power[2] += plastic.viscous_power[i];
+  }
+  // c̄ enters only the linear term, −α c̄ μ; the quadratic β μ² term is the same in all three.
+  EXPECT_LT(power[0], power[1]);
+  EXPECT_LT(power[1], power[2]);
 }
 
 }  // namespace

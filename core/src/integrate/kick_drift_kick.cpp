@@ -44,7 +44,7 @@ int resolve_threads(std::uint32_t requested) {
 KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                              const Numerics& numerics, StepperOptions options)
     : p_(particles),
-      material_(material, numerics.von_mises_rule),
+      material_(material, numerics.von_mises_rule, numerics.tensile_failure_strain),
       numerics_(numerics),
       sph_(SphOptions::from(numerics)),
       options_(std::move(options)),

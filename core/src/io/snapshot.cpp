@@ -32,7 +32,7 @@ struct StoredColumn {
 
 // Deviatoric stress uses XDMF's Tensor6 order (xx xy xz yy yz zz) so ParaView reads it as a
 // symmetric tensor; column 5 (zz) is derived on writing and ignored on reading.
-constexpr std::array<StoredColumn, 18> kStoredColumns{{
+constexpr std::array<StoredColumn, 19> kStoredColumns{{
     {&ParticleSet::x, "position", 0, 3},
     {&ParticleSet::y, "position", 1, 3},
     {&ParticleSet::z, "position", 2, 3},
@@ -51,6 +51,7 @@ constexpr std::array<StoredColumn, 18> kStoredColumns{{
     {&ParticleSet::reference_filling_factor, "reference_filling_factor", 0, 1},
     {&ParticleSet::critical_compression, "critical_compression", 0, 1},
     {&ParticleSet::critical_tension, "critical_tension", 0, 1},
+    {&ParticleSet::tensile_plastic_strain, "tensile_plastic_strain", 0, 1},
 }};
 
 // A new array in ParticleSet must get a place in the file, or snapshots would silently drop it.
@@ -253,9 +254,9 @@ std::string xdmf_text(const std::string& h5_name, double time_s, std::size_t n) 
   xml << "      </Geometry>\n";
   attribute("velocity", "Vector", 3);
   attribute("deviatoric_stress", "Tensor6", 6);
-  for (const char* scalar :
-       {"mass", "density", "filling_factor", "smoothing_length", "pressure",
-        "reference_filling_factor", "critical_compression", "critical_tension"})
+  for (const char* scalar : {"mass", "density", "filling_factor", "smoothing_length", "pressure",
+                             "reference_filling_factor", "critical_compression", "critical_tension",
+                             "tensile_plastic_strain"})
     attribute(scalar, "Scalar", 1);
   attribute("body", "Scalar", 1, "UChar", 1);
   attribute("id", "Scalar", 1, "UInt", 4);
@@ -439,6 +440,10 @@ Snapshot read_snapshot(const std::string& h5_path) {
   particles.resize(n);
   std::vector<double> buffer;
   for (const auto& [name, columns] : real_datasets()) {
+    // Written since the tensile-failure history was added; files from before read it as 0
+    // (no plastic expansion), which is what a run without tensile failure holds.
+    if (name == "tensile_plastic_strain" && H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0)
+      continue;
     read_dataset(group, name, H5T_NATIVE_DOUBLE, n, columns, buffer, h5_path);
     for (const auto& stored : kStoredColumns) {
       if (stored.dataset != name) continue;

@@ -15,7 +15,7 @@ namespace {
 
 // Spec fields in spec-path form. Ranges are what the model and the code can honour, not what
 // is cheap: the particle-count limit below bounds the cost.
-constexpr std::array<ParameterDeclaration, 27> kSpecParameters{{
+constexpr std::array<ParameterDeclaration, 28> kSpecParameters{{
     {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
     {"target.filling_factor", "1", 0.0, 0.58, false, false, "target filling factor (< φ_max)"},
     {"target.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "target spin, per component"},
@@ -39,6 +39,8 @@ constexpr std::array<ParameterDeclaration, 27> kSpecParameters{{
     {"numerics.max_relative_change", "1", 0.0, 1.0, false, true, "per-step |Δρ|/ρ limit"},
     {"numerics.max_stress_change", "1", 0.0, 1.0, true, true,
      "per-step |ΔS| limit relative to (sqrt(3 J2) + Y), 0 = off"},
+    {"numerics.tensile_failure_strain", "1", 0.0, 1.0, true, true,
+     "plastic expansion strain at T(φ) at which dust fails"},
     {"numerics.settling_window_crossings", "1", 0.0, 1000.0, false, true,
      "settling window in sound crossing times"},
     {"numerics.settling_checks_per_window", "1", 1.0, 1000.0, true, true,
@@ -152,6 +154,7 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   check("numerics.min_time_step_s", n.min_time_step_s);
   check("numerics.max_relative_change", n.max_relative_change);
   check("numerics.max_stress_change", n.max_stress_change);
+  if (n.tensile_failure_strain) check("numerics.tensile_failure_strain", *n.tensile_failure_strain);
   check("numerics.settling_window_crossings", n.settling_window_crossings);
   check("numerics.settling_checks_per_window", n.settling_checks_per_window);
   check("numerics.settling_mass_tolerance", n.settling_mass_tolerance);
@@ -207,6 +210,27 @@ ViscositySwitch viscosity_switch_from_name(const std::string& name) {
   if (name == "balsara") return ViscositySwitch::balsara;
   throw SpecError("numerics.viscosity_switch",
                   "unknown switch '" + name + "' (allowed: none, balsara)");
+}
+
+const char* viscosity_signal_speed_name(ViscositySignalSpeed speed) {
+  switch (speed) {
+    case ViscositySignalSpeed::longitudinal:
+      return "longitudinal";
+    case ViscositySignalSpeed::bulk:
+      return "bulk";
+    case ViscositySignalSpeed::plastic:
+      return "plastic";
+  }
+  return "unknown";
+}
+
+ViscositySignalSpeed viscosity_signal_speed_from_name(const std::string& name) {
+  if (name == "longitudinal") return ViscositySignalSpeed::longitudinal;
+  if (name == "bulk") return ViscositySignalSpeed::bulk;
+  if (name == "plastic") return ViscositySignalSpeed::plastic;
+  throw SpecError(
+      "numerics.viscosity_signal_speed",
+      "unknown signal speed '" + name_excerpt(name) + "' (allowed: longitudinal, bulk, plastic)");
 }
 
 const char* von_mises_rule_name(VonMisesRule rule) {

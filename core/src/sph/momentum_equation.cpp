@@ -22,7 +22,7 @@ void momentum_equation(const ParticleSet& p, const NeighbourList& list, const Sp
   const double* m = p.mass.data();
   const double* rho = p.density.data();
   const double* h = p.smoothing_length.data();
-  const double* c = rates.sound_speed.data();
+  const double* c = rates.viscosity_speed.data();  // c̄ of the viscosity
   const double* gf = w.gradient_factor.data();
   const double* tw = w.tensile_weight.data();
   const bool balsara = options.balsara_switch;

@@ -304,10 +304,13 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     w.shear_modulus[i] = shear;
     const double c = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
     rates.sound_speed[i] = c;
+    const double c_visc =
+        viscosity_signal_speed(rho, p.critical_compression[i], bulk, c, options, material);
+    rates.viscosity_speed[i] = c_visc;
     PairInput& g = w.gathered[i];
     g.x = p.x[i], g.y = p.y[i], g.z = p.z[i], g.h = p.smoothing_length[i];
     g.vx = p.vx[i], g.vy = p.vy[i], g.vz = p.vz[i];
-    g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c;
+    g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c_visc;
     // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
     const SymmetricTensor3 sigma = SymmetricTensor3::stress(p.pressure[i], p.deviator(i));
     g.s = sigma * (1.0 / (rho * rho));

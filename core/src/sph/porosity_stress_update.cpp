@@ -42,8 +42,30 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
       cache->bulk_modulus[i] = modulus;
     }
   }
-  const PorosityUpdate update =
-      update_porosity(phi, history, modulus, material, model.compaction, commit_history);
+  const double strain_before = p.tensile_plastic_strain[i];
+  const bool failed_before = has_failed_in_tension(strain_before, model);
+  PorosityUpdate update;
+  if (failed_before && phi < history.reference_filling_factor) {
+    // docs/model.md §3, tensile failure: failed dust carries no tension. It expands at p = 0,
+    // and its branch follows it (φ0′ = φ), so that compression meets it where it is.
+    update.pressure = 0;
+    update.regime = PorosityRegime::plastic_expansion;
+    update.history = commit_history ? branch_history(phi, material) : history;
+    update.reference_bulk_modulus = commit_history ? bulk_modulus(phi, material) : modulus;
+  } else {
+    update = update_porosity(phi, history, modulus, material, model.compaction, commit_history);
+  }
+  // The tensile plastic strain: the branch's shift ln(φ0′ before / φ0′ after) on T(φ) (the
+  // elastic part is φ/φ0′), reset by compaction, which rebuilds the grain contacts.
+  double strain = strain_before;
+  if (model.tensile_failure_strain) {
+    if (update.regime == PorosityRegime::plastic_compaction)
+      strain = 0;
+    else if (update.regime == PorosityRegime::plastic_expansion)
+      strain +=
+          std::log(history.reference_filling_factor / update.history.reference_filling_factor);
+  }
+  const bool failed = has_failed_in_tension(strain, model);
   if (start) {
     const double mass = p.mass[i], rho0 = start->density[i];
     const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
@@ -80,12 +102,15 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
     p.reference_filling_factor[i] = update.history.reference_filling_factor;
     p.critical_compression[i] = update.history.critical_compression;
     p.critical_tension[i] = update.history.critical_tension;
+    p.tensile_plastic_strain[i] = strain;
   }
-  // docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor.
+  // docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor. Failed
+  // dust has T = 0, so Y = sqrt(Σ |T|) = 0 and f = 0.
   const double j2 = second_invariant(p.deviator(i));
-  if (3.0 * j2 <= yield_floor * yield_floor) return lost;  // von_mises_factor would give 1
-  const double f = von_mises_factor(j2, shear_strength(phi, material),
-                                    model.von_mises_rule == VonMisesRule::radial_return);
+  if (!failed && 3.0 * j2 <= yield_floor * yield_floor) return lost;  // f would be 1
+  const double f = failed ? 0.0
+                          : von_mises_factor(j2, shear_strength(phi, material),
+                                             model.von_mises_rule == VonMisesRule::radial_return);
   if (f < 1.0) {
     if (start)
       lost.von_mises_j = p.mass[i] / rho * (1 - f * f) * j2 / (2 * shear_modulus(phi, material));

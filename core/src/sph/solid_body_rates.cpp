@@ -1,5 +1,6 @@
 #include "fourpop/sph/solid_body_rates.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fourpop/material/sirono_porosity.hpp"
@@ -15,6 +16,7 @@ SphOptions SphOptions::from(const Numerics& n) {
   o.viscosity_alpha = n.viscosity_alpha;
   o.viscosity_beta = n.viscosity_beta;
   o.balsara_switch = n.viscosity_switch == ViscositySwitch::balsara;
+  o.viscosity_signal_speed = n.viscosity_signal_speed;
   o.tensile_correction = n.tensile_correction;
   o.tensile_epsilon = n.tensile_epsilon;
   o.tensile_exponent = n.tensile_exponent;
@@ -26,8 +28,8 @@ namespace {
 template <class F>
 void for_each_rate_array(SphRates& r, F&& f) {
   for (auto* v : {&r.ax, &r.ay, &r.az, &r.density_rate, &r.sxx_rate, &r.syy_rate, &r.sxy_rate,
-                  &r.sxz_rate, &r.syz_rate, &r.max_viscous_mu, &r.sound_speed, &r.stress_power,
-                  &r.tensile_power, &r.viscous_power})
+                  &r.sxz_rate, &r.syz_rate, &r.max_viscous_mu, &r.sound_speed, &r.viscosity_speed,
+                  &r.stress_power, &r.tensile_power, &r.viscous_power})
     f(*v);
 }
 }  // namespace
@@ -42,6 +44,27 @@ void SphRates::permute(const std::vector<std::uint32_t>& order) {
     for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = v[order[k]];
     v.swap(sorted);
   });
+}
+
+double viscosity_signal_speed(double density, double critical_compression, double bulk_modulus,
+                              double longitudinal_speed, const SphOptions& options,
+                              const MaterialParameters& material) {
+  switch (options.viscosity_signal_speed) {
+    case ViscositySignalSpeed::longitudinal:
+      return longitudinal_speed;
+    case ViscositySignalSpeed::bulk:
+      return std::sqrt(bulk_modulus / density);
+    case ViscositySignalSpeed::plastic:
+      break;
+  }
+  const double bulk = std::sqrt(bulk_modulus / density);
+  const double phi = density / material.matrix_density_kgpm3;
+  // On Σ the accepted state sits at its own φc+ (the branch was reset through it), as in
+  // courant_signal_speed.
+  if (!(phi >= critical_compression * (1 - 1e-9))) return bulk;
+  const double plastic =
+      std::sqrt(compressive_strength_slope(phi, material) / material.matrix_density_kgpm3);
+  return std::min(plastic, bulk);
 }
 
 SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, double pressure,
@@ -74,6 +97,8 @@ void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameter
     const double bulk = bulk_modulus(phi, material);
     const double shear = shear_modulus(phi, material);
     rates.sound_speed[i] = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
+    rates.viscosity_speed[i] = viscosity_signal_speed(rho, p.critical_compression[i], bulk,
+                                                      rates.sound_speed[i], options, material);
     if (options.balsara_switch) {
       // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
       const auto& g = w.velocity_gradient[i].t;

@@ -29,6 +29,12 @@ enum class KernelType { cubic_spline, wendland_c2 };
 // scales Π_ij by the mean of |∇·v|/(|∇·v| + |∇×v| + 10⁻⁴ c/h) and so removes it from shear flow.
 enum class ViscositySwitch { none, balsara };
 
+// The signal speed c̄ of the artificial viscosity (docs/model.md §4). `longitudinal`: c_l =
+// sqrt((K + 4μ/3)/ρ), the fastest elastic wave. `bulk`: sqrt(K/ρ), as the public successor of
+// the paper's code uses. `plastic`: sqrt(dΣ/dρ) for a particle on the compaction branch (the
+// speed of the plastic wave that carries the compaction, docs/model.md §3), sqrt(K/ρ) elsewhere.
+enum class ViscositySignalSpeed { longitudinal, bulk, plastic };
+
 // The von Mises limit on S (docs/model.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on
 // the yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
 // only as dt → 0 and over-corrects at finite steps. Kept for comparison.
@@ -51,6 +57,7 @@ struct Numerics {
   double viscosity_alpha = 1.0;          // 1
   double viscosity_beta = 2.0;           // 1
   ViscositySwitch viscosity_switch = ViscositySwitch::none;
+  ViscositySignalSpeed viscosity_signal_speed = ViscositySignalSpeed::longitudinal;
   bool tensile_correction = true;  // Monaghan (2000) artificial stress
   double tensile_epsilon = 0.25;   // 1
   double tensile_exponent = 4.0;   // 1
@@ -66,6 +73,11 @@ struct Numerics {
   // convergence study (docs/numerics.md) shows it is not needed for accuracy.
   double max_stress_change = 0.0;
   VonMisesRule von_mises_rule = VonMisesRule::radial_return;
+  // Tensile failure (docs/model.md §3, "Tensile failure"): dust whose plastic volumetric
+  // expansion on T(φ) since its last compaction exceeds this strain has failed: it carries no
+  // tension and, by Y = sqrt(Σ |T|) with T = 0, no shear, until it is compacted again. Unset =
+  // no failure (the paper's model: p = T(φ) however far the dust expands).
+  std::optional<double> tensile_failure_strain;  // 1
   // Settling detection (docs/numerics.md, "Settling"): the window is this many longitudinal sound
   // crossings of the larger body's diameter, checked this many times per window; the populations
   // may move by this fraction of the total mass, and body-wise or closing speeds up to this
@@ -116,6 +128,9 @@ KernelType kernel_from_name(const std::string& name);  // throws SpecError("nume
 const char* viscosity_switch_name(ViscositySwitch s);
 // Throws SpecError("numerics.viscosity_switch") naming the allowed values.
 ViscositySwitch viscosity_switch_from_name(const std::string& name);
+const char* viscosity_signal_speed_name(ViscositySignalSpeed speed);
+// Throws SpecError("numerics.viscosity_signal_speed") naming the allowed values.
+ViscositySignalSpeed viscosity_signal_speed_from_name(const std::string& name);
 const char* von_mises_rule_name(VonMisesRule rule);
 // Throws SpecError("numerics.von_mises_rule") naming the allowed values.
 VonMisesRule von_mises_rule_from_name(const std::string& name);

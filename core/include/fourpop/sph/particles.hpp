@@ -25,6 +25,9 @@ struct ParticleSet {
   std::vector<double> sxx, syy, sxy, sxz, syz;
   // Plastic history of the porosity model (docs/model.md §3): φ0′, φc+, φc−.
   std::vector<double> reference_filling_factor, critical_compression, critical_tension;
+  // Plastic volumetric expansion on T(φ) since the last compaction, ln(φ0′ at its onset / φ0′),
+  // 1: the tensile-failure history (docs/model.md §3, "Tensile failure"); 0 in a new body.
+  std::vector<double> tensile_plastic_strain;
   std::vector<std::uint8_t> body;  // BodyId of the body the particle came from
   std::vector<std::uint32_t> id;   // index at creation
 
@@ -42,7 +45,7 @@ struct ParticleSet {
 
 // Every per-particle array of real numbers, so whole-state operations are written once and
 // cannot forget a field.
-inline constexpr std::array<std::vector<double> ParticleSet::*, 18> kParticleRealArrays{
+inline constexpr std::array<std::vector<double> ParticleSet::*, 19> kParticleRealArrays{
     &ParticleSet::x,
     &ParticleSet::y,
     &ParticleSet::z,
@@ -60,7 +63,8 @@ inline constexpr std::array<std::vector<double> ParticleSet::*, 18> kParticleRea
     &ParticleSet::syz,
     &ParticleSet::reference_filling_factor,
     &ParticleSet::critical_compression,
-    &ParticleSet::critical_tension};
+    &ParticleSet::critical_tension,
+    &ParticleSet::tensile_plastic_strain};
 
 // Calls f(a_array, b_array) for each per-particle array of a and the same array of b.
 template <class F>

@@ -2,6 +2,7 @@
 // The per-particle material update after each change of ρ and S (docs/model.md §3): pressure from
 // the porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -13,14 +14,26 @@
 namespace fourpop {
 
 // The material of a run as the per-particle update needs it: the parameters, the dense end of
-// compaction derived from them once, and the von Mises rule of the run's numerics.
+// compaction derived from them once, the von Mises rule of the run's numerics, and the tensile
+// failure strain if failure is on (docs/model.md §3, "Tensile failure").
 struct MaterialUpdate {
   MaterialParameters parameters;
   CompactionLimit compaction;
   VonMisesRule von_mises_rule = VonMisesRule::radial_return;
-  MaterialUpdate(const MaterialParameters& m, VonMisesRule rule)
-      : parameters(m), compaction(compaction_limit(m)), von_mises_rule(rule) {}
+  std::optional<double> tensile_failure_strain;
+  MaterialUpdate(const MaterialParameters& m, VonMisesRule rule,
+                 std::optional<double> failure_strain = std::nullopt)
+      : parameters(m),
+        compaction(compaction_limit(m)),
+        von_mises_rule(rule),
+        tensile_failure_strain(failure_strain) {}
 };
+
+// Whether a particle with this tensile plastic strain has failed (docs/model.md §3, "Tensile
+// failure"): failure on, and its expansion on T(φ) since its last compaction beyond the strain.
+inline bool has_failed_in_tension(double tensile_plastic_strain, const MaterialUpdate& model) {
+  return model.tensile_failure_strain && tensile_plastic_strain > *model.tensile_failure_strain;
+}
 
 // Energy the committed material updates took out of the elastic store, J (docs/physics.md,
 // energy channels). Per particle and step, the pressure work ½(p₀ + p₁)(V₀ − V₁) minus the change
@@ -59,12 +72,12 @@ struct MaterialCache {
   std::vector<double> energy_density, energy_reference, energy_per_mass;
 };
 
-// Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±)
-// is written back only when `commit_history` is true: trial stages of a step pass false, so a
-// rejected or predicted state never changes it (docs/model.md §3).
-// With `start` and `dissipation` on a committing update, the energy it dissipated is added.
-// `cache` (may be null) carries reusable values between calls; the results are the same
-// without it.
+// Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±,
+// and with tensile failure on the tensile plastic strain) is written back only when
+// `commit_history` is true: trial stages of a step pass false, so a rejected or predicted state
+// never changes it (docs/model.md §3). With `start` and `dissipation` on a committing update, the
+// energy it dissipated is added. `cache` (may be null) carries reusable values between calls; the
+// results are the same without it.
 void update_pressure_and_yield(ParticleSet& particles, const MaterialUpdate& material,
                                std::span<const std::uint8_t> prescribed, bool commit_history,
                                int threads, MaterialCache* cache = nullptr,

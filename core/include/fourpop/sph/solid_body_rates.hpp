@@ -24,6 +24,7 @@ struct SphOptions {
   double viscosity_alpha = 1.0;
   double viscosity_beta = 2.0;
   bool balsara_switch = false;
+  ViscositySignalSpeed viscosity_signal_speed = ViscositySignalSpeed::longitudinal;
   bool tensile_correction = true;
   double tensile_epsilon = 0.25;
   double tensile_exponent = 4.0;
@@ -36,8 +37,9 @@ struct SphRates {
   std::vector<double> ax, ay, az;                                        // dv/dt, m/s²
   std::vector<double> density_rate;                                      // dρ/dt, kg/m³/s
   std::vector<double> sxx_rate, syy_rate, sxy_rate, sxz_rate, syz_rate;  // dS/dt, Pa/s
-  std::vector<double> max_viscous_mu;  // max over approaching neighbours of |μ_ij|, m/s
-  std::vector<double> sound_speed;     // c_l = sqrt((K + 4μ/3)/ρ), m/s
+  std::vector<double> max_viscous_mu;   // max over approaching neighbours of |μ_ij|, m/s
+  std::vector<double> sound_speed;      // c_l = sqrt((K + 4μ/3)/ρ), m/s
+  std::vector<double> viscosity_speed;  // the viscosity's signal speed c̄ (SphOptions), m/s
   // Power m_i v_i·a_i of each part of the momentum equation, W: summed over the particles, the
   // rate of change of kinetic energy due to the stress (σ/ρ²), artificial-stress and viscous terms.
   std::vector<double> stress_power, tensile_power, viscous_power;
@@ -47,7 +49,7 @@ struct SphRates {
 };
 
 // What a pair loop reads of particle j, gathered into one record of three cache lines (instead
-// of ~25 arrays): position, h, velocity, m, m/ρ, ρ, c_l, Δp, σ/ρ² and R.
+// of ~25 arrays): position, h, velocity, m, m/ρ, ρ, the viscosity's c̄, Δp, σ/ρ² and R.
 struct alignas(64) PairInput {
   double x, y, z, h, vx, vy, vz, mass, volume, rho, c, spacing;
   SymmetricTensor3 s, r;
@@ -88,6 +90,14 @@ struct SphWorkspace {
 SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, double pressure,
                                             double density, const SphOptions& options,
                                             const MaterialParameters& material);
+
+// The signal speed of the artificial viscosity for a particle of density ρ on the branch with
+// φc+ = `critical_compression`, from its K(φ) and c_l (docs/model.md §4; ViscositySignalSpeed).
+// The plastic speed sqrt(dΣ/dρ) is bounded by the bulk speed: on Σ below φ_t, dΣ/dφ is at most
+// the branch's K(φ0′)/φ0′ (docs/model.md §3, the dense end). Both rate paths take c̄ from here.
+double viscosity_signal_speed(double density, double critical_compression, double bulk_modulus,
+                              double longitudinal_speed, const SphOptions& options,
+                              const MaterialParameters& material);
 
 // Per particle: sound speed, dS/dt (Hooke + Jaumann), σ/ρ² and artificial stress.
 void stress_rates_and_stress_terms(const ParticleSet& particles, const MaterialParameters& material,

@@ -1,0 +1,106 @@
+// Tensile failure (docs/model.md §3, "Tensile failure"), on one particle stretched and
+// compressed again in small committed steps: off, the paper's model keeps p = T(φ) however far
+// the dust expands; on, the dust carries T(φ) until its plastic expansion exceeds the failure
+// strain, then neither tension nor shear, and compaction on Σ restores both.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
+
+namespace fourpop {
+namespace {
+
+const MaterialParameters kSio2 = material_preset(kDefaultMaterialPreset);
+
+ParticleSet particle_at(double phi) {
+  ParticleSet p;
+  p.resize(1);
+  const PorosityHistory start = initial_porosity_history(phi, kSio2);
+  p.density[0] = phi * kSio2.matrix_density_kgpm3;
+  p.mass[0] = 1e-3;
+  p.reference_filling_factor[0] = start.reference_filling_factor;
+  p.critical_compression[0] = start.critical_compression;
+  p.critical_tension[0] = start.critical_tension;
+  return p;
+}
+
+// One accepted step to φ: the trial update, then the committed one, with a shear stress set
+// before it (well inside Y, so only failure can remove it).
+MaterialDissipation step_to(ParticleSet& p, double phi, const MaterialUpdate& model) {
+  const std::vector<double> density = p.density, pressure = p.pressure;
+  p.density[0] = phi * kSio2.matrix_density_kgpm3;
+  p.sxy[0] = 20.0;
+  update_pressure_and_yield(p, model, {}, false, 1);
+  const StepStart start{density, pressure};
+  MaterialDissipation lost;
+  update_pressure_and_yield(p, model, {}, true, 1, nullptr, &start, &lost);
+  return lost;
+}
+
+TEST(TensileFailure, OffTheDustKeepsItsTensileStrengthHoweverFarItExpands) {
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return);
+  ParticleSet p = particle_at(0.35);
+  for (double phi = 0.35; phi > 0.25; phi -= 0.0005) step_to(p, phi, model);
+  // On T(φ) (docs/model.md §3): the tensile branch to the round-off of its reset.
+  EXPECT_NEAR(p.pressure[0], tensile_strength(p.density[0] / kSio2.matrix_density_kgpm3, kSio2),
+              1e-9 * 2000);
+  EXPECT_EQ(p.sxy[0], 20.0);
+  EXPECT_EQ(p.tensile_plastic_strain[0], 0.0);  // not tracked without failure
+}
+
+TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
+  const double failure_strain = 0.02;
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, failure_strain);
+  ParticleSet p = particle_at(0.35);
+  const double onset = branch_history(0.35, kSio2).critical_tension;  // φc− ≈ 0.3446
+  double phi = 0.35;
+  // Stretched to just short of the failure strain past the onset of yield: still on T(φ).
+  const double before = onset * std::exp(-0.9 * failure_strain);
+  for (; phi > before; phi -= 0.0002) step_to(p, phi, model);
+  EXPECT_NEAR(p.pressure[0], tensile_strength(p.density[0] / kSio2.matrix_density_kgpm3, kSio2),
+              1e-9 * 2000);
+  EXPECT_GT(p.tensile_plastic_strain[0], 0.8 * failure_strain);
+  EXPECT_LT(p.tensile_plastic_strain[0], failure_strain);
+  EXPECT_EQ(p.sxy[0], 20.0);
+  // Past it: no tension and no shear, and the branch follows the dust (φ0′ = φ).
+  const double after = onset * std::exp(-1.2 * failure_strain);
+  for (; phi > after; phi -= 0.0002) step_to(p, phi, model);
+  EXPECT_GT(p.tensile_plastic_strain[0], failure_strain);
+  EXPECT_EQ(p.pressure[0], 0.0);
+  EXPECT_EQ(p.sxy[0], 0.0);
+  EXPECT_DOUBLE_EQ(p.reference_filling_factor[0], p.density[0] / kSio2.matrix_density_kgpm3);
+  const double loose = p.reference_filling_factor[0];
+  // Compressed a little: elastic on the new branch, p = K(φ0′)(φ/φ0′ − 1) > 0, still no shear.
+  step_to(p, loose * 1.001, model);
+  EXPECT_NEAR(p.pressure[0], elastic_pressure(loose * 1.001, loose, kSio2), 1e-9);
+  EXPECT_GT(p.pressure[0], 0.0);
+  EXPECT_EQ(p.sxy[0], 0.0);
+  // Compacted on Σ: strength restored, the shear stress kept.
+  for (phi = loose * 1.001; phi < loose * 1.03; phi += 0.0002) step_to(p, phi, model);
+  EXPECT_EQ(p.tensile_plastic_strain[0], 0.0);
+  EXPECT_NEAR(p.pressure[0], compressive_strength(p.density[0] / kSio2.matrix_density_kgpm3, kSio2),
+              1e-6);
+  EXPECT_EQ(p.sxy[0], 20.0);
+}
+
+// ε_f = 0 is brittle: the first plastic expansion fails the dust, but the unstretched body,
+// with no plastic strain at all, has not failed.
+TEST(TensileFailure, ZeroFailureStrainIsBrittleAndANewBodyIsWhole) {
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, 0.0);
+  ParticleSet p = particle_at(0.35);
+  step_to(p, 0.35, model);
+  EXPECT_FALSE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_EQ(p.sxy[0], 20.0);
+  const double onset = branch_history(0.35, kSio2).critical_tension;
+  double phi = 0.35;
+  for (; phi > onset; phi -= 0.0002) step_to(p, phi, model);
+  step_to(p, phi - 0.0002, model);
+  EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_EQ(p.sxy[0], 0.0);
+}
+
+}  // namespace
+}  // namespace fourpop
