@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# The seed paper's velocity study (docs/physics.md, "The velocity study"): head-on collisions of
+# a 6 cm projectile onto a 10 cm target, φ = 0.35 both, at the paper's 20 velocities, run locally
+# with `fourpop run`. Resumable: each finished collision is one line of OUT/outcomes.jsonl (the
+# protobuf JSON of fourpop.v1.Outcome without its two time series), and a rerun skips every
+# velocity already there. OUT/table.md is rewritten from the JSONL after each collision.
+#
+# Usage: scripts/velocity-study.sh --spacing DX --out DIR [options]
+#   --spacing DX        lattice spacing Δx, m (7.8 mm: 0.0078, 10,762 particles)
+#   --out DIR           where outcomes.jsonl, table.md and the per-run logs go
+#   --velocities "V…"   a subset of velocities, m/s (default: the paper's 20)
+#   --numerics JSON     a Numerics object merged into every spec (default {}: the code's defaults)
+#   --slow-cap S        end-time cap for v <= 1 m/s, s (default 1.7, the paper's B2 end time);
+#                       faster runs use the automatic cap and end when settled
+#   --jobs N            collisions at once, one thread each (default 1)
+#   --table-only        only rewrite OUT/table.md from OUT/outcomes.jsonl
+# Environment: FOURPOP (default build/bin/fourpop).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+fourpop=${FOURPOP:-$root/build/bin/fourpop}
+paper_velocities="0.1 0.2 1.0 1.25 1.5 2.0 2.5 3.5 5.0 6.0 7.5 10.5 11.5 12.5 15.0 17.5 20.0 22.5 25.0 27.5"
+
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+die() { echo "velocity-study: $*" >&2; exit 2; }
+
+spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 jobs=1 table_only=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --spacing) spacing=${2:?}; shift 2 ;;
+    --out) out=${2:?}; shift 2 ;;
+    --velocities) velocities=${2:?}; shift 2 ;;
+    --numerics) numerics=${2:?}; shift 2 ;;
+    --slow-cap) slow_cap=${2:?}; shift 2 ;;
+    --jobs) jobs=${2:?}; shift 2 ;;
+    --table-only) table_only=1; shift ;;
+    -h | --help) usage ;;
+    *) die "unknown option '$1' (see --help)" ;;
+  esac
+done
+[ -n "$out" ] || die "--out is required"
+command -v jq >/dev/null || die "jq is needed (scripts/setup-deps.sh installs it)"
+mkdir -p "$out"
+jsonl=$out/outcomes.jsonl
+touch "$jsonl"
+
+# One row per collision, sorted by velocity: the four populations' masses, φ1, the restitution,
+# the energy channels (J) and the contact diagnostics (docs/physics.md, "The contact neck").
+write_table() {
+  {
+    echo "| v (m/s) | class | type | settled | m1 (kg) | m2 (kg) | m_pw (kg) | m_sr (kg) | φ1 | restitution | viscous | shear | compaction | expansion | AS work | peak stored | neck min p/\|T\| | neck max σ₁/\|T\| | t (s) | wall (s) |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    jq -s -r 'sort_by(.spec.velocity_mps)[] |
+      def g: if . == null then 0 else . end;
+      def f3: (. | g) as $x | if $x == 0 then "0" else ($x * 1000 | round / 1000 | tostring) end;
+      def e: (. | g) as $x | if ($x | fabs) < 1e-4 and $x != 0 then ($x * 1e7 | round / 1e7 | tostring)
+             else ($x * 10000 | round / 10000 | tostring) end;
+      .diagnostics as $d |
+      [ (.spec.velocity_mps | tostring), .classification.broad,
+        (.classification.guttler | sub("^GUTTLER_"; "") | sub("_TYPE_UNSPECIFIED"; "")),
+        (if .settled then "yes" else "no" end),
+        (.largest.mass_kg | f3), (.second.mass_kg | f3), (.power_law.mass_kg | f3),
+        (.sub_resolution.mass_kg | f3), (.largest.filling_factor_mean | f3), ($d.restitution | f3),
+        ($d.viscous_dissipation_j | e),
+        (($d.von_mises_dissipation_j | g) + ($d.stress_work_residual_j | g) | e),
+        ($d.compaction_dissipation_j | e), ($d.expansion_dissipation_j | e),
+        ($d.artificial_stress_work_j | e), ($d.peak_stored_elastic_energy_j | e),
+        ($d.neck_min_pressure_over_tensile_strength | f3),
+        ($d.neck_max_tension_over_tensile_strength | f3),
+        ($d.simulated_time_s | f3), ($d.wall_time_s | g | round | tostring) ]
+      | "| " + join(" | ") + " |"' "$jsonl"
+  } >"$out/table.md.partial"
+  mv "$out/table.md.partial" "$out/table.md"
+}
+
+if [ "$table_only" = 1 ]; then write_table; exit 0; fi
+[ -n "$spacing" ] || die "--spacing is required"
+[ -x "$fourpop" ] || die "no fourpop binary at $fourpop (run scripts/build.sh, or set FOURPOP)"
+jq -e 'type == "object"' <<<"$numerics" >/dev/null 2>&1 || die "--numerics must be a JSON object"
+
+# The collision at velocity $1, appended to the JSONL when it ends with an outcome.
+run_one() {
+  local v=$1 spec log end_time
+  end_time=$(jq -n --argjson v "$v" --argjson cap "$slow_cap" 'if $v <= 1 then $cap else null end')
+  spec=$(jq -n --argjson v "$v" --argjson dx "$spacing" --argjson n "$numerics" \
+    --argjson cap_s "$end_time" \
+    '{target: {radius_m: 0.10, filling_factor: 0.35}, projectile: {radius_m: 0.06, filling_factor: 0.35},
+      velocity_mps: $v, impact_parameter_m: 0, lattice_spacing_m: $dx,
+      numerics: ({threads: 1} + $n)} + (if $cap_s == null then {} else {end_time_s: $cap_s} end)')
+  log=$out/run_v$v.log
+  echo "$spec" >"$out/spec_v$v.json"
+  echo "velocity-study: v = $v m/s started ($(date -u +%H:%M:%S))" >&2
+  if "$fourpop" run --spec "$out/spec_v$v.json" --format json >"$out/run_v$v.json" 2>"$log"; then
+    # One line each: appends of a few kB from parallel jobs are whole lines (O_APPEND, < PIPE_BUF
+    # is not guaranteed for longer lines, so the lock serialises them).
+    (flock 9; jq -c 'del(.diagnostics.restitution_history, .diagnostics.contact_history)' \
+      "$out/run_v$v.json" >>"$jsonl"; write_table) 9>"$out/.lock"
+    echo "velocity-study: v = $v m/s done: $(jq -r '.classification.broad' "$out/run_v$v.json")" >&2
+  else
+    echo "velocity-study: v = $v m/s FAILED (see $log)" >&2
+  fi
+}
+export -f run_one write_table
+export fourpop spacing numerics slow_cap out jsonl
+
+todo=()
+for v in $velocities; do
+  if [ "$(jq -s --argjson v "$v" 'any(.[]; .spec.velocity_mps == $v)' "$jsonl")" = true ]; then
+    echo "velocity-study: v = $v m/s already in $jsonl, skipped" >&2
+  else
+    todo+=("$v")
+  fi
+done
+if [ ${#todo[@]} -gt 0 ]; then
+  printf '%s\n' "${todo[@]}" | xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {}
+fi
+write_table
+echo "velocity-study: $(wc -l <"$jsonl") outcomes in $jsonl; table in $out/table.md" >&2
