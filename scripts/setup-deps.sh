@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 libspdlog-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev libpng-dev
-  yamllint python3-yaml shellcheck openssl systemd clang-format
+  yamllint python3-yaml shellcheck openssl systemd clang-format jq
 )
 # Optional: clang-14 with libFuzzer for scripts/fuzz.sh (the test suite does not need it).
 if [ "${FOURPOP_FUZZ_DEPS:-0}" = 1 ]; then packages+=(clang-14 libclang-rt-14-dev); fi
