@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The seed paper's velocity study (docs/physics.md, "The velocity study"): head-on collisions of
 # a 6 cm projectile onto a 10 cm target, φ = 0.35 both, at the paper's 20 velocities, run locally
-# with `fourpop run`. Resumable: each finished collision is one line of OUT/outcomes.jsonl (the
+# with `fourpop run` (the velocities of the paper's Table 4, shared/docs/seed-results.tex). Resumable: each finished collision is one line of OUT/outcomes.jsonl (the
 # protobuf JSON of fourpop.v1.Outcome without its two time series), and a rerun skips every
 # velocity already there. OUT/table.md is rewritten from the JSONL after each collision.
 #
@@ -11,19 +11,21 @@
 #   --velocities "V…"   a subset of velocities, m/s (default: the paper's 20)
 #   --numerics JSON     a Numerics object merged into every spec (default {}: the code's defaults)
 #   --slow-cap S        end-time cap for v <= 1 m/s, s (default 1.7, the paper's B2 end time);
-#                       faster runs use the automatic cap and end when settled
+#   --fast-cap S        end-time cap for v > 1 m/s, s (default: the automatic cap, docs/cli.md);
+#                       every run ends earlier once its outcome has settled
 #   --jobs N            collisions at once, one thread each (default 1)
 #   --table-only        only rewrite OUT/table.md from OUT/outcomes.jsonl
 # Environment: FOURPOP (default build/bin/fourpop).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 fourpop=${FOURPOP:-$root/build/bin/fourpop}
-paper_velocities="0.1 0.2 1.0 1.25 1.5 2.0 2.5 3.5 5.0 6.0 7.5 10.5 11.5 12.5 15.0 17.5 20.0 22.5 25.0 27.5"
+paper_velocities="0.1 0.2 1.0 1.25 1.5 1.75 2.0 2.2 2.5 4.0 5.0 6.0 7.5 10.5 11.5 12.5 15.0 17.5 25.0 27.5"
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "velocity-study: $*" >&2; exit 2; }
 
-spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 jobs=1 table_only=0
+spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 fast_cap=null jobs=1
+table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --spacing) spacing=${2:?}; shift 2 ;;
@@ -31,6 +33,7 @@ while [ $# -gt 0 ]; do
     --velocities) velocities=${2:?}; shift 2 ;;
     --numerics) numerics=${2:?}; shift 2 ;;
     --slow-cap) slow_cap=${2:?}; shift 2 ;;
+    --fast-cap) fast_cap=${2:?}; shift 2 ;;
     --jobs) jobs=${2:?}; shift 2 ;;
     --table-only) table_only=1; shift ;;
     -h | --help) usage ;;
@@ -80,7 +83,8 @@ jq -e 'type == "object"' <<<"$numerics" >/dev/null 2>&1 || die "--numerics must 
 # The collision at velocity $1, appended to the JSONL when it ends with an outcome.
 run_one() {
   local v=$1 spec log end_time
-  end_time=$(jq -n --argjson v "$v" --argjson cap "$slow_cap" 'if $v <= 1 then $cap else null end')
+  end_time=$(jq -n --argjson v "$v" --argjson slow "$slow_cap" --argjson fast "$fast_cap" \
+    'if $v <= 1 then $slow else $fast end')
   spec=$(jq -n --argjson v "$v" --argjson dx "$spacing" --argjson n "$numerics" \
     --argjson cap_s "$end_time" \
     '{target: {radius_m: 0.10, filling_factor: 0.35}, projectile: {radius_m: 0.06, filling_factor: 0.35},
@@ -100,7 +104,7 @@ run_one() {
   fi
 }
 export -f run_one write_table
-export fourpop spacing numerics slow_cap out jsonl
+export fourpop spacing numerics slow_cap fast_cap out jsonl
 
 todo=()
 for v in $velocities; do
