@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The seed paper's velocity study (docs/physics.md, "The velocity study"): head-on collisions of
-# a 6 cm projectile onto a 10 cm target, φ = 0.35 both, at the paper's 20 velocities, run locally
-# with `fourpop run` (the velocities of the paper's Table 4, shared/docs/seed-results.tex). Resumable: each finished collision is one line of OUT/outcomes.jsonl (the
-# protobuf JSON of fourpop.v1.Outcome without its two time series), and a rerun skips every
-# velocity already there. OUT/table.md is rewritten from the JSONL after each collision.
+# a 6 cm projectile onto a 10 cm target, φ = 0.35 both, at the 20 velocities of the paper's
+# Table 4 (shared/docs/seed-results.tex), run locally with `fourpop run`. Resumable: each
+# finished collision is one line of OUT/outcomes.jsonl (the protobuf JSON of fourpop.v1.Outcome
+# without its two time series), and a rerun skips every velocity already there. OUT/table.md is
+# rewritten from the JSONL after each collision.
 #
 # Usage: scripts/velocity-study.sh --spacing DX --out DIR [options]
 #   --spacing DX        lattice spacing Δx, m (7.8 mm: 0.0078, 10,762 particles)
