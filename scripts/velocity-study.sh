@@ -22,7 +22,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 fourpop=${FOURPOP:-$root/build/bin/fourpop}
 paper_velocities="0.1 0.2 1.0 1.25 1.5 1.75 2.0 2.2 2.5 4.0 5.0 6.0 7.5 10.5 11.5 12.5 15.0 17.5 25.0 27.5"
 
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "velocity-study: $*" >&2; exit 2; }
 
 spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 fast_cap=null jobs=1
