@@ -103,6 +103,9 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
        n.tensile_failure_strain
            ? "on: dust whose plastic expansion on T(φ) since its last compaction exceeds " +
                  number(*n.tensile_failure_strain) +
+                 (n.tensile_failure_criterion == TensileFailureCriterion::principal_stress
+                      ? ", or whose largest principal stress −p + λ₁(S) reaches |T(φ)| (Rankine),"
+                      : "") +
                  " has failed: p = max(p_el, 0) with φ0′ following φ in tension, S = 0 (Y = "
                  "sqrt(Σ·0)); compaction on Σ heals it"
            : "off: p = T(φ) however far the dust expands (the paper's model)"},

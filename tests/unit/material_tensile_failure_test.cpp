@@ -102,5 +102,30 @@ TEST(TensileFailure, ZeroFailureStrainIsBrittleAndANewBodyIsWhole) {
   EXPECT_EQ(p.sxy[0], 0.0);
 }
 
+// Rankine (criterion principal_stress): elastic dust whose mean stress is still inside T(φ) but
+// whose largest principal stress −p + λ₁(S) reaches |T(φ)| fails; with the expansion criterion
+// alone the same state stays whole.
+TEST(TensileFailure, ThePrincipalStressCriterionFailsDustTheMeanStressWouldKeep) {
+  for (const auto criterion :
+       {TensileFailureCriterion::expansion, TensileFailureCriterion::principal_stress}) {
+    const MaterialUpdate model(kSio2, VonMisesRule::radial_return, 0.01, criterion);
+    ParticleSet p = particle_at(0.35);
+    const double phi = 0.3449;  // elastic: just inside φc− ≈ 0.3446, p ≈ 0.95 T
+    const double strength = -tensile_strength(phi, kSio2);
+    const std::vector<double> density = p.density, pressure = p.pressure;
+    p.density[0] = phi * kSio2.matrix_density_kgpm3;
+    // A uniaxial deviator diag(2s, −s, −s) with λ₁ = 2s = 0.1 |T|, inside Y (sqrt(3 J2) = 3s).
+    p.sxx[0] = 0.1 * strength, p.syy[0] = -0.05 * strength;
+    ASSERT_LT(3 * 0.05 * strength, shear_strength(phi, kSio2));
+    const StepStart start{density, pressure};
+    MaterialDissipation lost;
+    update_pressure_and_yield(p, model, {}, true, 1, nullptr, &start, &lost);
+    ASSERT_GT(-p.pressure[0], 0.9 * strength);  // −p + λ₁ > |T| > −p
+    ASSERT_LT(-p.pressure[0], strength);
+    EXPECT_EQ(has_failed_in_tension(p.tensile_plastic_strain[0], model),
+              criterion == TensileFailureCriterion::principal_stress);
+  }
+}
+
 }  // namespace
 }  // namespace fourpop

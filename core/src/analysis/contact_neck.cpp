@@ -1,27 +1,15 @@
 #include "fourpop/analysis/contact_neck.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
+#include "fourpop/sph/deviatoric_stress.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
-namespace {
-
-// The largest principal stress of σ = −p I + S (Pa).
-double largest_principal_stress(double pressure, const SymmetricTensor3& s) {
-  Eigen::Matrix3d m;
-  m << s.xx, s.xy, s.xz, s.xy, s.yy, s.yz, s.xz, s.yz, s.zz;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(m, Eigen::EigenvaluesOnly);
-  return solver.eigenvalues().maxCoeff() - pressure;  // ascending; σ's = S's − p
-}
-
-}  // namespace
 
 ContactSample sample_contact(const ParticleSet& p, const MaterialParameters& material,
                              double support_factor, double time_s, int threads) {
@@ -43,7 +31,7 @@ ContactSample sample_contact(const ParticleSet& p, const MaterialParameters& mat
     ++sample.neck_particles;
     const double strength = -tensile_strength(p.density[i] / material.matrix_density_kgpm3, material);
     lowest = std::min(lowest, p.pressure[i] / strength);
-    highest = std::max(highest, largest_principal_stress(p.pressure[i], p.deviator(i)) / strength);
+    highest = std::max(highest, (largest_deviator_eigenvalue(p.deviator(i)) - p.pressure[i]) / strength);
   }
   if (sample.neck_particles) {
     sample.min_pressure_over_tensile_strength = lowest;

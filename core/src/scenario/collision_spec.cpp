@@ -233,6 +233,24 @@ ViscositySignalSpeed viscosity_signal_speed_from_name(const std::string& name) {
       "unknown signal speed '" + name_excerpt(name) + "' (allowed: longitudinal, bulk, plastic)");
 }
 
+const char* tensile_failure_criterion_name(TensileFailureCriterion criterion) {
+  switch (criterion) {
+    case TensileFailureCriterion::expansion:
+      return "expansion";
+    case TensileFailureCriterion::principal_stress:
+      return "principal_stress";
+  }
+  return "unknown";
+}
+
+TensileFailureCriterion tensile_failure_criterion_from_name(const std::string& name) {
+  if (name == "expansion") return TensileFailureCriterion::expansion;
+  if (name == "principal_stress") return TensileFailureCriterion::principal_stress;
+  throw SpecError("numerics.tensile_failure_criterion",
+                  "unknown criterion '" + name_excerpt(name) +
+                      "' (allowed: expansion, principal_stress)");
+}
+
 const char* von_mises_rule_name(VonMisesRule rule) {
   switch (rule) {
     case VonMisesRule::radial_return:

@@ -107,10 +107,12 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   // docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor. Failed
   // dust has T = 0, so Y = sqrt(Σ |T|) = 0 and f = 0.
   const double j2 = second_invariant(p.deviator(i));
-  if (!failed && 3.0 * j2 <= yield_floor * yield_floor) return lost;  // f would be 1
-  const double f = failed ? 0.0
-                          : von_mises_factor(j2, shear_strength(phi, material),
-                                             model.von_mises_rule == VonMisesRule::radial_return);
+  // f would be 1 where sqrt(3 J2) lies below the chunk's lower bound of Y.
+  const bool below_yield = !failed && 3.0 * j2 <= yield_floor * yield_floor;
+  const double f = failed        ? 0.0
+                   : below_yield ? 1.0
+                                 : von_mises_factor(j2, shear_strength(phi, material),
+                                                    model.von_mises_rule == VonMisesRule::radial_return);
   if (f < 1.0) {
     if (start)
       lost.von_mises_j = p.mass[i] / rho * (1 - f * f) * j2 / (2 * shear_modulus(phi, material));
@@ -119,6 +121,19 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
     p.sxy[i] *= f;
     p.sxz[i] *= f;
     p.syz[i] *= f;
+  }
+  // Rankine (criterion principal_stress): a committed state whose largest principal stress
+  // −p + λ₁(S), after the von Mises limit, reaches |T(φ)| fails from the next update on; its
+  // strain is set past any failure strain (compaction still resets it). λ₁ <= sqrt(4 J2/3)
+  // skips the eigenvalue where it cannot reach.
+  if (commit_history && !failed && model.tensile_failure_strain &&
+      model.tensile_failure_criterion == TensileFailureCriterion::principal_stress &&
+      update.regime != PorosityRegime::plastic_compaction) {
+    const SymmetricTensor3 s = p.deviator(i);
+    const double strength = -tensile_strength(phi, material);
+    if (std::sqrt(4.0 * second_invariant(s) / 3.0) - update.pressure >= strength &&
+        largest_deviator_eigenvalue(s) - update.pressure >= strength)
+      p.tensile_plastic_strain[i] = INFINITY;
   }
   return lost;
 }

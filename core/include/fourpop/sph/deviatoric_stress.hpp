@@ -38,6 +38,18 @@ constexpr double second_invariant(const SymmetricTensor3& s) noexcept {
   return 0.5 * (s.xx * s.xx + s.yy * s.yy + s.zz * s.zz) + s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
 }
 
+// The largest eigenvalue of a traceless symmetric S (Pa), by the trigonometric form of its
+// characteristic cubic λ³ − J2 λ − J3 = 0: λ₁ = 2 sqrt(J2/3) cos(θ/3), cos θ = (3√3/2) J3/J2^(3/2),
+// J3 = det S. Bounded by sqrt(4 J2/3) (a uniaxial deviator); 0 for S = 0.
+inline double largest_deviator_eigenvalue(const SymmetricTensor3& s) noexcept {
+  const double j2 = second_invariant(s);
+  if (!(j2 > 0)) return 0.0;
+  const double j3 = s.xx * (s.yy * s.zz - s.yz * s.yz) - s.xy * (s.xy * s.zz - s.yz * s.xz) +
+                    s.xz * (s.xy * s.yz - s.yy * s.xz);
+  const double c = std::clamp(1.5 * std::sqrt(3.0) * j3 / (j2 * std::sqrt(j2)), -1.0, 1.0);
+  return 2.0 * std::sqrt(j2 / 3.0) * std::cos(std::acos(c) / 3.0);
+}
+
 // docs/model.md §3, von Mises: S → f S with the radial return f = min(Y / sqrt(3 J2), 1), which
 // puts S on the yield surface sqrt(3 J2) = Y at any step size, or the paper's squared factor f =
 // min(Y² / (3 J2), 1) (Benz & Asphaug 1994), its small-step limit, which over-corrects at finite

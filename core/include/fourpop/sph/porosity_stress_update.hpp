@@ -21,12 +21,15 @@ struct MaterialUpdate {
   CompactionLimit compaction;
   VonMisesRule von_mises_rule = VonMisesRule::radial_return;
   std::optional<double> tensile_failure_strain;
+  TensileFailureCriterion tensile_failure_criterion = TensileFailureCriterion::expansion;
   MaterialUpdate(const MaterialParameters& m, VonMisesRule rule,
-                 std::optional<double> failure_strain = std::nullopt)
+                 std::optional<double> failure_strain = std::nullopt,
+                 TensileFailureCriterion criterion = TensileFailureCriterion::expansion)
       : parameters(m),
         compaction(compaction_limit(m)),
         von_mises_rule(rule),
-        tensile_failure_strain(failure_strain) {}
+        tensile_failure_strain(failure_strain),
+        tensile_failure_criterion(criterion) {}
 };
 
 // Whether a particle with this tensile plastic strain has failed (docs/model.md §3, "Tensile
