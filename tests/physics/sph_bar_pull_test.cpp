@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "fourpop/integrate/kick_drift_kick.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
@@ -21,6 +22,8 @@ struct Pull {
   double yield_time = -1;    // s: first committed state with a particle on the tension branch
   double separated_at = -1;  // s: the bar is two pieces (friends within the kernel support)
   double gap_at = 0;         // m: where (largest x gap between neighbouring layers' means)
+  double final_tension = 0;  // −(mean p of the middle layers) at the end, Pa
+  double failed = 0;         // fraction of the particles failed in tension at the end
 };
 
 // A column of dust at φ0 = 0.35 along x (10 cm, Δx = 2 mm), periodic in y and z (4 Δx), set in
@@ -31,7 +34,8 @@ struct Pull {
 // ρ c v_end; the dust's tension branch caps it first, at |T(φc−)| = 2,042 Pa for the branch of φ0
 // (φc− = 0.3446, docs/model.md §3 table), after a strain of 1.54 %. Beyond, the dust expands
 // plastically at p = T(φ).
-Pull pull_bar(double tensile_strength_offset, double end_speed) {
+Pull pull_bar(double tensile_strength_offset, double end_speed,
+              std::optional<double> failure_strain = std::nullopt) {
   MaterialParameters m = material_preset(kDefaultMaterialPreset);
   apply_material_overrides(
       m, {{"shear_to_bulk_ratio", 0.0}, {"tensile_strength_offset", tensile_strength_offset}});
@@ -57,6 +61,7 @@ Pull pull_bar(double tensile_strength_offset, double end_speed) {
   options.boundary_update = [&](ParticleSet& s) { images.refresh(s); };
   Numerics n;
   n.threads = 2;
+  n.tensile_failure_strain = failure_strain;
   KickDriftKick stepper(p, m, n, options);
 
   // Two pieces: union-find of the real particles over pairs within the support 2h (y and z
@@ -92,6 +97,7 @@ Pull pull_bar(double tensile_strength_offset, double end_speed) {
     double mean = 0;
     for (std::size_t i = middle; i < middle + 4 * per_layer; ++i) mean += p.pressure[i];
     out.peak_tension = std::max(out.peak_tension, -mean / double(4 * per_layer));
+    out.final_tension = -mean / double(4 * per_layer);
     if (out.yield_time < 0)
       for (std::size_t i = 0; i < real; ++i)
         if (at_tensile_yield(p.pressure[i], p.density[i] / m.matrix_density_kgpm3, m)) {
@@ -109,12 +115,15 @@ Pull pull_bar(double tensile_strength_offset, double end_speed) {
       break;
     }
   }
+  for (std::size_t i = 0; i < real; ++i)
+    out.failed += failure_strain && p.tensile_plastic_strain[i] > *failure_strain ? 1.0 : 0.0;
+  out.failed /= double(real);
   std::printf(
       "end speed %.1f m/s, T offset %.1f: peak tension %.1f Pa, first yield at %.2f ms, "
-      "separated at %.2f ms, "
-      "at x = %.1f mm, %llu steps\n",
+      "separated at %.2f ms, at x = %.1f mm, final tension %.1f Pa, failed %.3f, %llu steps\n",
       end_speed, tensile_strength_offset, out.peak_tension, out.yield_time * 1e3,
-      out.separated_at * 1e3, out.gap_at * 1e3, (unsigned long long)stepper.steps());
+      out.separated_at * 1e3, out.gap_at * 1e3, out.final_tension, out.failed,
+      (unsigned long long)stepper.steps());
   return out;
 }
 
@@ -147,6 +156,24 @@ TEST(BarPull, TensionCapsAtTheTensileStrengthAndAFastEnoughPullParts) {
   const double elastic = rho * std::sqrt(bulk_modulus(0.35, m) / rho) * 2.0;
   EXPECT_NEAR(strong.peak_tension / elastic, 1.0, 0.15) << "ρ c v_end = " << elastic << " Pa";
   EXPECT_LT(strong.separated_at, 0.0) << "the strong bar parted at " << strong.separated_at;
+}
+
+// With tensile failure (docs/model.md §3, "Tensile failure", ε_f = 0.01), the same slow pull:
+// the tension still caps at |T(φc−)| within 5 % at the same first yield (failure changes nothing
+// before it), but the stretch is uniform, so every layer expands past its yield and, ε_f later,
+// fails: at 40 ms the middle carries no tension (below 2 % of |T|; without failure the halves
+// are still pulled back, 160 Pa) and most of the bar (measured: 68 %) has failed. It does not
+// "part" by the support test in that time: cohesionless dust spreads at the stretch rate, and
+// its particles stay within 2h of each other for ~70 ms.
+TEST(BarPull, WithTensileFailureTheSlowPullLeavesDustThatCarriesNoTension) {
+  const MaterialParameters m = material_preset(kDefaultMaterialPreset);
+  const double limit = -tensile_strength(branch_history(0.35, m).critical_tension, m);
+  const Pull slow = pull_bar(m.tensile_strength_offset, 1.0, 0.01);
+  EXPECT_NEAR(slow.peak_tension / limit, 1.0, 0.05) << "|T(φc−)| = " << limit << " Pa";
+  EXPECT_GT(slow.yield_time, 0.5e-3);
+  EXPECT_LT(slow.yield_time, 1.5e-3);
+  EXPECT_LT(std::abs(slow.final_tension), 0.02 * limit);
+  EXPECT_GT(slow.failed, 0.5);
 }
 
 }  // namespace
