@@ -6,7 +6,8 @@ include(GoogleTest)
 # The CLI's tests link fourpop::client (and so fourpop::api), not the server: only a test that
 # runs daemon code in-process links fourpop::server (the fuzz properties query a real
 # catalogue; the outcome column test checks the catalogue and the CSV export against one table).
-set(fourpop_test_links_api unit/api_convert_test integration/server_deploy_test)
+set(fourpop_test_links_api unit/api_convert_test unit/api_bearer_token_test
+  integration/server_deploy_test)
 set(fourpop_test_links_server
   integration/server_api_test integration/server_daemon_process_test
   integration/server_hardening_test

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "fourpop/api/bearer_token.hpp"
+
 namespace fourpop::client {
 namespace {
 
@@ -24,11 +26,20 @@ std::string read_file_or_throw(const std::string& path, const std::string& what)
 }
 
 std::string resolve_token(const ConnectionOptions& options) {
-  if (!options.token.empty()) return options.token;
-  if (options.token_file.empty()) return {};
-  const std::string content = read_file_or_throw(options.token_file, "token file");
-  const std::string first_line = content.substr(0, content.find('\n'));
-  return trim(first_line);
+  std::string token, source;
+  if (!options.token.empty()) {
+    token = options.token;
+    source = "--token (or $FOURPOP_TOKEN)";
+  } else if (!options.token_file.empty()) {
+    const std::string content = read_file_or_throw(options.token_file, "token file");
+    token = trim(content.substr(0, content.find('\n')));
+    source = "--token-file '" + options.token_file + "'";
+  }
+  // Before the token reaches ClientContext::AddMetadata, which aborts on a byte gRPC cannot
+  // carry and prints the token doing so. The message names the problem, never the token.
+  if (const auto problem = api::bearer_token_problem(token))
+    throw CommandError(ExitCode::usage, source + ": " + *problem);
+  return token;
 }
 
 Connection::Connection(ConnectionOptions options)

@@ -23,7 +23,9 @@ struct ConnectionOptions {
 };
 
 // The token to send: --token / $FOURPOP_TOKEN, else the first line of --token-file (trimmed).
-// Throws CommandError(usage) for an unreadable file.
+// Throws CommandError(usage) for an unreadable file and for a token gRPC metadata cannot carry
+// (fourpop/api/bearer_token.hpp: printable ASCII, at most 4096 bytes); the message names where
+// the token came from and what is wrong with it, never the token.
 std::string resolve_token(const ConnectionOptions& options);
 
 // Reads a whole file; throws CommandError(usage) naming the file when it cannot.

@@ -4,7 +4,8 @@
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
 // start (a missing or unreadable token, certificate or key file included: those files are read
-// at start, not checked by the flag parser), 2 for a usage error.
+// at start, not checked by the flag parser), 2 for a usage error (a token file whose token gRPC
+// metadata cannot carry).
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -156,6 +157,9 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %^%l%$ %v", spdlog::pattern_time_type::utc);
   try {
     return run(flags);
+  } catch (const fourpop::server::InvalidTokenError& error) {
+    spdlog::critical("cannot run: {}", error.what());  // names the problem, never the token
+    return 2;
   } catch (const std::exception& error) {
     spdlog::critical("cannot run: {}", error.what());
     return 1;

@@ -160,4 +160,41 @@ TEST_F(ClientDaemon, RefusalsMapToExitCodes) {
   EXPECT_NE(invalid.err.find("target.filling_factor"), std::string::npos) << invalid.err;
 }
 
+// gRPC aborts the client (exit 134) on a metadata value outside printable ASCII and prints the
+// value, token and all; a token above gRPC's 8 KiB metadata limit fails the call as if the server
+// were at fault. Both are usage errors (exit 2) whose message says what is wrong, never the token.
+TEST_F(ClientDaemon, ATokenGrpcCannotCarryIsAUsageErrorThatNeverShowsTheToken) {
+  const std::string secret = "e2e-secret-token";  // the daemon's token (SetUp)
+  std::ofstream(dir_->file("bom-token"), std::ios::binary) << "\xEF\xBB\xBF" << secret << "\n";
+  std::ofstream(dir_->file("tab-token"), std::ios::binary) << secret << "\tx\n";
+  std::ofstream(dir_->file("nul-token"), std::ios::binary) << secret << '\0' << "x\n";
+  std::ofstream(dir_->file("long-token"), std::ios::binary) << secret << std::string(9000, 'a');
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--token-file bom-token list", "UTF-8 byte-order mark"},
+      {"--token-file tab-token list", "a tab at byte 17"},
+      {"--token-file nul-token list", "a NUL byte at byte 17"},
+      {"--token-file long-token list", "at most 4096 bytes"},
+      {"--token \"$(printf 'e2e-secret-token\\001')\" list", "a control byte"},
+      {"--token \"$(printf 'e2e-secret-t\\303\\251ken')\" status job-x", "a non-ASCII byte"},
+  };
+  for (const auto& [args, says] : cases) {
+    const auto result = fourpop(args, /*with_token=*/false);
+    EXPECT_EQ(result.code, 2) << args << '\n' << result.err;
+    EXPECT_NE(result.err.find(says), std::string::npos) << args << '\n' << result.err;
+    EXPECT_EQ(result.err.find("secret"), std::string::npos) << args << '\n' << result.err;
+    EXPECT_EQ(result.out.find("secret"), std::string::npos) << args << '\n' << result.out;
+  }
+  // $FOURPOP_TOKEN goes through the same check.
+  const auto env = run_in(
+      dir_->path(), "FOURPOP_TOKEN=\"$(printf 'e2e-secret\\ttoken')\" timeout 60 " +
+                        std::string(FOURPOP_BIN_DIR) + "/fourpop --server " + address_ + " list");
+  EXPECT_EQ(env.code, 2) << env.err;
+  EXPECT_EQ(env.err.find("secret"), std::string::npos) << env.err;
+  // Up to the limit a token reaches the daemon, which refuses this one as wrong (exit 4): the
+  // limit leaves room for the call's other headers.
+  std::ofstream(dir_->file("max-token"), std::ios::binary) << std::string(4096, 'a') << "\n";
+  const auto longest = fourpop("--token-file max-token list", /*with_token=*/false);
+  EXPECT_EQ(longest.code, 4) << longest.err;
+}
+
 }  // namespace

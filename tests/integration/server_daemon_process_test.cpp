@@ -1,8 +1,12 @@
 // build/bin/fourpopd as a process: kill -9 while a job runs, restart, and the job is requeued,
 // finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
-// into the queue and exits 0; a usage error exits 2.
+// into the queue and exits 0; a usage error exits 2 (a token file gRPC metadata cannot carry,
+// never showing the token).
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <optional>
 
 #include "catalogue/catalogue.hpp"
 #include "fourpop/api/convert.hpp"
@@ -39,6 +43,17 @@ void launch_daemon(DaemonProcess& daemon, const TempDir& dir, const std::string&
   argv.insert(argv.end(), extra.begin(), extra.end());
   const std::string log = dir.file("fourpopd-" + std::to_string(++started) + ".log");
   daemon.launch(argv, std::nullopt, {}, log, log);
+}
+
+// fourpopd with exactly `args` (no defaults), its output in a log file of its own in `dir`;
+// `env` replaces the whole environment when given.
+void launch_with(DaemonProcess& daemon, const TempDir& dir, const std::vector<std::string>& args,
+                 const std::optional<testing::Environment>& env = std::nullopt) {
+  static int started = 0;
+  std::vector<std::string> argv{std::string(FOURPOP_BIN_DIR) + "/fourpopd"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const std::string log = dir.file("fourpopd-only-" + std::to_string(++started) + ".log");
+  daemon.launch(argv, env, {}, log, log);
 }
 
 // SIGTERM: the exit code, or -1 when it had not stopped within 20 s (it is then killed).
@@ -185,6 +200,34 @@ TEST(ServerDaemonProcess, AMissingTokenOrTlsFileIsARefusedStartExitingOne) {
   launch_daemon(cert, dir, dir.file("c.db"), unused_port(),
                 {"--tls-cert", dir.file("no-such.crt"), "--tls-key", dir.file("no-such.key")});
   EXPECT_EQ(cert.wait_exit(), 1) << cert.log();
+}
+
+// A token file with a byte gRPC metadata cannot carry, or above its size limit, would have every
+// client abort (gRPC prints the token doing so): the daemon refuses it as a usage error (exit 2)
+// and never shows the token.
+TEST(ServerDaemonProcess, ATokenFileGrpcCannotCarryIsAUsageErrorThatNeverShowsTheToken) {
+  TempDir dir;
+  const std::string secret = "daemon-side-secret-5f3a";
+  for (const std::string& content :
+       {"\xEF\xBB\xBF" + secret + "\n", secret + "\tmore\n", secret + "\x01\n",
+        "caf\xC3\xA9" + secret + "\n", secret + std::string(5000, 'x') + "\n"}) {
+    std::ofstream(dir.file("token"), std::ios::binary | std::ios::trunc) << content;
+    DaemonProcess daemon;
+    launch_with(daemon, dir,
+                {"--listen", "127.0.0.1:" + std::to_string(unused_port()), "--db", dir.file("c.db"),
+                 "--auth-token-file", dir.file("token"), "--log-level", "debug"});
+    EXPECT_EQ(daemon.exit_within(20s), std::optional<int>(2)) << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), dir.file("token"))) << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "printable ASCII")) << daemon.log();
+    EXPECT_FALSE(testing::contains(daemon.log_text(), secret)) << daemon.log();
+  }
+  // A trailing newline (and CR LF) is not part of the token; 4096 bytes are within the limit.
+  std::ofstream(dir.file("token"), std::ios::binary | std::ios::trunc)
+      << std::string(4096, 't') << "\r\n";
+  DaemonProcess daemon;
+  const int port = unused_port();
+  launch_daemon(daemon, dir, dir.file("c.db"), port, {"--auth-token-file", dir.file("token")});
+  EXPECT_FALSE(daemon.exit_within(3s).has_value()) << daemon.log();
 }
 
 }  // namespace

@@ -258,6 +258,19 @@ class DaemonProcess {
 
   bool running() const { return pid_ > 0; }
 
+  // Its exit code once it exits by itself within `timeout`; nullopt (and it is stopped) when it
+  // is still running then, as a daemon that should have refused to start but serves would be.
+  std::optional<int> exit_within(std::chrono::seconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if (const auto status = exited()) return exit_code_of(*status);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (const auto status = exited()) return exit_code_of(*status);
+    stop();
+    return std::nullopt;
+  }
+
   // What it wrote (stdout and stderr, once when they share a file).
   std::string log_text() const { return out_ == err_ ? slurp(out_) : slurp(out_) + slurp(err_); }
   // The command line and its output, for a failure message.

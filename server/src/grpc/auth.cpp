@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "fourpop/api/bearer_token.hpp"
+
 namespace fourpop::server {
 namespace {
 constexpr std::string_view kBearer = "Bearer ";
@@ -32,7 +34,12 @@ std::string read_token_file(const std::string& path) {
   const auto last = line.find_last_not_of(" \t\r\n");
   if (first == std::string::npos)
     throw std::runtime_error("the auth token file " + path + " is empty");
-  return line.substr(first, last - first + 1);
+  std::string token = line.substr(first, last - first + 1);
+  // A token clients could not send (their gRPC aborts on such metadata) would lock every
+  // client out; refuse it at start, naming the problem and never the token.
+  if (const auto problem = api::bearer_token_problem(token))
+    throw InvalidTokenError("--auth-token-file " + path + ": " + *problem);
+  return token;
 }
 
 std::string printable_for_log(std::string_view text, std::size_t limit) {

@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -23,8 +24,17 @@ namespace fourpop::server {
 // Compares in time independent of where the strings differ (only of their lengths).
 bool constant_time_equal(std::string_view a, std::string_view b);
 
+// A token that gRPC metadata cannot carry (fourpop/api/bearer_token.hpp): a usage error, which
+// fourpopd answers with exit 2, unlike a missing or unreadable file (a refused start, exit 1).
+// The message names the file and the problem, never the token.
+class InvalidTokenError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Reads the token from the first line of a file (surrounding whitespace stripped); throws
-// std::runtime_error when the file cannot be read or holds no token. The token is never logged.
+// std::runtime_error when the file cannot be read or holds no token, InvalidTokenError when the
+// token holds a byte outside printable ASCII or is too long. The token is never logged.
 std::string read_token_file(const std::string& path);
 
 // The audit trail of refused authentication: one warning per refusal with the peer
