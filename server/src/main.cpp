@@ -4,8 +4,8 @@
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
 // start (a missing or unreadable token, certificate or key file included: those files are read
-// at start, not checked by the flag parser), 2 for a usage error (a token file whose token gRPC
-// metadata cannot carry).
+// at start, not checked by the flag parser), 2 for a usage error (a bad --listen address or
+// port; a token file whose token gRPC metadata cannot carry).
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -22,6 +22,7 @@
 #include "fourpop/version.hpp"
 #include "grpc/auth.hpp"
 #include "grpc/collision_service.hpp"
+#include "grpc/listen_address.hpp"
 #include "job/core_runner.hpp"
 #include "job/job_service.hpp"
 
@@ -58,9 +59,10 @@ int run(const DaemonFlags& flags) {
 
   std::optional<std::string> token;
   if (!flags.auth_token_file.empty()) token = server::read_token_file(flags.auth_token_file);
-  if (!token && !server::is_loopback_address(flags.listen))
-    throw std::runtime_error("refusing to listen on " + flags.listen +
-                             " (not loopback) without --auth-token-file");
+  // The flag parser has already refused an address parse_listen_address refuses (exit 2).
+  const server::ListenAddress address = server::parse_listen_address(flags.listen);
+  if (!token && !address.loopback())
+    throw std::runtime_error(server::token_required_refusal(flags.listen, address));
 
   const std::filesystem::path db_path(flags.db);
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
@@ -105,8 +107,21 @@ int main(int argc, char** argv) {
   blocked_stop_signals();
   CLI::App app{"fourpopd: the fourpop collision job daemon (gRPC, SQLite catalogue, worker pool)"};
   DaemonFlags flags;
-  app.add_option("--listen", flags.listen, "address:port to serve on")
+  // Parsed here, not by gRPC, which binds 443 for a missing port and wraps ports above 65535.
+  const CLI::Validator listen_address(
+      [](std::string& listen) -> std::string {
+        try {
+          fourpop::server::parse_listen_address(listen);
+          return {};
+        } catch (const std::invalid_argument& error) {
+          return error.what();
+        }
+      },
+      "HOST:PORT");
+  app.add_option("--listen", flags.listen,
+                 "HOST:PORT to serve on: IPv4, [IPv6] or a host name; port 0..65535, 0 = free")
       ->envname("FOURPOPD_LISTEN")
+      ->check(listen_address)
       ->capture_default_str();
   app.add_option("--db", flags.db, "SQLite catalogue file (created if missing)")
       ->envname("FOURPOPD_DB")

@@ -410,7 +410,8 @@ TEST(ServerApi, RefusesToListenOffLoopbackWithoutAToken) {
   EXPECT_THROW(server.start(), std::runtime_error);
   EXPECT_TRUE(is_loopback_address("127.0.0.1:50051"));
   EXPECT_TRUE(is_loopback_address("[::1]:50051"));
-  EXPECT_TRUE(is_loopback_address("localhost:1"));
+  // A host name is off loopback for this rule (tests/unit/server_listen_address_test.cpp).
+  EXPECT_FALSE(is_loopback_address("localhost:1"));
   EXPECT_FALSE(is_loopback_address("[::]:50051"));
   EXPECT_FALSE(is_loopback_address("10.0.0.1:50051"));
 }

@@ -1,7 +1,7 @@
 // build/bin/fourpopd as a process: kill -9 while a job runs, restart, and the job is requeued,
 // finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
-// into the queue and exits 0; a usage error exits 2 (a token file gRPC metadata cannot carry,
-// never showing the token).
+// into the queue and exits 0; a usage error exits 2 (a --listen port outside 0..65535 or missing,
+// a token file gRPC metadata cannot carry, never showing the token); a host name is not loopback.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -200,6 +200,50 @@ TEST(ServerDaemonProcess, AMissingTokenOrTlsFileIsARefusedStartExitingOne) {
   launch_daemon(cert, dir, dir.file("c.db"), unused_port(),
                 {"--tls-cert", dir.file("no-such.crt"), "--tls-key", dir.file("no-such.key")});
   EXPECT_EQ(cert.wait_exit(), 1) << cert.log();
+}
+
+// docs/service.md promises exit 2 for a bad --listen: gRPC alone binds 34463 for :99999, a
+// random port for :65536 and 443 for a missing port.
+TEST(ServerDaemonProcess, AListenPortOutsideZeroTo65535OrMissingIsAUsageErrorNamingTheRange) {
+  TempDir dir;
+  for (const std::string listen : {"127.0.0.1:99999", "127.0.0.1:65536", "127.0.0.1",
+                                   "127.0.0.1:", "[::1]", "127.0.0.1:-1", ":50051"}) {
+    DaemonProcess daemon;
+    launch_with(daemon, dir, {"--listen", listen, "--db", dir.file("c.db"), "--log-level", "warn"});
+    EXPECT_EQ(daemon.exit_within(20s), std::optional<int>(2)) << listen << '\n' << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "--listen")) << daemon.log();
+    if (listen != ":50051") {
+      EXPECT_TRUE(testing::contains(daemon.log_text(), "0..65535")) << daemon.log();
+    }
+  }
+  // The environment variable goes through the same check.
+  DaemonProcess from_env;
+  launch_with(from_env, dir, {"--db", dir.file("c.db")},
+              testing::Environment{{"FOURPOPD_LISTEN", "127.0.0.1:99999"}});
+  EXPECT_EQ(from_env.exit_within(20s), std::optional<int>(2)) << from_env.log();
+  EXPECT_TRUE(testing::contains(from_env.log_text(), "0..65535")) << from_env.log();
+}
+
+// The no-token rule looks at literal addresses only: "127.anything" and "localhost" are host
+// names, which may resolve to any address, so without a token they are a refused start (exit 1).
+TEST(ServerDaemonProcess, WithoutATokenAHostNameIsRefusedEvenWhenItLooksLikeLoopback) {
+  TempDir dir;
+  for (const std::string host : {"localhost", "127.anything", "127.0.0.1.example"}) {
+    DaemonProcess daemon;
+    launch_with(daemon, dir,
+                {"--listen", host + ":" + std::to_string(unused_port()), "--db", dir.file("c.db"),
+                 "--log-level", "warn"});
+    EXPECT_EQ(daemon.exit_within(20s), std::optional<int>(1)) << host << '\n' << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "without --auth-token-file")) << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "literal loopback address")) << daemon.log();
+  }
+  // 127.0.0.0/8 as a literal is loopback and served.
+  DaemonProcess literal;
+  const int port = unused_port();
+  launch_with(literal, dir,
+              {"--listen", "127.0.0.1:" + std::to_string(port), "--db", dir.file("c.db")});
+  Api api(port);
+  EXPECT_TRUE(api.wait_up()) << literal.log();
 }
 
 // A token file with a byte gRPC metadata cannot carry, or above its size limit, would have every

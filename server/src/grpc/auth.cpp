@@ -164,17 +164,4 @@ grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
   return {grpc::StatusCode::UNAUTHENTICATED, "a valid bearer token is required"};
 }
 
-bool is_loopback_address(const std::string& listen) {
-  std::string host = listen;
-  if (host.rfind("ipv4:", 0) == 0) host = host.substr(5);
-  if (host.rfind("ipv6:", 0) == 0) host = host.substr(5);
-  if (!host.empty() && host.front() == '[') {
-    const auto close = host.find(']');
-    return close != std::string::npos && host.substr(1, close - 1) == "::1";
-  }
-  const auto colon = host.rfind(':');
-  if (colon != std::string::npos) host = host.substr(0, colon);
-  return host == "localhost" || host.rfind("127.", 0) == 0;
-}
-
 }  // namespace fourpop::server

@@ -103,7 +103,4 @@ class BearerTokenProcessor : public grpc::AuthMetadataProcessor {
   const TokenCheck& check_;
 };
 
-// True for "127.0.0.1:P", "[::1]:P", "localhost:P" (and other 127/8 addresses).
-bool is_loopback_address(const std::string& listen);
-
 }  // namespace fourpop::server

@@ -11,6 +11,7 @@
 
 #include "catalogue/sqlite.hpp"
 #include "fourpop/analysis/settling.hpp"
+#include "fourpop/api/bearer_token.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
 
@@ -333,10 +334,18 @@ void ApiServer::start() {
   const bool tls = !options_.tls_cert_file.empty() || !options_.tls_key_file.empty();
   if (tls && (options_.tls_cert_file.empty() || options_.tls_key_file.empty()))
     throw std::runtime_error("TLS needs both --tls-cert and --tls-key");
-  if (!is_loopback_address(options_.listen) && !options_.token)
-    throw std::runtime_error("refusing to listen on " + options_.listen +
-                             " (not loopback) without --auth-token-file");
-  if (!tls && !is_loopback_address(options_.listen))
+  ListenAddress address;
+  try {
+    address = parse_listen_address(options_.listen);
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(std::string("--listen: ") + error.what());
+  }
+  if (options_.token)
+    if (const auto problem = api::bearer_token_problem(*options_.token))
+      throw InvalidTokenError("the bearer token: " + *problem);
+  if (!address.loopback() && !options_.token)
+    throw std::runtime_error(token_required_refusal(options_.listen, address));
+  if (!tls && !address.loopback())
     spdlog::warn(
         "serving {} without TLS: the bearer token crosses the network in clear text "
         "(use --tls-cert and --tls-key)",

@@ -12,6 +12,7 @@
 
 #include "fourpop/v1/service.grpc.pb.h"
 #include "grpc/auth.hpp"
+#include "grpc/listen_address.hpp"
 #include "job/job_service.hpp"
 
 namespace fourpop::server {
@@ -56,7 +57,7 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
 
 struct ApiServerOptions {
   std::string listen = "127.0.0.1:50051";
-  std::optional<std::string> token;  // bearer token; required when listen is not loopback
+  std::optional<std::string> token;  // bearer token; required unless listen is literal loopback
   std::string tls_cert_file;         // PEM; with tls_key_file, serve TLS
   std::string tls_key_file;
   std::size_t max_receive_bytes = 4 * 1024 * 1024;
@@ -67,8 +68,9 @@ class ApiServer {
  public:
   ApiServer(JobService& jobs, ApiServerOptions options);
   ~ApiServer();
-  // Throws std::runtime_error for a refused configuration (non-loopback without a token, half a
-  // TLS pair, unreadable files) or when the address cannot be bound.
+  // Throws std::runtime_error for a refused configuration (an address parse_listen_address
+  // refuses, off literal loopback without a token, half a TLS pair, unreadable files),
+  // InvalidTokenError for a token gRPC metadata cannot carry, or when the address cannot be bound.
   void start();
   int port() const { return port_; }  // the bound port (useful with "127.0.0.1:0")
   // Stops accepting calls; calls still open at the deadline (Watch streams) are cancelled.
