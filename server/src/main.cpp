@@ -4,8 +4,8 @@
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
 // start (a missing or unreadable token, certificate or key file included: those files are read
-// at start, not checked by the flag parser), 2 for a usage error (a bad --listen address or
-// port; a token file whose token gRPC metadata cannot carry).
+// at start, not checked by the flag parser; another daemon holding the catalogue), 2 for a usage
+// error (a bad --listen address or port; a token file whose token gRPC metadata cannot carry).
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "catalogue/catalogue.hpp"
+#include "catalogue/catalogue_lock.hpp"
 #include "catalogue/schema.hpp"
 #include "fourpop/version.hpp"
 #include "grpc/auth.hpp"
@@ -68,6 +69,9 @@ int run(const DaemonFlags& flags) {
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
   if (!flags.data_dir.empty()) std::filesystem::create_directories(flags.data_dir);
 
+  // Before the catalogue opens: a second daemon must not touch it (requeue the first one's
+  // running jobs), only name the holder and exit 1.
+  catalogue::CatalogueLock lock(flags.db, "listening on " + flags.listen);
   catalogue::Catalogue catalogue(flags.db);
   spdlog::info("catalogue {} (schema version {})", flags.db, catalogue::kSchemaVersion);
 
@@ -87,6 +91,9 @@ int run(const DaemonFlags& flags) {
   api.tls_key_file = flags.tls_key;
   server::ApiServer server(jobs, api);
   server.start();  // refuses non-loopback without a token before any job runs
+  if (address.port == 0)
+    lock.describe_holder("listening on " + flags.listen + " (port " +
+                         std::to_string(server.port()) + ")");
   jobs.start();
   spdlog::info("fourpopd {} ready", fourpop::code_version());
 

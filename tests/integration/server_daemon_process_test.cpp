@@ -1,7 +1,8 @@
 // build/bin/fourpopd as a process: kill -9 while a job runs, restart, and the job is requeued,
 // finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
 // into the queue and exits 0; a usage error exits 2 (a --listen port outside 0..65535 or missing,
-// a token file gRPC metadata cannot carry, never showing the token); a host name is not loopback.
+// a token file gRPC metadata cannot carry, never showing the token); a host name is not loopback;
+// a second daemon on a held catalogue is refused naming the holder.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -91,13 +92,16 @@ class Api {
     EXPECT_TRUE(status.ok()) << status.error_message();
     return response.job().id();
   }
-  v1::JobState state(const std::string& id) {
+  v1::JobState state(const std::string& id) { return job(id).state(); }
+  // The job as the daemon reports it (state JOB_STATE_UNSPECIFIED when the call fails).
+  v1::Job job(const std::string& id) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + 5s);
     v1::GetJobRequest request;
     request.set_job_id(id);
     v1::Job job;
-    return stub_->GetJob(&context, request, &job).ok() ? job.state() : v1::JOB_STATE_UNSPECIFIED;
+    if (!stub_->GetJob(&context, request, &job).ok()) return {};
+    return job;
   }
 
  private:
@@ -272,6 +276,55 @@ TEST(ServerDaemonProcess, ATokenFileGrpcCannotCarryIsAUsageErrorThatNeverShowsTh
   const int port = unused_port();
   launch_daemon(daemon, dir, dir.file("c.db"), port, {"--auth-token-file", dir.file("token")});
   EXPECT_FALSE(daemon.exit_within(3s).has_value()) << daemon.log();
+}
+
+// One daemon per catalogue: a second fourpopd on the same file (spelt differently, too) is
+// refused with exit 1 naming the holder, and the first one's running job is left alone rather
+// than requeued and run twice. After a kill -9 of the holder the lock is free.
+TEST(ServerDaemonProcess, ASecondDaemonOnTheSameCatalogueIsRefusedNamingTheHolder) {
+  TempDir dir;
+  const std::string db = dir.file("c.db");
+  const int port = unused_port();
+  DaemonProcess first;
+  launch_daemon(first, dir, db, port);
+  Api api(port);
+  ASSERT_TRUE(api.wait_up()) << first.log();
+  auto spec = testing::tiny_spec(1.0);
+  spec.end_time_s = 50.0;
+  v1::Numerics never_settles;
+  never_settles.set_settling_speed_tolerance(0.0);
+  const std::string id = api.submit(spec, &never_settles);
+  ASSERT_TRUE(eventually([&] { return api.state(id) == v1::RUNNING; }));
+
+  for (const std::string& spelling : {db, dir.file("./c.db")}) {
+    DaemonProcess second;
+    const int second_port = unused_port();
+    launch_daemon(second, dir, spelling, second_port);
+    EXPECT_EQ(second.exit_within(20s), std::optional<int>(1)) << second.log();
+    const std::string log = second.log_text();
+    EXPECT_TRUE(testing::contains(log, "in use by another fourpopd")) << log;
+    EXPECT_TRUE(testing::contains(log, "pid " + std::to_string(first.pid()))) << log;
+    EXPECT_TRUE(testing::contains(log, "127.0.0.1:" + std::to_string(port))) << log;
+  }
+  EXPECT_EQ(api.state(id), v1::RUNNING);
+  EXPECT_EQ(api.job(id).attempts(), 1u) << "a refused daemon requeued the running job";
+  first.kill9();
+
+  DaemonProcess after_kill;
+  launch_daemon(after_kill, dir, db, port);
+  ASSERT_TRUE(api.wait_up()) << after_kill.log();
+  ASSERT_TRUE(eventually([&] {
+    const auto job = api.job(id);
+    return job.state() == v1::RUNNING && job.attempts() == 2u;
+  })) << after_kill.log();
+  EXPECT_EQ(stop_with_sigterm(after_kill), 0) << after_kill.log();
+  catalogue::Catalogue catalogue(db);
+  int requeues = 0;
+  for (const auto& event : catalogue.events(id))
+    requeues += event.from == JobState::running && event.to == JobState::queued;
+  // One requeue for the kill -9 and one for the SIGTERM; none from the refused daemons.
+  EXPECT_EQ(requeues, 2);
+  EXPECT_TRUE(catalogue.check_integrity().ok());
 }
 
 }  // namespace

@@ -257,6 +257,7 @@ class DaemonProcess {
   }
 
   bool running() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }  // -1 when not running
 
   // Its exit code once it exits by itself within `timeout`; nullopt (and it is stopped) when it
   // is still running then, as a daemon that should have refused to start but serves would be.
