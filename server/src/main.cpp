@@ -4,7 +4,8 @@
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
 // start (a missing or unreadable token, certificate or key file included: those files are read
-// at start, not checked by the flag parser), 2 for a usage error.
+// at start, not checked by the flag parser; another daemon holding the catalogue), 2 for a usage
+// error (a bad --listen address or port; a token file whose token gRPC metadata cannot carry).
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -17,10 +18,12 @@
 #include <thread>
 
 #include "catalogue/catalogue.hpp"
+#include "catalogue/catalogue_lock.hpp"
 #include "catalogue/schema.hpp"
 #include "fourpop/version.hpp"
 #include "grpc/auth.hpp"
 #include "grpc/collision_service.hpp"
+#include "grpc/listen_address.hpp"
 #include "job/core_runner.hpp"
 #include "job/job_service.hpp"
 
@@ -57,14 +60,18 @@ int run(const DaemonFlags& flags) {
 
   std::optional<std::string> token;
   if (!flags.auth_token_file.empty()) token = server::read_token_file(flags.auth_token_file);
-  if (!token && !server::is_loopback_address(flags.listen))
-    throw std::runtime_error("refusing to listen on " + flags.listen +
-                             " (not loopback) without --auth-token-file");
+  // The flag parser has already refused an address parse_listen_address refuses (exit 2).
+  const server::ListenAddress address = server::parse_listen_address(flags.listen);
+  if (!token && !address.loopback())
+    throw std::runtime_error(server::token_required_refusal(flags.listen, address));
 
   const std::filesystem::path db_path(flags.db);
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
   if (!flags.data_dir.empty()) std::filesystem::create_directories(flags.data_dir);
 
+  // Before the catalogue opens: a second daemon must not touch it (requeue the first one's
+  // running jobs), only name the holder and exit 1.
+  catalogue::CatalogueLock lock(flags.db, "listening on " + flags.listen);
   catalogue::Catalogue catalogue(flags.db);
   spdlog::info("catalogue {} (schema version {})", flags.db, catalogue::kSchemaVersion);
 
@@ -84,6 +91,9 @@ int run(const DaemonFlags& flags) {
   api.tls_key_file = flags.tls_key;
   server::ApiServer server(jobs, api);
   server.start();  // refuses non-loopback without a token before any job runs
+  if (address.port == 0)
+    lock.describe_holder("listening on " + flags.listen + " (port " +
+                         std::to_string(server.port()) + ")");
   jobs.start();
   spdlog::info("fourpopd {} ready", fourpop::code_version());
 
@@ -104,8 +114,21 @@ int main(int argc, char** argv) {
   blocked_stop_signals();
   CLI::App app{"fourpopd: the fourpop collision job daemon (gRPC, SQLite catalogue, worker pool)"};
   DaemonFlags flags;
-  app.add_option("--listen", flags.listen, "address:port to serve on")
+  // Parsed here, not by gRPC, which binds 443 for a missing port and wraps ports above 65535.
+  const CLI::Validator listen_address(
+      [](std::string& listen) -> std::string {
+        try {
+          fourpop::server::parse_listen_address(listen);
+          return {};
+        } catch (const std::invalid_argument& error) {
+          return error.what();
+        }
+      },
+      "HOST:PORT");
+  app.add_option("--listen", flags.listen,
+                 "HOST:PORT to serve on: IPv4, [IPv6] or a host name; port 0..65535, 0 = free")
       ->envname("FOURPOPD_LISTEN")
+      ->check(listen_address)
       ->capture_default_str();
   app.add_option("--db", flags.db, "SQLite catalogue file (created if missing)")
       ->envname("FOURPOPD_DB")
@@ -156,6 +179,9 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %^%l%$ %v", spdlog::pattern_time_type::utc);
   try {
     return run(flags);
+  } catch (const fourpop::server::InvalidTokenError& error) {
+    spdlog::critical("cannot run: {}", error.what());  // names the problem, never the token
+    return 2;
   } catch (const std::exception& error) {
     spdlog::critical("cannot run: {}", error.what());
     return 1;

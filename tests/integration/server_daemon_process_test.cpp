@@ -1,8 +1,13 @@
 // build/bin/fourpopd as a process: kill -9 while a job runs, restart, and the job is requeued,
 // finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
-// into the queue and exits 0; a usage error exits 2.
+// into the queue and exits 0; a usage error exits 2 (a --listen port outside 0..65535 or missing,
+// a token file gRPC metadata cannot carry, never showing the token); a host name is not loopback;
+// a second daemon on a held catalogue is refused naming the holder.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <optional>
 
 #include "catalogue/catalogue.hpp"
 #include "fourpop/api/convert.hpp"
@@ -41,6 +46,17 @@ void launch_daemon(DaemonProcess& daemon, const TempDir& dir, const std::string&
   daemon.launch(argv, std::nullopt, {}, log, log);
 }
 
+// fourpopd with exactly `args` (no defaults), its output in a log file of its own in `dir`;
+// `env` replaces the whole environment when given.
+void launch_with(DaemonProcess& daemon, const TempDir& dir, const std::vector<std::string>& args,
+                 const std::optional<testing::Environment>& env = std::nullopt) {
+  static int started = 0;
+  std::vector<std::string> argv{std::string(FOURPOP_BIN_DIR) + "/fourpopd"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const std::string log = dir.file("fourpopd-only-" + std::to_string(++started) + ".log");
+  daemon.launch(argv, env, {}, log, log);
+}
+
 // SIGTERM: the exit code, or -1 when it had not stopped within 20 s (it is then killed).
 int stop_with_sigterm(DaemonProcess& daemon) {
   const auto [status, in_time] = daemon.terminate(20s);
@@ -76,13 +92,16 @@ class Api {
     EXPECT_TRUE(status.ok()) << status.error_message();
     return response.job().id();
   }
-  v1::JobState state(const std::string& id) {
+  v1::JobState state(const std::string& id) { return job(id).state(); }
+  // The job as the daemon reports it (state JOB_STATE_UNSPECIFIED when the call fails).
+  v1::Job job(const std::string& id) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + 5s);
     v1::GetJobRequest request;
     request.set_job_id(id);
     v1::Job job;
-    return stub_->GetJob(&context, request, &job).ok() ? job.state() : v1::JOB_STATE_UNSPECIFIED;
+    if (!stub_->GetJob(&context, request, &job).ok()) return {};
+    return job;
   }
 
  private:
@@ -185,6 +204,127 @@ TEST(ServerDaemonProcess, AMissingTokenOrTlsFileIsARefusedStartExitingOne) {
   launch_daemon(cert, dir, dir.file("c.db"), unused_port(),
                 {"--tls-cert", dir.file("no-such.crt"), "--tls-key", dir.file("no-such.key")});
   EXPECT_EQ(cert.wait_exit(), 1) << cert.log();
+}
+
+// docs/service.md promises exit 2 for a bad --listen: gRPC alone binds 34463 for :99999, a
+// random port for :65536 and 443 for a missing port.
+TEST(ServerDaemonProcess, AListenPortOutsideZeroTo65535OrMissingIsAUsageErrorNamingTheRange) {
+  TempDir dir;
+  for (const std::string listen : {"127.0.0.1:99999", "127.0.0.1:65536", "127.0.0.1",
+                                   "127.0.0.1:", "[::1]", "127.0.0.1:-1", ":50051"}) {
+    DaemonProcess daemon;
+    launch_with(daemon, dir, {"--listen", listen, "--db", dir.file("c.db"), "--log-level", "warn"});
+    EXPECT_EQ(daemon.exit_within(20s), std::optional<int>(2)) << listen << '\n' << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "--listen")) << daemon.log();
+    if (listen != ":50051") {
+      EXPECT_TRUE(testing::contains(daemon.log_text(), "0..65535")) << daemon.log();
+    }
+  }
+  // The environment variable goes through the same check.
+  DaemonProcess from_env;
+  launch_with(from_env, dir, {"--db", dir.file("c.db")},
+              testing::Environment{{"FOURPOPD_LISTEN", "127.0.0.1:99999"}});
+  EXPECT_EQ(from_env.exit_within(20s), std::optional<int>(2)) << from_env.log();
+  EXPECT_TRUE(testing::contains(from_env.log_text(), "0..65535")) << from_env.log();
+}
+
+// The no-token rule looks at literal addresses only: "127.anything" and "localhost" are host
+// names, which may resolve to any address, so without a token they are a refused start (exit 1).
+TEST(ServerDaemonProcess, WithoutATokenAHostNameIsRefusedEvenWhenItLooksLikeLoopback) {
+  TempDir dir;
+  for (const std::string host : {"localhost", "127.anything", "127.0.0.1.example"}) {
+    DaemonProcess daemon;
+    launch_with(daemon, dir,
+                {"--listen", host + ":" + std::to_string(unused_port()), "--db", dir.file("c.db"),
+                 "--log-level", "warn"});
+    EXPECT_EQ(daemon.exit_within(20s), std::optional<int>(1)) << host << '\n' << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "without --auth-token-file")) << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "literal loopback address")) << daemon.log();
+  }
+  // 127.0.0.0/8 as a literal is loopback and served.
+  DaemonProcess literal;
+  const int port = unused_port();
+  launch_with(literal, dir,
+              {"--listen", "127.0.0.1:" + std::to_string(port), "--db", dir.file("c.db")});
+  Api api(port);
+  EXPECT_TRUE(api.wait_up()) << literal.log();
+}
+
+// A token file with a byte gRPC metadata cannot carry, or above its size limit, would have every
+// client abort (gRPC prints the token doing so): the daemon refuses it as a usage error (exit 2)
+// and never shows the token.
+TEST(ServerDaemonProcess, ATokenFileGrpcCannotCarryIsAUsageErrorThatNeverShowsTheToken) {
+  TempDir dir;
+  const std::string secret = "daemon-side-secret-5f3a";
+  for (const std::string& content :
+       {"\xEF\xBB\xBF" + secret + "\n", secret + "\tmore\n", secret + "\x01\n",
+        "caf\xC3\xA9" + secret + "\n", secret + std::string(5000, 'x') + "\n"}) {
+    std::ofstream(dir.file("token"), std::ios::binary | std::ios::trunc) << content;
+    DaemonProcess daemon;
+    launch_with(daemon, dir,
+                {"--listen", "127.0.0.1:" + std::to_string(unused_port()), "--db", dir.file("c.db"),
+                 "--auth-token-file", dir.file("token"), "--log-level", "debug"});
+    EXPECT_EQ(daemon.exit_within(20s), std::optional<int>(2)) << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), dir.file("token"))) << daemon.log();
+    EXPECT_TRUE(testing::contains(daemon.log_text(), "printable ASCII")) << daemon.log();
+    EXPECT_FALSE(testing::contains(daemon.log_text(), secret)) << daemon.log();
+  }
+  // A trailing newline (and CR LF) is not part of the token; 4096 bytes are within the limit.
+  std::ofstream(dir.file("token"), std::ios::binary | std::ios::trunc)
+      << std::string(4096, 't') << "\r\n";
+  DaemonProcess daemon;
+  const int port = unused_port();
+  launch_daemon(daemon, dir, dir.file("c.db"), port, {"--auth-token-file", dir.file("token")});
+  EXPECT_FALSE(daemon.exit_within(3s).has_value()) << daemon.log();
+}
+
+// One daemon per catalogue: a second fourpopd on the same file (spelt differently, too) is
+// refused with exit 1 naming the holder, and the first one's running job is left alone rather
+// than requeued and run twice. After a kill -9 of the holder the lock is free.
+TEST(ServerDaemonProcess, ASecondDaemonOnTheSameCatalogueIsRefusedNamingTheHolder) {
+  TempDir dir;
+  const std::string db = dir.file("c.db");
+  const int port = unused_port();
+  DaemonProcess first;
+  launch_daemon(first, dir, db, port);
+  Api api(port);
+  ASSERT_TRUE(api.wait_up()) << first.log();
+  auto spec = testing::tiny_spec(1.0);
+  spec.end_time_s = 50.0;
+  v1::Numerics never_settles;
+  never_settles.set_settling_speed_tolerance(0.0);
+  const std::string id = api.submit(spec, &never_settles);
+  ASSERT_TRUE(eventually([&] { return api.state(id) == v1::RUNNING; }));
+
+  for (const std::string& spelling : {db, dir.file("./c.db")}) {
+    DaemonProcess second;
+    const int second_port = unused_port();
+    launch_daemon(second, dir, spelling, second_port);
+    EXPECT_EQ(second.exit_within(20s), std::optional<int>(1)) << second.log();
+    const std::string log = second.log_text();
+    EXPECT_TRUE(testing::contains(log, "in use by another fourpopd")) << log;
+    EXPECT_TRUE(testing::contains(log, "pid " + std::to_string(first.pid()))) << log;
+    EXPECT_TRUE(testing::contains(log, "127.0.0.1:" + std::to_string(port))) << log;
+  }
+  EXPECT_EQ(api.state(id), v1::RUNNING);
+  EXPECT_EQ(api.job(id).attempts(), 1u) << "a refused daemon requeued the running job";
+  first.kill9();
+
+  DaemonProcess after_kill;
+  launch_daemon(after_kill, dir, db, port);
+  ASSERT_TRUE(api.wait_up()) << after_kill.log();
+  ASSERT_TRUE(eventually([&] {
+    const auto job = api.job(id);
+    return job.state() == v1::RUNNING && job.attempts() == 2u;
+  })) << after_kill.log();
+  EXPECT_EQ(stop_with_sigterm(after_kill), 0) << after_kill.log();
+  catalogue::Catalogue catalogue(db);
+  int requeues = 0;
+  for (const auto& event : catalogue.events(id))
+    requeues += event.from == JobState::running && event.to == JobState::queued;
+  // One requeue for the kill -9 and one for the SIGTERM; none from the refused daemons.
+  EXPECT_EQ(requeues, 2);
+  EXPECT_TRUE(catalogue.check_integrity().ok());
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "fourpop/api/bearer_token.hpp"
+
 namespace fourpop::server {
 namespace {
 constexpr std::string_view kBearer = "Bearer ";
@@ -32,7 +34,12 @@ std::string read_token_file(const std::string& path) {
   const auto last = line.find_last_not_of(" \t\r\n");
   if (first == std::string::npos)
     throw std::runtime_error("the auth token file " + path + " is empty");
-  return line.substr(first, last - first + 1);
+  std::string token = line.substr(first, last - first + 1);
+  // A token clients could not send (their gRPC aborts on such metadata) would lock every
+  // client out; refuse it at start, naming the problem and never the token.
+  if (const auto problem = api::bearer_token_problem(token))
+    throw InvalidTokenError("--auth-token-file " + path + ": " + *problem);
+  return token;
 }
 
 std::string printable_for_log(std::string_view text, std::size_t limit) {
@@ -155,19 +162,6 @@ grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
   }
   check_.log().refused(peer, method, describe(*why));
   return {grpc::StatusCode::UNAUTHENTICATED, "a valid bearer token is required"};
-}
-
-bool is_loopback_address(const std::string& listen) {
-  std::string host = listen;
-  if (host.rfind("ipv4:", 0) == 0) host = host.substr(5);
-  if (host.rfind("ipv6:", 0) == 0) host = host.substr(5);
-  if (!host.empty() && host.front() == '[') {
-    const auto close = host.find(']');
-    return close != std::string::npos && host.substr(1, close - 1) == "::1";
-  }
-  const auto colon = host.rfind(':');
-  if (colon != std::string::npos) host = host.substr(0, colon);
-  return host == "localhost" || host.rfind("127.", 0) == 0;
 }
 
 }  // namespace fourpop::server
