@@ -100,15 +100,16 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
                 : ": c̄ = pair mean of sqrt(dΣ/dρ) (at most sqrt(K/ρ)) on the compaction "
                   "branch, sqrt(K/ρ) elsewhere")},
       {"tensile_failure",
-       n.tensile_failure_strain
-           ? "on: dust whose plastic expansion on T(φ) since its last compaction exceeds " +
-                 number(*n.tensile_failure_strain) +
-                 (n.tensile_failure_criterion == TensileFailureCriterion::principal_stress
+       n.tensile_failure == TensileFailureCriterion::none
+           ? "none: p = T(φ) however far the dust expands (the paper's model read literally)"
+           : std::string(tensile_failure_criterion_name(n.tensile_failure)) +
+                 ": dust whose plastic expansion on T(φ) since its last compaction exceeds " +
+                 number(n.tensile_failure_strain) +
+                 (n.tensile_failure == TensileFailureCriterion::principal_stress
                       ? ", or whose largest principal stress −p + λ₁(S) reaches |T(φ)| (Rankine),"
                       : "") +
                  " has failed: p = max(p_el, 0) with φ0′ following φ in tension, S = 0 (Y = "
-                 "sqrt(Σ·0)); compaction on Σ heals it"
-           : "off: p = T(φ) however far the dust expands (the paper's model)"},
+                 "sqrt(Σ·0)); compaction on Σ heals it"},
       {"tensile_correction",
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
                                   ", n = " + number(n.tensile_exponent) +

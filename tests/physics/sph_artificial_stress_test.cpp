@@ -115,11 +115,13 @@ TEST(ArtificialStress, PreCompactedBodyUnderTensionStaysTogether) {
 // kinetic energy in 2 ms. With R = 0 for the particles at T(φ) (the default scope `elastic`)
 // what is left is the work on the particles still elastic in tension, measured +2.5e-5 J (0.35 %).
 // Bounds: the default's work below 1 % of the kinetic energy and below a tenth of the published
-// form's; the published form's above 1 % (the energy source the default removes).
+// form's; the published form's above 1 % (the energy source the default removes). All of this
+// in the paper's model read literally (tensile failure off). With the default tensile failure
+// the default scope's work stays below 1 % too (measured 0.54 %; the published form's 1.6 %).
 TEST(ArtificialStress, DoesLittleWorkOnDustFailingInTensionWhereThePublishedFormPumps) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
   const double dx = 0.0026, phi = 0.35, rate = 50.0;  // 1/s: the surface moves out at 1 m/s
-  auto expand = [&](TensileCorrectionScope scope) {
+  auto expand = [&](TensileCorrectionScope scope, TensileFailureCriterion failure) {
     ParticleSet p;
     append_body(p, lattice_sphere(0.02, dx, kProjectileLatticeOffset), {0, 0, 0}, {0, 0, 0},
                 {0, 0, 0}, phi, dx, 1.2 * dx, BodyId::target, m);
@@ -131,6 +133,7 @@ TEST(ArtificialStress, DoesLittleWorkOnDustFailingInTensionWhereThePublishedForm
     Numerics n;
     n.threads = 2;
     n.tensile_correction_scope = scope;
+    n.tensile_failure = failure;
     KickDriftKick stepper(p, m, n);
     const double end = 2e-3;  // s: tension reaches T after ~0.3 ms, then plastic expansion
     while (stepper.time() < end) stepper.step(end - stepper.time());
@@ -142,11 +145,15 @@ TEST(ArtificialStress, DoesLittleWorkOnDustFailingInTensionWhereThePublishedForm
         kinetic, stepper.energy_channels().material.expansion_j);
     return std::pair{work, kinetic};
   };
-  const auto [elastic, kinetic] = expand(TensileCorrectionScope::elastic);
-  const auto [all, ignored] = expand(TensileCorrectionScope::all);
+  const auto none = TensileFailureCriterion::none;
+  const auto [elastic, kinetic] = expand(TensileCorrectionScope::elastic, none);
+  const auto [all, ignored] = expand(TensileCorrectionScope::all, none);
   EXPECT_GT(all, 1e-2 * kinetic);
   EXPECT_LT(elastic, 1e-2 * kinetic);
   EXPECT_LT(elastic, 0.1 * all);
+  const Numerics defaults;
+  EXPECT_LT(std::abs(expand(defaults.tensile_correction_scope, defaults.tensile_failure).first),
+            1e-2 * kinetic);
 }
 
 }  // namespace

@@ -61,7 +61,10 @@ Pull pull_bar(double tensile_strength_offset, double end_speed,
   options.boundary_update = [&](ParticleSet& s) { images.refresh(s); };
   Numerics n;
   n.threads = 2;
-  n.tensile_failure_strain = failure_strain;
+  // The paper's model unless a failure strain is given (docs/model.md §3, tensile failure).
+  n.tensile_failure =
+      failure_strain ? TensileFailureCriterion::expansion : TensileFailureCriterion::none;
+  if (failure_strain) n.tensile_failure_strain = *failure_strain;
   KickDriftKick stepper(p, m, n, options);
 
   // Two pieces: union-find of the real particles over pairs within the support 2h (y and z

@@ -53,7 +53,8 @@ TEST(TensileFailure, OffTheDustKeepsItsTensileStrengthHoweverFarItExpands) {
 
 TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
   const double failure_strain = 0.02;
-  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, failure_strain);
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return,
+                           TensileFailureCriterion::expansion, failure_strain);
   ParticleSet p = particle_at(0.35);
   const double onset = branch_history(0.35, kSio2).critical_tension;  // φc− ≈ 0.3446
   double phi = 0.35;
@@ -89,7 +90,8 @@ TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
 // ε_f = 0 is brittle: the first plastic expansion fails the dust, but the unstretched body,
 // with no plastic strain at all, has not failed.
 TEST(TensileFailure, ZeroFailureStrainIsBrittleAndANewBodyIsWhole) {
-  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, 0.0);
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return,
+                           TensileFailureCriterion::expansion, 0.0);
   ParticleSet p = particle_at(0.35);
   step_to(p, 0.35, model);
   EXPECT_FALSE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
@@ -108,7 +110,7 @@ TEST(TensileFailure, ZeroFailureStrainIsBrittleAndANewBodyIsWhole) {
 TEST(TensileFailure, ThePrincipalStressCriterionFailsDustTheMeanStressWouldKeep) {
   for (const auto criterion :
        {TensileFailureCriterion::expansion, TensileFailureCriterion::principal_stress}) {
-    const MaterialUpdate model(kSio2, VonMisesRule::radial_return, 0.01, criterion);
+    const MaterialUpdate model(kSio2, VonMisesRule::radial_return, criterion, 0.01);
     ParticleSet p = particle_at(0.35);
     const double phi = 0.3449;  // elastic: just inside φc− ≈ 0.3446, p ≈ 0.95 T
     const double strength = -tensile_strength(phi, kSio2);

@@ -44,8 +44,8 @@ int resolve_threads(std::uint32_t requested) {
 KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                              const Numerics& numerics, StepperOptions options)
     : p_(particles),
-      material_(material, numerics.von_mises_rule, numerics.tensile_failure_strain,
-                numerics.tensile_failure_criterion),
+      material_(material, numerics.von_mises_rule, numerics.tensile_failure,
+                numerics.tensile_failure_strain),
       numerics_(numerics),
       sph_(SphOptions::from(numerics)),
       options_(std::move(options)),

@@ -154,7 +154,7 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   check("numerics.min_time_step_s", n.min_time_step_s);
   check("numerics.max_relative_change", n.max_relative_change);
   check("numerics.max_stress_change", n.max_stress_change);
-  if (n.tensile_failure_strain) check("numerics.tensile_failure_strain", *n.tensile_failure_strain);
+  check("numerics.tensile_failure_strain", n.tensile_failure_strain);
   check("numerics.settling_window_crossings", n.settling_window_crossings);
   check("numerics.settling_checks_per_window", n.settling_checks_per_window);
   check("numerics.settling_mass_tolerance", n.settling_mass_tolerance);
@@ -235,6 +235,8 @@ ViscositySignalSpeed viscosity_signal_speed_from_name(const std::string& name) {
 
 const char* tensile_failure_criterion_name(TensileFailureCriterion criterion) {
   switch (criterion) {
+    case TensileFailureCriterion::none:
+      return "none";
     case TensileFailureCriterion::expansion:
       return "expansion";
     case TensileFailureCriterion::principal_stress:
@@ -244,11 +246,11 @@ const char* tensile_failure_criterion_name(TensileFailureCriterion criterion) {
 }
 
 TensileFailureCriterion tensile_failure_criterion_from_name(const std::string& name) {
+  if (name == "none") return TensileFailureCriterion::none;
   if (name == "expansion") return TensileFailureCriterion::expansion;
   if (name == "principal_stress") return TensileFailureCriterion::principal_stress;
-  throw SpecError("numerics.tensile_failure_criterion",
-                  "unknown criterion '" + name_excerpt(name) +
-                      "' (allowed: expansion, principal_stress)");
+  throw SpecError("numerics.tensile_failure", "unknown criterion '" + name_excerpt(name) +
+                                                  "' (allowed: none, expansion, principal_stress)");
 }
 
 const char* von_mises_rule_name(VonMisesRule rule) {

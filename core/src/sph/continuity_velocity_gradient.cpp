@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fourpop/kernel/smoothing_kernel.hpp"
+#include "fourpop/sph/artificial_stress.hpp"
 
 namespace fourpop {
 namespace {
@@ -52,7 +53,9 @@ void loop(const ParticleSet& p, const NeighbourList& list, const SphOptions& opt
       gf[k] = factor;
       if (tensile) {
         // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing.
-        const double ratio = K::shape(q) / K::shape(0.5 * (spacing[i] + spacing[j]) * inv_h);
+        const double ratio =
+            K::shape(q) /
+            K::shape(artificial_stress_reference_q(0.5 * (spacing[i] + spacing[j]) * inv_h));
         const double r2 = ratio * ratio;
         tw[k] = exponent_four ? r2 * r2 : std::pow(ratio, exponent);
       }

@@ -58,7 +58,7 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   // The tensile plastic strain: the branch's shift ln(φ0′ before / φ0′ after) on T(φ) (the
   // elastic part is φ/φ0′), reset by compaction, which rebuilds the grain contacts.
   double strain = strain_before;
-  if (model.tensile_failure_strain) {
+  if (model.tensile_failure != TensileFailureCriterion::none) {
     if (update.regime == PorosityRegime::plastic_compaction)
       strain = 0;
     else if (update.regime == PorosityRegime::plastic_expansion)
@@ -126,8 +126,8 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   // −p + λ₁(S), after the von Mises limit, reaches |T(φ)| fails from the next update on; its
   // strain is set past any failure strain (compaction still resets it). λ₁ <= sqrt(4 J2/3)
   // skips the eigenvalue where it cannot reach.
-  if (commit_history && !failed && model.tensile_failure_strain &&
-      model.tensile_failure_criterion == TensileFailureCriterion::principal_stress &&
+  if (commit_history && !failed &&
+      model.tensile_failure == TensileFailureCriterion::principal_stress &&
       update.regime != PorosityRegime::plastic_compaction) {
     const SymmetricTensor3 s = p.deviator(i);
     const double strength = -tensile_strength(phi, material);

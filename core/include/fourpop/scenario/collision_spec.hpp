@@ -49,11 +49,12 @@ enum class VonMisesRule { radial_return, squared_factor };
 // are unchanged to the last bit).
 enum class TensileCorrectionScope { elastic, all };
 
-// What makes dust fail in tension when tensile failure is on (docs/model.md §3, "Tensile
-// failure"): `expansion`, its plastic expansion on T(φ) past the failure strain; or
-// `principal_stress`, that, or its largest principal stress reaching |T(φ)| (Rankine: the
-// mean stress p is held at T(φ) by the EOS, but the deviator adds to the largest tension).
-enum class TensileFailureCriterion { expansion, principal_stress };
+// Tensile failure (docs/model.md §3, "Tensile failure"): `none`, the paper's model read
+// literally (p = T(φ) however far the dust expands); `expansion`, dust fails once its plastic
+// expansion on T(φ) since its last compaction exceeds the failure strain; `principal_stress`,
+// that, or its largest principal stress reaching |T(φ)| (Rankine: the EOS holds the mean stress
+// p at T(φ), but the deviator adds to the largest tension).
+enum class TensileFailureCriterion { none, expansion, principal_stress };
 
 // Numerical choices (docs/model.md §4), with their defaults. `smoothing_length_factor` is h/Δx
 // where h is the smoothing length, HALF the kernel support (support radius = 2h).
@@ -79,12 +80,11 @@ struct Numerics {
   // convergence study (docs/numerics.md) shows it is not needed for accuracy.
   double max_stress_change = 0.0;
   VonMisesRule von_mises_rule = VonMisesRule::radial_return;
-  // Tensile failure (docs/model.md §3, "Tensile failure"): dust whose plastic volumetric
-  // expansion on T(φ) since its last compaction exceeds this strain has failed: it carries no
-  // tension and, by Y = sqrt(Σ |T|) with T = 0, no shear, until it is compacted again. Unset =
-  // no failure (the paper's model: p = T(φ) however far the dust expands).
-  std::optional<double> tensile_failure_strain;  // 1
-  TensileFailureCriterion tensile_failure_criterion = TensileFailureCriterion::expansion;
+  // Tensile failure (docs/model.md §3, "Tensile failure"; the default chosen by the velocity
+  // study, docs/model.md §4): failed dust carries no tension and, by Y = sqrt(Σ |T|) with T = 0,
+  // no shear, until it is compacted again.
+  TensileFailureCriterion tensile_failure = TensileFailureCriterion::expansion;
+  double tensile_failure_strain = 0.01;  // plastic expansion on T(φ) at failure, 1
   // Settling detection (docs/numerics.md, "Settling"): the window is this many longitudinal sound
   // crossings of the larger body's diameter, checked this many times per window; the populations
   // may move by this fraction of the total mass, and body-wise or closing speeds up to this
@@ -139,7 +139,7 @@ const char* viscosity_signal_speed_name(ViscositySignalSpeed speed);
 // Throws SpecError("numerics.viscosity_signal_speed") naming the allowed values.
 ViscositySignalSpeed viscosity_signal_speed_from_name(const std::string& name);
 const char* tensile_failure_criterion_name(TensileFailureCriterion criterion);
-// Throws SpecError("numerics.tensile_failure_criterion") naming the allowed values.
+// Throws SpecError("numerics.tensile_failure") naming the allowed values.
 TensileFailureCriterion tensile_failure_criterion_from_name(const std::string& name);
 const char* von_mises_rule_name(VonMisesRule rule);
 // Throws SpecError("numerics.von_mises_rule") naming the allowed values.

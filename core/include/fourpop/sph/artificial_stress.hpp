@@ -8,6 +8,14 @@
 
 namespace fourpop {
 
+// The reference q_ref = Δp_ij/h̄ of the pair weight f_ij = w(q)/w(q_ref), capped at 1. Dust
+// expanded below φ ≈ 0.2 (at h = 1.2 Δx, from φ 0.35) has a mean spacing beyond h, and as it
+// nears the support 2h, w(q_ref) → 0 and f_ij⁴ diverges: a failed particle spread to φ = 0.04
+// next to dust in tension got f⁴ ≈ 10⁷ and 23 km/s. Denser dust is unaffected.
+constexpr double artificial_stress_reference_q(double mean_spacing_over_h) noexcept {
+  return mean_spacing_over_h < 1.0 ? mean_spacing_over_h : 1.0;
+}
+
 // R for a particle with stress σ (Pa) and density ρ; ε is numerics.tensile_epsilon.
 SymmetricTensor3 artificial_stress(const SymmetricTensor3& stress, double density, double epsilon);
 

@@ -2,7 +2,6 @@
 // The per-particle material update after each change of ρ and S (docs/model.md §3): pressure from
 // the porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
 #include <cstdint>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -20,22 +19,23 @@ struct MaterialUpdate {
   MaterialParameters parameters;
   CompactionLimit compaction;
   VonMisesRule von_mises_rule = VonMisesRule::radial_return;
-  std::optional<double> tensile_failure_strain;
-  TensileFailureCriterion tensile_failure_criterion = TensileFailureCriterion::expansion;
+  TensileFailureCriterion tensile_failure = TensileFailureCriterion::none;
+  double tensile_failure_strain = 0;
   MaterialUpdate(const MaterialParameters& m, VonMisesRule rule,
-                 std::optional<double> failure_strain = std::nullopt,
-                 TensileFailureCriterion criterion = TensileFailureCriterion::expansion)
+                 TensileFailureCriterion failure = TensileFailureCriterion::none,
+                 double failure_strain = 0)
       : parameters(m),
         compaction(compaction_limit(m)),
         von_mises_rule(rule),
-        tensile_failure_strain(failure_strain),
-        tensile_failure_criterion(criterion) {}
+        tensile_failure(failure),
+        tensile_failure_strain(failure_strain) {}
 };
 
 // Whether a particle with this tensile plastic strain has failed (docs/model.md §3, "Tensile
 // failure"): failure on, and its expansion on T(φ) since its last compaction beyond the strain.
 inline bool has_failed_in_tension(double tensile_plastic_strain, const MaterialUpdate& model) {
-  return model.tensile_failure_strain && tensile_plastic_strain > *model.tensile_failure_strain;
+  return model.tensile_failure != TensileFailureCriterion::none &&
+         tensile_plastic_strain > model.tensile_failure_strain;
 }
 
 // Energy the committed material updates took out of the elastic store, J (docs/physics.md,
