@@ -40,8 +40,7 @@ ParticleSet two_blocks() {
 bool in_neck(const ParticleSet& p, std::size_t i) {
   for (std::size_t j = 0; j < p.size(); ++j) {
     const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-    if (p.body[j] != p.body[i] && dx * dx + dy * dy + dz * dz < std::pow(2.4 * kDx, 2))
-      return true;
+    if (p.body[j] != p.body[i] && dx * dx + dy * dy + dz * dz < std::pow(2.4 * kDx, 2)) return true;
   }
   return false;
 }

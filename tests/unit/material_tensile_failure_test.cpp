@@ -53,8 +53,8 @@ TEST(TensileFailure, OffTheDustKeepsItsTensileStrengthHoweverFarItExpands) {
 
 TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
   const double failure_strain = 0.02;
-  const MaterialUpdate model(kSio2, VonMisesRule::radial_return,
-                           TensileFailureCriterion::expansion, failure_strain);
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, TensileFailureCriterion::expansion,
+                             failure_strain);
   ParticleSet p = particle_at(0.35);
   const double onset = branch_history(0.35, kSio2).critical_tension;  // φc− ≈ 0.3446
   double phi = 0.35;
@@ -87,11 +87,30 @@ TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
   EXPECT_EQ(p.sxy[0], 20.0);
 }
 
+// Failed dust spread below φ_min (a cloud) keeps the branch of φ_min, the loosest packing Σ(φ)
+// describes: recompressed past φ_min it meets K(φ_min) = 1.8 kPa, not the vanishing modulus of a
+// branch through the cloud's own φ.
+TEST(TensileFailure, FailedDustSpreadBelowTheLoosestPackingKeepsItsBranch) {
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, TensileFailureCriterion::expansion,
+                             0.01);
+  ParticleSet p = particle_at(0.35);
+  double phi = 0.35;
+  for (; phi > 0.05; phi *= 0.995) step_to(p, phi, model);
+  EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_EQ(p.pressure[0], 0.0);
+  EXPECT_DOUBLE_EQ(p.reference_filling_factor[0], kSio2.filling_factor_min);
+  step_to(p, 1.0002 * kSio2.filling_factor_min, model);  // inside its elastic window
+  EXPECT_NEAR(p.pressure[0],
+              elastic_pressure(1.0002 * kSio2.filling_factor_min, kSio2.filling_factor_min, kSio2),
+              1e-9);
+  EXPECT_GT(p.pressure[0], 0.3);  // K(0.12) · 2e-4 = 0.37 Pa
+}
+
 // ε_f = 0 is brittle: the first plastic expansion fails the dust, but the unstretched body,
 // with no plastic strain at all, has not failed.
 TEST(TensileFailure, ZeroFailureStrainIsBrittleAndANewBodyIsWhole) {
-  const MaterialUpdate model(kSio2, VonMisesRule::radial_return,
-                           TensileFailureCriterion::expansion, 0.0);
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, TensileFailureCriterion::expansion,
+                             0.0);
   ParticleSet p = particle_at(0.35);
   step_to(p, 0.35, model);
   EXPECT_FALSE(has_failed_in_tension(p.tensile_plastic_strain[0], model));

@@ -26,12 +26,15 @@ ContactSample sample_contact(const ParticleSet& p, const MaterialParameters& mat
   double lowest = INFINITY, highest = -INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
     const auto row = list.row(i);
-    if (std::none_of(row.begin(), row.end(), [&](std::uint32_t j) { return p.body[j] != p.body[i]; }))
+    if (std::none_of(row.begin(), row.end(),
+                     [&](std::uint32_t j) { return p.body[j] != p.body[i]; }))
       continue;
     ++sample.neck_particles;
-    const double strength = -tensile_strength(p.density[i] / material.matrix_density_kgpm3, material);
+    const double strength =
+        -tensile_strength(p.density[i] / material.matrix_density_kgpm3, material);
     lowest = std::min(lowest, p.pressure[i] / strength);
-    highest = std::max(highest, (largest_deviator_eigenvalue(p.deviator(i)) - p.pressure[i]) / strength);
+    highest =
+        std::max(highest, (largest_deviator_eigenvalue(p.deviator(i)) - p.pressure[i]) / strength);
   }
   if (sample.neck_particles) {
     sample.min_pressure_over_tensile_strength = lowest;

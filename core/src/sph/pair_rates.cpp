@@ -221,8 +221,8 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
             // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing. A
             // pair with R_i = R_j = 0 (both compressed) adds exactly zero; so does one whose
             // mean spacing lies beyond the support, where no weight can be formed.
-            const double reference = K::shape(
-                artificial_stress_reference_q(0.5 * (a.spacing + b[kSpacing][l]) * inv_h));
+            const double reference =
+                K::shape(artificial_stress_reference_q(0.5 * (a.spacing + b[kSpacing][l]) * inv_h));
             const double ratio = reference > 0 ? K::shape(q) / reference : 0.0;
             const double ratio2 = ratio * ratio;
             const double w = si * (kTensile == Tensile::exponent_four ? ratio2 * ratio2

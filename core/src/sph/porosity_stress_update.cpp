@@ -47,11 +47,17 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   PorosityUpdate update;
   if (failed_before && phi < history.reference_filling_factor) {
     // docs/model.md §3, tensile failure: failed dust carries no tension. It expands at p = 0,
-    // and its branch follows it (φ0′ = φ), so that compression meets it where it is.
+    // and its branch follows it (φ0′ = φ), so that compression meets it where it is, but not
+    // below φ_min, the loosest packing Σ(φ) describes: a branch through a cloud at φ = 0.01
+    // would have K(φ0′) ≈ 10⁻⁴ Pa, and a particle recompressed on it met no resistance (one
+    // reached 20 000 kg/m³ at 25 m/s).
+    const double reference = std::max(phi, material.filling_factor_min);
     update.pressure = 0;
     update.regime = PorosityRegime::plastic_expansion;
-    update.history = commit_history ? branch_history(phi, material) : history;
-    update.reference_bulk_modulus = commit_history ? bulk_modulus(phi, material) : modulus;
+    const bool moved = reference < history.reference_filling_factor;
+    update.history = commit_history && moved ? branch_history(reference, material) : history;
+    update.reference_bulk_modulus =
+        commit_history && moved ? bulk_modulus(reference, material) : modulus;
   } else {
     update = update_porosity(phi, history, modulus, material, model.compaction, commit_history);
   }
@@ -109,10 +115,11 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   const double j2 = second_invariant(p.deviator(i));
   // f would be 1 where sqrt(3 J2) lies below the chunk's lower bound of Y.
   const bool below_yield = !failed && 3.0 * j2 <= yield_floor * yield_floor;
-  const double f = failed        ? 0.0
-                   : below_yield ? 1.0
-                                 : von_mises_factor(j2, shear_strength(phi, material),
-                                                    model.von_mises_rule == VonMisesRule::radial_return);
+  const double f = failed ? 0.0
+                   : below_yield
+                       ? 1.0
+                       : von_mises_factor(j2, shear_strength(phi, material),
+                                          model.von_mises_rule == VonMisesRule::radial_return);
   if (f < 1.0) {
     if (start)
       lost.von_mises_j = p.mass[i] / rho * (1 - f * f) * j2 / (2 * shear_modulus(phi, material));
