@@ -3,8 +3,8 @@
 # a 6 cm projectile onto a 10 cm target, φ = 0.35 both, at the 20 velocities of the paper's
 # Table 4 (shared/docs/seed-results.tex), run locally with `fourpop run`. Resumable: each
 # finished collision is one line of OUT/outcomes.jsonl (the protobuf JSON of fourpop.v1.Outcome
-# without its two time series), and a rerun skips every velocity already there. OUT/table.md is
-# rewritten from the JSONL after each collision.
+# without its contact-neck time series, which OUT/run_vV.json keeps), and a rerun skips every
+# velocity already there. OUT/table.md is rewritten from the JSONL after each collision.
 #
 # Usage: scripts/velocity-study.sh --spacing DX --out DIR [options]
 #   --spacing DX        lattice spacing Δx, m (7.8 mm: 0.0078, 10,762 particles)
@@ -47,11 +47,12 @@ mkdir -p "$out"
 jsonl=$out/outcomes.jsonl
 touch "$jsonl"
 
-# One row per collision, sorted by velocity: the four populations' masses, φ1, the restitution,
-# the energy channels (J) and the contact diagnostics (docs/physics.md, "The contact neck").
+# One row per collision, sorted by velocity: the four populations' masses, φ1, the restitution
+# (its peak over the run and its end value), the energy channels (J) and the contact diagnostics
+# (docs/physics.md, "The contact neck").
 write_table() {
   {
-    echo "| v (m/s) | class | type | settled | m1 (kg) | m2 (kg) | m_pw (kg) | m_sr (kg) | φ1 | restitution | viscous | shear | compaction | expansion | AS work | peak stored | neck min p/\|T\| | neck max σ₁/\|T\| | t (s) | wall (s) |"
+    echo "| v (m/s) | class | type | settled | m1 (kg) | m2 (kg) | m_pw (kg) | m_sr (kg) | φ1 | restitution peak, end | viscous | shear | compaction | expansion | AS work | peak stored | neck min p/\|T\| | neck max σ₁/\|T\| | t (s) | wall (s) |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     jq -s -r 'sort_by(.spec.velocity_mps)[] |
       def g: if . == null then 0 else . end;
@@ -63,7 +64,8 @@ write_table() {
         (.classification.guttler | sub("^GUTTLER_"; "") | sub("_TYPE_UNSPECIFIED"; "")),
         (if .settled then "yes" else "no" end),
         (.largest.mass_kg | f3), (.second.mass_kg | f3), (.power_law.mass_kg | f3),
-        (.sub_resolution.mass_kg | f3), (.largest.filling_factor_mean | f3), ($d.restitution | f3),
+        (.sub_resolution.mass_kg | f3), (.largest.filling_factor_mean | f3),
+        (([$d.restitution_history[]?.restitution] | max | f3) + ", " + ($d.restitution | f3)),
         ($d.viscous_dissipation_j | e),
         (($d.von_mises_dissipation_j | g) + ($d.stress_work_residual_j | g) | e),
         ($d.compaction_dissipation_j | e), ($d.expansion_dissipation_j | e),
@@ -97,7 +99,7 @@ run_one() {
   if "$fourpop" run --spec "$out/spec_v$v.json" --format json >"$out/run_v$v.json" 2>"$log"; then
     # One line each: appends of a few kB from parallel jobs are whole lines (O_APPEND, < PIPE_BUF
     # is not guaranteed for longer lines, so the lock serialises them).
-    (flock 9; jq -c 'del(.diagnostics.restitution_history, .diagnostics.contact_history)' \
+    (flock 9; jq -c 'del(.diagnostics.contact_history)' \
       "$out/run_v$v.json" >>"$jsonl"; write_table) 9>"$out/.lock"
     echo "velocity-study: v = $v m/s done: $(jq -r '.classification.broad' "$out/run_v$v.json")" >&2
   else
