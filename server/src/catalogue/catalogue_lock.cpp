@@ -5,25 +5,16 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <stdexcept>
+
+#include "job/job.hpp"
 
 namespace fourpop::catalogue {
 namespace {
 
 constexpr std::size_t kMaxRecordBytes = 512;
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 // What the lock file says about its holder, as one printable line (the file is anyone's to
 // write, so its bytes are not trusted into a message).
@@ -58,7 +49,7 @@ std::string CatalogueLock::lock_path_for(const std::string& catalogue_path) {
 }
 
 CatalogueLock::CatalogueLock(const std::string& catalogue_path, const std::string& holder)
-    : path_(lock_path_for(catalogue_path)), started_(utc_now()) {
+    : path_(lock_path_for(catalogue_path)), started_(server::utc_now()) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
   if (fd_ < 0)
     throw std::runtime_error("cannot open the catalogue lock file " + path_ + ": " +
