@@ -16,6 +16,48 @@ namespace {
 // channels do not depend on the thread count or the schedule.
 constexpr std::size_t kChunk = 512;
 
+// docs/model.md §3, tensile failure: failed dust carries no tension. It expands at p = 0, and
+// its branch follows it (φ0′ = φ), so that compression meets it where it is, but not below
+// φ_min, the loosest packing Σ(φ) describes: a branch through a cloud at φ = 0.01 would have
+// K(φ0′) ≈ 10⁻⁴ Pa, and a particle recompressed on it met no resistance (one reached
+// 20 000 kg/m³ at 25 m/s). Like update_porosity, the reset history only when committing.
+PorosityUpdate failed_dust_expansion(double phi, const PorosityHistory& history, double modulus,
+                                     const MaterialParameters& material, bool commit_history) {
+  const double reference = std::max(phi, material.filling_factor_min);
+  const bool moved = commit_history && reference < history.reference_filling_factor;
+  return {.pressure = 0,
+          .history = moved ? branch_history(reference, material) : history,
+          .regime = PorosityRegime::plastic_expansion,
+          .reference_bulk_modulus = moved ? bulk_modulus(reference, material) : modulus};
+}
+
+// The tensile plastic strain after an update: the branch's shift ln(φ0′ before / φ0′ after) on
+// T(φ) (the elastic part is φ/φ0′), reset by compaction, which rebuilds the grain contacts.
+// Untouched with failure off.
+double tensile_plastic_strain_after(double strain, const PorosityHistory& before,
+                                    const PorosityUpdate& update, const MaterialUpdate& model) {
+  if (model.tensile_failure == TensileFailureCriterion::none) return strain;
+  if (update.regime == PorosityRegime::plastic_compaction) return 0;
+  if (update.regime == PorosityRegime::plastic_expansion)
+    return strain +
+           std::log(before.reference_filling_factor / update.history.reference_filling_factor);
+  return strain;
+}
+
+// Rankine (criterion principal_stress): whether particle i's largest principal stress
+// −p + λ₁(S), after the von Mises limit, reaches |T(φ)|. λ₁ <= sqrt(4 J2/3) skips the
+// eigenvalue where it cannot reach. Compacting dust does not fail.
+bool fails_by_principal_stress(const ParticleSet& p, std::size_t i, double phi,
+                               const PorosityUpdate& update, const MaterialUpdate& model) {
+  if (model.tensile_failure != TensileFailureCriterion::principal_stress ||
+      update.regime == PorosityRegime::plastic_compaction)
+    return false;
+  const SymmetricTensor3 s = p.deviator(i);
+  const double strength = -tensile_strength(phi, model.parameters);
+  return std::sqrt(4.0 * second_invariant(s) / 3.0) - update.pressure >= strength &&
+         largest_deviator_eigenvalue(s) - update.pressure >= strength;
+}
+
 // Particle i's update: the EOS with history, then the von Mises limit. Returns its energy
 // channels when `start` is given (a committed update), else zeros.
 // `yield_floor` is a lower bound of Y(φ) for this particle's φ: a particle whose √(3 J2) lies
@@ -44,33 +86,11 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   }
   const double strain_before = p.tensile_plastic_strain[i];
   const bool failed_before = has_failed_in_tension(strain_before, model);
-  PorosityUpdate update;
-  if (failed_before && phi < history.reference_filling_factor) {
-    // docs/model.md §3, tensile failure: failed dust carries no tension. It expands at p = 0,
-    // and its branch follows it (φ0′ = φ), so that compression meets it where it is, but not
-    // below φ_min, the loosest packing Σ(φ) describes: a branch through a cloud at φ = 0.01
-    // would have K(φ0′) ≈ 10⁻⁴ Pa, and a particle recompressed on it met no resistance (one
-    // reached 20 000 kg/m³ at 25 m/s).
-    const double reference = std::max(phi, material.filling_factor_min);
-    update.pressure = 0;
-    update.regime = PorosityRegime::plastic_expansion;
-    const bool moved = reference < history.reference_filling_factor;
-    update.history = commit_history && moved ? branch_history(reference, material) : history;
-    update.reference_bulk_modulus =
-        commit_history && moved ? bulk_modulus(reference, material) : modulus;
-  } else {
-    update = update_porosity(phi, history, modulus, material, model.compaction, commit_history);
-  }
-  // The tensile plastic strain: the branch's shift ln(φ0′ before / φ0′ after) on T(φ) (the
-  // elastic part is φ/φ0′), reset by compaction, which rebuilds the grain contacts.
-  double strain = strain_before;
-  if (model.tensile_failure != TensileFailureCriterion::none) {
-    if (update.regime == PorosityRegime::plastic_compaction)
-      strain = 0;
-    else if (update.regime == PorosityRegime::plastic_expansion)
-      strain +=
-          std::log(history.reference_filling_factor / update.history.reference_filling_factor);
-  }
+  const PorosityUpdate update =
+      failed_before && phi < history.reference_filling_factor
+          ? failed_dust_expansion(phi, history, modulus, material, commit_history)
+          : update_porosity(phi, history, modulus, material, model.compaction, commit_history);
+  const double strain = tensile_plastic_strain_after(strain_before, history, update, model);
   const bool failed = has_failed_in_tension(strain, model);
   if (start) {
     const double mass = p.mass[i], rho0 = start->density[i];
@@ -129,19 +149,8 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
     p.sxz[i] *= f;
     p.syz[i] *= f;
   }
-  // Rankine (criterion principal_stress): a committed state whose largest principal stress
-  // −p + λ₁(S), after the von Mises limit, reaches |T(φ)| fails from the next update on; its
-  // strain is set past any failure strain (compaction still resets it). λ₁ <= sqrt(4 J2/3)
-  // skips the eigenvalue where it cannot reach.
-  if (commit_history && !failed &&
-      model.tensile_failure == TensileFailureCriterion::principal_stress &&
-      update.regime != PorosityRegime::plastic_compaction) {
-    const SymmetricTensor3 s = p.deviator(i);
-    const double strength = -tensile_strength(phi, material);
-    if (std::sqrt(4.0 * second_invariant(s) / 3.0) - update.pressure >= strength &&
-        largest_deviator_eigenvalue(s) - update.pressure >= strength)
-      p.tensile_plastic_strain[i] = INFINITY;
-  }
+  if (commit_history && !failed && fails_by_principal_stress(p, i, phi, update, model))
+    p.tensile_plastic_strain[i] = INFINITY;  // past any failure strain; compaction resets it
   return lost;
 }
 
