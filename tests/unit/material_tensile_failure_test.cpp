@@ -95,10 +95,16 @@ TEST(TensileFailure, FailedDustSpreadBelowTheLoosestPackingKeepsItsBranch) {
                              0.01);
   ParticleSet p = particle_at(0.35);
   double phi = 0.35;
-  for (; phi > 0.05; phi *= 0.995) step_to(p, phi, model);
+  MaterialDissipation lost;
+  for (; phi > 0.05; phi *= 0.995) lost += step_to(p, phi, model);
   EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
   EXPECT_EQ(p.pressure[0], 0.0);
   EXPECT_DOUBLE_EQ(p.reference_filling_factor[0], kSio2.filling_factor_min);
+  // No tension did work on the cloud, so it stores nothing, and the expansion channel (the
+  // work the tension did less what it stored) dissipated what the dust had stored before it
+  // failed: positive.
+  EXPECT_EQ(stored_elastic_energy(p, kSio2), 0.0);
+  EXPECT_GT(lost.expansion_j, 0.0);
   step_to(p, 1.0002 * kSio2.filling_factor_min, model);  // inside its elastic window
   EXPECT_NEAR(p.pressure[0],
               elastic_pressure(1.0002 * kSio2.filling_factor_min, kSio2.filling_factor_min, kSio2),

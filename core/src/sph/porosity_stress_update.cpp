@@ -58,6 +58,16 @@ bool fails_by_principal_stress(const ParticleSet& p, std::size_t i, double phi,
          largest_deviator_eigenvalue(s) - update.pressure >= strength;
 }
 
+// The volumetric elastic energy per mass a particle at φ stores on the branch through φ0′ with
+// pressure p (J/kg): elastic_energy_per_mass, except for failed dust on the expansion side of
+// its branch (φ < φ0′ at p = 0, docs/model.md §3 tensile failure), where no tension did work and
+// none is stored. Intact dust below φ0′ is in tension (p < 0), so nothing changes for it.
+double stored_energy_per_mass(double phi, double reference, double reference_bulk_modulus,
+                              double pressure, const MaterialParameters& material) {
+  if (phi < reference && pressure >= 0) return 0;
+  return elastic_energy_per_mass(phi, reference, reference_bulk_modulus, material);
+}
+
 // Particle i's update: the EOS with history, then the von Mises limit. Returns its energy
 // channels when `start` is given (a committed update), else zeros.
 // `yield_floor` is a lower bound of Y(φ) for this particle's φ: a particle whose √(3 J2) lies
@@ -97,14 +107,16 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
     const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
     // K(φ0′) of the end branch comes with the update; the start term is usually the previous
     // committed update's end term.
-    const double stored_end = elastic_energy_per_mass(phi, update.history.reference_filling_factor,
-                                                      update.reference_bulk_modulus, material);
+    const double stored_end =
+        stored_energy_per_mass(phi, update.history.reference_filling_factor,
+                               update.reference_bulk_modulus, update.pressure, material);
     const bool start_cached = cache && cache->energy_density[i] == rho0 &&
                               cache->energy_reference[i] == history.reference_filling_factor;
-    const double stored_start =
-        start_cached ? cache->energy_per_mass[i]
-                     : elastic_energy_per_mass(rho0 / material.matrix_density_kgpm3,
-                                               history.reference_filling_factor, modulus, material);
+    const double stored_start = start_cached
+                                    ? cache->energy_per_mass[i]
+                                    : stored_energy_per_mass(rho0 / material.matrix_density_kgpm3,
+                                                             history.reference_filling_factor,
+                                                             modulus, start->pressure[i], material);
     if (cache && commit_history) {
       cache->energy_density[i] = rho;
       cache->energy_reference[i] = update.history.reference_filling_factor;
@@ -202,7 +214,9 @@ double stored_elastic_energy(const ParticleSet& p, const MaterialParameters& mat
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double phi = p.density[i] / material.matrix_density_kgpm3;
     const SymmetricTensor3 s = p.deviator(i);
-    stored += p.mass[i] * elastic_energy_per_mass(phi, p.reference_filling_factor[i], material) +
+    const double reference = p.reference_filling_factor[i];
+    stored += p.mass[i] * stored_energy_per_mass(phi, reference, bulk_modulus(reference, material),
+                                                 p.pressure[i], material) +
               p.mass[i] / p.density[i] * second_invariant(s) / (2 * shear_modulus(phi, material));
   }
   return stored;

@@ -60,7 +60,7 @@ struct StepStart {
 };
 
 // Elastic energy stored in the particles, J: volumetric (elastic_energy_per_mass on each
-// particle's branch) plus shear V S:S/(4μ) = V J2/(2μ).
+// particle's branch; none for failed dust expanding at p = 0) plus shear V S:S/(4μ) = V J2/(2μ).
 double stored_elastic_energy(const ParticleSet& particles, const MaterialParameters& material);
 
 // Per particle, what the updates can reuse. Each entry is used only where the arguments it was
