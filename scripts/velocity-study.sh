@@ -12,7 +12,9 @@
 #   --velocities "V…"   a subset of velocities, m/s (default: the paper's 20)
 #   --numerics JSON     a Numerics object merged into every spec (default {}: the code's defaults)
 #   --slow-cap S        end-time cap for v <= 1 m/s, s (default 1.7, the paper's B2 end time);
-#   --fast-cap S        end-time cap for v > 1 m/s, s (default: the automatic cap, docs/cli.md);
+#   --fast-cap S        end-time cap for v > 1 m/s, s (default 0.8, the time of the paper's
+#                       fragmentation snapshots; the automatic cap, 0.26 s at 17.5 m/s, ends
+#                       some fragmenting runs before their fragments have stopped breaking up);
 #                       every run ends earlier once its outcome has settled
 #   --jobs N            collisions at once, one thread each (default 1)
 #   --table-only        only rewrite OUT/table.md from OUT/outcomes.jsonl
@@ -22,10 +24,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 fourpop=${FOURPOP:-$root/build/bin/fourpop}
 paper_velocities="0.1 0.2 1.0 1.25 1.5 1.75 2.0 2.2 2.5 4.0 5.0 6.0 7.5 10.5 11.5 12.5 15.0 17.5 25.0 27.5"
 
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "velocity-study: $*" >&2; exit 2; }
 
-spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 fast_cap=null jobs=1
+spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 fast_cap=0.8 jobs=1
 table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -1,7 +1,8 @@
 // The seed paper's velocity study at Δx = 7.8 mm with the default numerics (docs/physics.md,
 // "The velocity study"): 6 cm onto 10 cm, φ = 0.35, head-on, the paper's 20 velocities (Table 4
 // of shared/docs/seed-results.tex), as scripts/velocity-study.sh runs them (v <= 1 m/s capped at
-// the paper's 1.7 s, faster runs to their automatic cap, each ending once settled). Long: label
+// the paper's 1.7 s, faster runs at 0.8 s, the time of its fragmentation snapshots; each ends
+// once settled). Long: label
 // `validation`, skipped by scripts/test.sh; run with
 //   ctest --test-dir build -L validation -R VelocityStudy --output-on-failure
 // (about 40 CPU-minutes on this 2-core machine, two collisions at a time).
@@ -50,7 +51,7 @@ Outcome run(double velocity) {
   s.projectile = {0.06, 0.35, {0, 0, 0}};
   s.velocity_mps = velocity;
   s.lattice_spacing_m = 0.0078;
-  if (velocity <= 1.0) s.end_time_s = 1.7;
+  s.end_time_s = velocity <= 1.0 ? 1.7 : 0.8;
   s.numerics.threads = 1;
   return run_collision(s, {}, {});
 }
