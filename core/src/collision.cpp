@@ -11,6 +11,7 @@
 
 #include "fourpop/analysis/collision_analysis.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/version.hpp"
 
 namespace fourpop {
@@ -57,6 +58,14 @@ Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progres
            << c.linking_length_m << " m; cap " << result.settling.end_time_cap_s << " s ("
            << (result.settling.automatic_cap ? "automatic" : "spec end_time_s") << ")";
   provenance.choices["settling.resolved"] = resolved.str();
+  if (spec.numerics.tensile_failure != TensileFailureCriterion::none) {
+    std::ostringstream failure;
+    failure.precision(6);
+    failure << "ε_f = "
+            << resolved_tensile_failure_strain(
+                   spec.numerics, spec.numerics.smoothing_length_factor * spec.lattice_spacing_m);
+    provenance.choices["tensile_failure.resolved"] = failure.str();
+  }
   provenance.created_at = utc_now_rfc3339();
   return outcome;
 }

@@ -104,12 +104,18 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
            ? "none: p = T(φ) however far the dust expands (the paper's model read literally)"
            : std::string(tensile_failure_criterion_name(n.tensile_failure)) +
                  ": dust whose plastic expansion on T(φ) since its last compaction exceeds " +
-                 number(n.tensile_failure_strain) +
+                 (n.tensile_failure_strain
+                      ? "ε_f = " + number(*n.tensile_failure_strain) + " (fixed)"
+                      : "ε_f = δ_f/h, δ_f = " + number(n.tensile_failure_opening_m) +
+                            " m (crack band)") +
                  (n.tensile_failure == TensileFailureCriterion::principal_stress
                       ? ", or whose largest principal stress −p + λ₁(S) reaches |T(φ)| (Rankine),"
                       : "") +
                  " has failed: p = max(p_el, 0) with φ0′ following φ in tension, S = 0 (Y = "
-                 "sqrt(Σ·0)); compaction on Σ heals it"},
+                 "sqrt(Σ·0)); " +
+                 (n.tensile_failure_healing == TensileFailureHealing::compaction
+                      ? "any compaction on Σ heals it"
+                      : "it heals once compaction on Σ has undone its expansion past ε_f")},
       {"tensile_correction",
        n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
                                   ", n = " + number(n.tensile_exponent) +

@@ -60,6 +60,10 @@ Numerics from_proto(const v1::Numerics& n) {
   if (n.has_viscosity_signal_speed())
     out.viscosity_signal_speed = viscosity_signal_speed_from_name(n.viscosity_signal_speed());
   if (n.has_tensile_failure_strain()) out.tensile_failure_strain = n.tensile_failure_strain();
+  if (n.has_tensile_failure_opening_m())
+    out.tensile_failure_opening_m = n.tensile_failure_opening_m();
+  if (n.has_tensile_failure_healing())
+    out.tensile_failure_healing = tensile_failure_healing_from_name(n.tensile_failure_healing());
   if (n.has_tensile_failure())
     out.tensile_failure = tensile_failure_criterion_from_name(n.tensile_failure());
   if (n.has_settling_window_crossings())
@@ -91,7 +95,9 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_viscosity_switch(viscosity_switch_name(n.viscosity_switch));
   out->set_viscosity_signal_speed(viscosity_signal_speed_name(n.viscosity_signal_speed));
   out->set_tensile_failure(tensile_failure_criterion_name(n.tensile_failure));
-  out->set_tensile_failure_strain(n.tensile_failure_strain);
+  if (n.tensile_failure_strain) out->set_tensile_failure_strain(*n.tensile_failure_strain);
+  out->set_tensile_failure_opening_m(n.tensile_failure_opening_m);
+  out->set_tensile_failure_healing(tensile_failure_healing_name(n.tensile_failure_healing));
   out->set_settling_window_crossings(n.settling_window_crossings);
   out->set_settling_checks_per_window(n.settling_checks_per_window);
   out->set_settling_mass_tolerance(n.settling_mass_tolerance);

@@ -152,3 +152,43 @@ TEST(ApiContract, AnUnsetEndTimeStaysAutomaticAndSettlingFieldsMap) {
 
 }  // namespace
 }  // namespace fourpop
+
+namespace fourpop {
+namespace {
+
+// Tensile failure's numerics (docs/model.md §3): an unset failure strain stays unset (the crack
+// band's δ_f / h applies) through the domain type and back; a given one, the opening and the
+// healing map; an unknown healing names its field.
+TEST(ApiContract, TensileFailureFieldsMapAndAnUnsetStrainStaysUnset) {
+  const v1::CollisionSpec plain = api::spec_from_json(
+      R"({"target": {"radius_m": 0.02, "filling_factor": 0.35},
+          "projectile": {"radius_m": 0.012, "filling_factor": 0.35}, "velocity_mps": 1})");
+  const CollisionSpec defaults = api::from_proto(plain);
+  EXPECT_FALSE(defaults.numerics.tensile_failure_strain.has_value());
+  EXPECT_FALSE(api::to_proto(defaults).numerics().has_tensile_failure_strain());
+  EXPECT_EQ(api::to_proto(defaults).numerics().tensile_failure_opening_m(), 1e-4);
+
+  const CollisionSpec set = api::from_proto(api::spec_from_json(
+      R"({"target": {"radius_m": 0.02, "filling_factor": 0.35},
+          "projectile": {"radius_m": 0.012, "filling_factor": 0.35}, "velocity_mps": 1,
+          "numerics": {"tensile_failure_strain": 0.02, "tensile_failure_opening_m": 2e-4,
+                       "tensile_failure_healing": "closure"}})"));
+  EXPECT_EQ(set.numerics.tensile_failure_strain, 0.02);
+  EXPECT_EQ(set.numerics.tensile_failure_opening_m, 2e-4);
+  EXPECT_EQ(set.numerics.tensile_failure_healing, TensileFailureHealing::closure);
+  EXPECT_EQ(api::from_proto(api::to_proto(set)).numerics.tensile_failure_strain, 0.02);
+  EXPECT_NE(api::canonical_spec_json(set), api::canonical_spec_json(defaults));
+
+  v1::CollisionSpec unknown = plain;
+  unknown.mutable_numerics()->set_tensile_failure_healing("glue");
+  try {
+    api::from_proto(unknown);
+    FAIL() << "an unknown healing was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.field(), "numerics.tensile_failure_healing");
+    EXPECT_NE(std::string(e.what()).find("compaction, closure"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fourpop

@@ -87,6 +87,46 @@ TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
   EXPECT_EQ(p.sxy[0], 20.0);
 }
 
+// Healing `closure`: compaction takes its own strain off the tensile plastic strain, so failed
+// dust stays failed (no tension, no shear) while compacted by less than its strain past ε_f
+// (which includes the elastic stretch its branch gave up on failing, φ0′ → φ), and heals once
+// compacted by more.
+TEST(TensileFailure, WithClosureHealingFailedDustHealsOnlyOnceItsCrackIsClosed) {
+  const double failure_strain = 0.02;
+  const MaterialUpdate model(kSio2, VonMisesRule::radial_return, TensileFailureCriterion::expansion,
+                             failure_strain, TensileFailureHealing::closure);
+  ParticleSet p = particle_at(0.35);
+  const double onset = branch_history(0.35, kSio2).critical_tension;
+  double phi = 0.35;
+  for (; phi > onset * std::exp(-1.5 * failure_strain); phi -= 0.0002) step_to(p, phi, model);
+  const double opened = p.tensile_plastic_strain[0];
+  ASSERT_TRUE(has_failed_in_tension(opened, model));
+  const double past = opened - failure_strain;
+  const double loose = p.reference_filling_factor[0];
+  const auto compacted = [&] { return std::log(p.reference_filling_factor[0] / loose); };
+  // Compacted on Σ by half its strain past ε_f: still failed, its strain down by that much.
+  for (phi = loose * 1.001; compacted() < 0.5 * past; phi += 0.0001) step_to(p, phi, model);
+  EXPECT_NEAR(p.tensile_plastic_strain[0], opened - compacted(), 1e-9);
+  EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_EQ(p.sxy[0], 0.0);
+  // Compacted past it: healed, the shear stress kept, the strain before failure left.
+  for (; compacted() < past + 0.1 * failure_strain; phi += 0.0001) step_to(p, phi, model);
+  EXPECT_FALSE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_GT(p.tensile_plastic_strain[0], 0.5 * failure_strain);
+  EXPECT_EQ(p.sxy[0], 20.0);
+}
+
+// The crack band (docs/model.md §3): ε_f = δ_f / h unless a fixed strain is given, so a run at
+// half the spacing fails at twice the strain and the work per crack area, ≈ |T| ε_f h, stays.
+TEST(TensileFailure, TheFailureStrainIsTheOpeningOverTheSmoothingLengthUnlessFixed) {
+  Numerics n;
+  n.tensile_failure_opening_m = 1e-4;
+  EXPECT_DOUBLE_EQ(resolved_tensile_failure_strain(n, 0.01), 0.01);
+  EXPECT_DOUBLE_EQ(resolved_tensile_failure_strain(n, 0.005), 0.02);
+  n.tensile_failure_strain = 0.03;
+  EXPECT_EQ(resolved_tensile_failure_strain(n, 0.005), 0.03);
+}
+
 // Failed dust spread below φ_min (a cloud) keeps the branch of φ_min, the loosest packing Σ(φ)
 // describes: recompressed past φ_min it meets K(φ_min) = 1.8 kPa, not the vanishing modulus of a
 // branch through the cloud's own φ.

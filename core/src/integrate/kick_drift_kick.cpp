@@ -45,7 +45,8 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
                              const Numerics& numerics, StepperOptions options)
     : p_(particles),
       material_(material, numerics.von_mises_rule, numerics.tensile_failure,
-                numerics.tensile_failure_strain),
+                resolved_tensile_failure_strain(numerics, largest_smoothing_length(particles)),
+                numerics.tensile_failure_healing),
       numerics_(numerics),
       sph_(SphOptions::from(numerics)),
       options_(std::move(options)),

@@ -15,7 +15,7 @@ namespace {
 
 // Spec fields in spec-path form. Ranges are what the model and the code can honour, not what
 // is cheap: the particle-count limit below bounds the cost.
-constexpr std::array<ParameterDeclaration, 28> kSpecParameters{{
+constexpr std::array<ParameterDeclaration, 29> kSpecParameters{{
     {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
     {"target.filling_factor", "1", 0.0, 0.58, false, false, "target filling factor (< φ_max)"},
     {"target.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "target spin, per component"},
@@ -41,6 +41,8 @@ constexpr std::array<ParameterDeclaration, 28> kSpecParameters{{
      "per-step |ΔS| limit relative to (sqrt(3 J2) + Y), 0 = off"},
     {"numerics.tensile_failure_strain", "1", 0.0, 1.0, true, true,
      "plastic expansion strain at T(φ) at which dust fails"},
+    {"numerics.tensile_failure_opening_m", "m", 0.0, 1.0, true, true,
+     "crack opening δ_f at which dust fails (ε_f = δ_f / h)"},
     {"numerics.settling_window_crossings", "1", 0.0, 1000.0, false, true,
      "settling window in sound crossing times"},
     {"numerics.settling_checks_per_window", "1", 1.0, 1000.0, true, true,
@@ -154,7 +156,8 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   check("numerics.min_time_step_s", n.min_time_step_s);
   check("numerics.max_relative_change", n.max_relative_change);
   check("numerics.max_stress_change", n.max_stress_change);
-  check("numerics.tensile_failure_strain", n.tensile_failure_strain);
+  if (n.tensile_failure_strain) check("numerics.tensile_failure_strain", *n.tensile_failure_strain);
+  check("numerics.tensile_failure_opening_m", n.tensile_failure_opening_m);
   check("numerics.settling_window_crossings", n.settling_window_crossings);
   check("numerics.settling_checks_per_window", n.settling_checks_per_window);
   check("numerics.settling_mass_tolerance", n.settling_mass_tolerance);
@@ -251,6 +254,23 @@ TensileFailureCriterion tensile_failure_criterion_from_name(const std::string& n
   if (name == "principal_stress") return TensileFailureCriterion::principal_stress;
   throw SpecError("numerics.tensile_failure", "unknown criterion '" + name_excerpt(name) +
                                                   "' (allowed: none, expansion, principal_stress)");
+}
+
+const char* tensile_failure_healing_name(TensileFailureHealing healing) {
+  switch (healing) {
+    case TensileFailureHealing::compaction:
+      return "compaction";
+    case TensileFailureHealing::closure:
+      return "closure";
+  }
+  return "unknown";
+}
+
+TensileFailureHealing tensile_failure_healing_from_name(const std::string& name) {
+  if (name == "compaction") return TensileFailureHealing::compaction;
+  if (name == "closure") return TensileFailureHealing::closure;
+  throw SpecError("numerics.tensile_failure_healing",
+                  "unknown healing '" + name_excerpt(name) + "' (allowed: compaction, closure)");
 }
 
 const char* von_mises_rule_name(VonMisesRule rule) {

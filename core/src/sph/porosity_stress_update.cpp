@@ -32,15 +32,20 @@ PorosityUpdate failed_dust_expansion(double phi, const PorosityHistory& history,
 }
 
 // The tensile plastic strain after an update: the branch's shift ln(φ0′ before / φ0′ after) on
-// T(φ) (the elastic part is φ/φ0′), reset by compaction, which rebuilds the grain contacts.
+// T(φ) (the elastic part is φ/φ0′). Compaction rebuilds grain contacts: with healing
+// `compaction` it resets the strain to 0; with `closure` it takes its own strain
+// ln(φ0′ after / φ0′ before) off, so failed dust heals once the crack it opened is closed.
 // Untouched with failure off.
 double tensile_plastic_strain_after(double strain, const PorosityHistory& before,
                                     const PorosityUpdate& update, const MaterialUpdate& model) {
   if (model.tensile_failure == TensileFailureCriterion::none) return strain;
-  if (update.regime == PorosityRegime::plastic_compaction) return 0;
-  if (update.regime == PorosityRegime::plastic_expansion)
-    return strain +
-           std::log(before.reference_filling_factor / update.history.reference_filling_factor);
+  const double shift =
+      std::log(before.reference_filling_factor / update.history.reference_filling_factor);
+  if (update.regime == PorosityRegime::plastic_compaction)
+    return model.tensile_failure_healing == TensileFailureHealing::compaction
+               ? 0
+               : std::max(0.0, strain + shift);
+  if (update.regime == PorosityRegime::plastic_expansion) return strain + shift;
   return strain;
 }
 
@@ -162,7 +167,8 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
     p.syz[i] *= f;
   }
   if (commit_history && !failed && fails_by_principal_stress(p, i, phi, update, model))
-    p.tensile_plastic_strain[i] = INFINITY;  // past any failure strain; compaction resets it
+    p.tensile_plastic_strain[i] =  // just past ε_f: the next compaction heals it either way
+        std::nextafter(model.tensile_failure_strain, INFINITY);
   return lost;
 }
 

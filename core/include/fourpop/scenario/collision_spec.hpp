@@ -55,6 +55,9 @@ enum class TensileCorrectionScope { elastic, all };
 // that, or its largest principal stress reaching |T(φ)| (Rankine: the EOS holds the mean stress
 // p at T(φ), but the deviator adds to the largest tension).
 enum class TensileFailureCriterion { none, expansion, principal_stress };
+// How failed dust heals (docs/model.md §3, "Tensile failure"): on any compaction along Σ, or
+// only once compaction has closed the crack, undoing its expansion since it failed.
+enum class TensileFailureHealing { compaction, closure };
 
 // Numerical choices (docs/model.md §4), with their defaults. `smoothing_length_factor` is h/Δx
 // where h is the smoothing length, HALF the kernel support (support radius = 2h).
@@ -84,7 +87,12 @@ struct Numerics {
   // study, docs/model.md §4): failed dust carries no tension and, by Y = sqrt(Σ |T|) with T = 0,
   // no shear, until it is compacted again.
   TensileFailureCriterion tensile_failure = TensileFailureCriterion::expansion;
-  double tensile_failure_strain = 0.01;  // plastic expansion on T(φ) at failure, 1
+  // The failure strain is the crack opening δ_f over the smoothing length, ε_f = δ_f / h (a crack
+  // band one h wide: the work to open a crack, ≈ |T| δ_f per area, does not change with Δx),
+  // unless a fixed strain is given.
+  double tensile_failure_opening_m = 1e-4;       // δ_f, m
+  std::optional<double> tensile_failure_strain;  // fixed ε_f, 1; unset = δ_f / h
+  TensileFailureHealing tensile_failure_healing = TensileFailureHealing::compaction;
   // Settling detection (docs/numerics.md, "Settling"): the window is this many longitudinal sound
   // crossings of the larger body's diameter, checked this many times per window; the populations
   // may move by this fraction of the total mass, and body-wise or closing speeds up to this
@@ -139,6 +147,9 @@ const char* viscosity_signal_speed_name(ViscositySignalSpeed speed);
 // Throws SpecError("numerics.viscosity_signal_speed") naming the allowed values.
 ViscositySignalSpeed viscosity_signal_speed_from_name(const std::string& name);
 const char* tensile_failure_criterion_name(TensileFailureCriterion criterion);
+const char* tensile_failure_healing_name(TensileFailureHealing healing);
+// Throws SpecError("numerics.tensile_failure_healing") naming the allowed values.
+TensileFailureHealing tensile_failure_healing_from_name(const std::string& name);
 // Throws SpecError("numerics.tensile_failure") naming the allowed values.
 TensileFailureCriterion tensile_failure_criterion_from_name(const std::string& name);
 const char* von_mises_rule_name(VonMisesRule rule);

@@ -14,22 +14,32 @@ namespace fourpop {
 
 // The material of a run as the per-particle update needs it: the parameters, the dense end of
 // compaction derived from them once, the von Mises rule of the run's numerics, and the tensile
-// failure strain if failure is on (docs/model.md §3, "Tensile failure").
+// failure strain and healing if failure is on (docs/model.md §3, "Tensile failure").
 struct MaterialUpdate {
   MaterialParameters parameters;
   CompactionLimit compaction;
   VonMisesRule von_mises_rule = VonMisesRule::radial_return;
   TensileFailureCriterion tensile_failure = TensileFailureCriterion::none;
   double tensile_failure_strain = 0;
+  TensileFailureHealing tensile_failure_healing = TensileFailureHealing::compaction;
   MaterialUpdate(const MaterialParameters& m, VonMisesRule rule,
                  TensileFailureCriterion failure = TensileFailureCriterion::none,
-                 double failure_strain = 0)
+                 double failure_strain = 0,
+                 TensileFailureHealing healing = TensileFailureHealing::compaction)
       : parameters(m),
         compaction(compaction_limit(m)),
         von_mises_rule(rule),
         tensile_failure(failure),
-        tensile_failure_strain(failure_strain) {}
+        tensile_failure_strain(failure_strain),
+        tensile_failure_healing(healing) {}
 };
+
+// ε_f of a run whose particles have smoothing length h, m (docs/model.md §3, "Tensile
+// failure"): the fixed strain if the numerics give one, else the crack band's δ_f / h.
+inline double resolved_tensile_failure_strain(const Numerics& numerics, double smoothing_length) {
+  return numerics.tensile_failure_strain ? *numerics.tensile_failure_strain
+                                         : numerics.tensile_failure_opening_m / smoothing_length;
+}
 
 // Whether a particle with this tensile plastic strain has failed (docs/model.md §3, "Tensile
 // failure"): failure on, and its expansion on T(φ) since its last compaction beyond the strain.
