@@ -14,7 +14,9 @@
 //   paper's own 11.5 "results in the growth of the target" with a chunk broken off);
 // - at least 15 of the 20 broad classes match the paper's.
 // It does not assert the paper's bouncing at 0.1, 0.2 and 1.0 m/s, which the default does not
-// reproduce at this resolution (the contact holds; docs/physics.md says why).
+// reproduce at this resolution (the contact holds; docs/physics.md says why). The crack band's
+// ε_f = δ_f/h is 0.0107 here; the committed study (docs/data/velocity-study/7p8mm) ran these
+// exact specs.
 #include <gtest/gtest.h>
 
 #include <cstdio>
