@@ -2,7 +2,7 @@
 # Checks that the docs the code and the docs cite exist: every `docs/…` path in a tracked file
 # names a file or folder of this repository (a path after `shared/` is the project's shared
 # folder beside the checkout, not checked), so does every source path (core/…, tests/…,
-# scripts/… with an extension), and every `docs/NAME.md §N` names a section whose
+# scripts/… with an extension), and every `docs/<name>.md §N` names a section whose
 # heading starts with N (`## N.` or `## Na.`). Prints each broken citation as FILE:LINE and
 # exits 1 if there is one. Run by .ci/run.
 set -euo pipefail
@@ -32,7 +32,7 @@ while IFS=: read -r file line path; do
 done < <(grep -noE '(^|[^A-Za-z0-9_./{}*-])(core|server|client|proto|tests|scripts|deploy)/[A-Za-z0-9_./-]+' $files |
   sed -E 's/^([^:]*):([0-9]+):[^a-z]?/\1:\2:/; s/[.,;:)]+$//' | grep -E '/[^/]+\.[a-z]+$')
 
-# Sections: docs/NAME.md §N (also "docs/NAME.md, §N").
+# Sections: docs/<name>.md §N (also "docs/<name>.md, §N").
 while IFS=: read -r file line doc section; do
   [ -f "$doc" ] || continue  # reported above
   grep -qE "^#+ ${section}[a-z]?[. ]" "$doc" ||
