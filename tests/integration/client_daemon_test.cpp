@@ -1,11 +1,15 @@
 // End to end: a real fourpopd on a free loopback port with a temporary catalogue, driven only by
 // the `fourpop` binary: submit --wait, status, show, list, query, export, cancel, watch, the
 // not-found / usage / unauthenticated exit codes.
+#include <fcntl.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -148,6 +152,73 @@ TEST_F(ClientDaemon, CancelAQueuedOrRunningJob) {
   EXPECT_EQ(watched.code, 6) << watched.out << watched.err;  // CANCELLED
   EXPECT_NE(watched.out.find("CANCELLED"), std::string::npos) << watched.out;
   EXPECT_NE(fourpop("status " + job).out.find("CANCELLED"), std::string::npos);
+}
+
+// `export -o PATH` wrote PATH.partial and renamed it over whatever PATH was: a symbolic link
+// became a regular file, a FIFO (or, as root, a device node) was replaced, `-o -` made a file
+// named "-", a failed rename left PATH.partial. Now a regular file is replaced through a
+// temporary beside it (keeping its permissions), a FIFO is written as it is, '-' is standard
+// output, a link or a directory is refused naming --output (exit 2), and nothing is left behind.
+TEST_F(ClientDaemon, ExportReplacesOnlyRegularFilesAndNeverLeavesItsTemporary) {
+  const fs::path work = dir_->path() / "exports";
+  fs::create_directory(work);
+  const auto names = [&work] {
+    std::set<std::string> found;
+    for (const auto& entry : fs::directory_iterator(work))
+      found.insert(entry.path().filename().string());
+    return found;
+  };
+
+  const auto to_stdout = fourpop("export -o -");
+  ASSERT_EQ(to_stdout.code, 0) << to_stdout.err;
+  EXPECT_EQ(to_stdout.out.rfind("job_id,", 0), 0u) << to_stdout.out;
+  EXPECT_FALSE(fs::exists(dir_->path() / "-"));
+
+  const fs::path file = work / "old.csv";
+  std::ofstream(file) << "old contents\n";
+  const auto mode = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read;
+  fs::permissions(file, mode);
+  const auto replaced = fourpop("export -o " + file.string());
+  ASSERT_EQ(replaced.code, 0) << replaced.err;
+  EXPECT_EQ(slurp(file).rfind("job_id,", 0), 0u);
+  EXPECT_EQ(fs::status(file).permissions() & fs::perms::all, mode);
+
+  const fs::path link = work / "link.csv";
+  fs::create_symlink(file, link);
+  std::ofstream(file) << "kept\n";
+  const auto linked = fourpop("export -o " + link.string());
+  EXPECT_EQ(linked.code, 2) << linked.err;
+  EXPECT_NE(linked.err.find("--output: '" + link.string() + "' is a symbolic link"),
+            std::string::npos)
+      << linked.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(slurp(file), "kept\n");
+
+  const fs::path directory = work / "dir";
+  fs::create_directory(directory);
+  const auto into_directory = fourpop("export -o " + directory.string());
+  EXPECT_EQ(into_directory.code, 2) << into_directory.err;
+  EXPECT_NE(into_directory.err.find("is a directory"), std::string::npos) << into_directory.err;
+
+  const fs::path fifo = work / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // Holding the FIFO open for reading lets the export's open for writing return at once.
+  const int reader = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  ASSERT_GE(reader, 0);
+  const auto piped = fourpop("export -o " + fifo.string());
+  EXPECT_EQ(piped.code, 0) << piped.err;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  char buffer[8192];
+  const ssize_t got = ::read(reader, buffer, sizeof buffer);
+  ::close(reader);
+  ASSERT_GT(got, 0);
+  EXPECT_EQ(std::string(buffer, static_cast<std::size_t>(got)).rfind("job_id,", 0), 0u);
+
+  // A failure after the temporary was made (no server to answer) removes it.
+  ASSERT_TRUE(daemon_.stop());
+  const auto unreachable = fourpop("--timeout 2 export -o " + (work / "new.csv").string());
+  EXPECT_EQ(unreachable.code, 5) << unreachable.err;
+  EXPECT_EQ(names(), (std::set<std::string>{"dir", "link.csv", "old.csv", "pipe"}));
 }
 
 TEST_F(ClientDaemon, RefusalsMapToExitCodes) {

@@ -1,9 +1,10 @@
 // fourpop export: every matching outcome record, all pages, as CSV rows or JSON lines.
-#include <cstdio>
-#include <fstream>
 #include <memory>
+#include <mutex>
 
 #include "commands/commands.hpp"
+#include "export_file.hpp"
+#include "interrupts.hpp"
 #include "numbers.hpp"
 #include "outcome_format.hpp"
 #include "query_flags.hpp"
@@ -23,7 +24,10 @@ Command add_export_command(CLI::App& parent, Context& context) {
       "flat row per outcome) or jsonl (the whole protobuf JSON record per line, "
       "fragments included)");
   add_query_flags(*command, options->query);
-  command->add_option("--output,-o", options->output, "file to write (default stdout)");
+  command->add_option(
+      "--output,-o", options->output,
+      "file to write ('-' or none: standard output); a regular file is replaced only "
+      "when the export succeeds, a device or FIFO is written as it is");
   command->add_option("--page-size", options->page_size, "records fetched per call (1-1000)")
       ->default_val(200)
       ->transform(decimal_integer())
@@ -37,52 +41,57 @@ Command add_export_command(CLI::App& parent, Context& context) {
             request.set_page_size(options->page_size);
             request.set_include_fragments(format == Format::jsonl);
 
-            // A file is written under a temporary name and renamed at the end, so a failed
-            // export never leaves a truncated file that looks complete.
-            const std::string partial = options->output + ".partial";
-            std::ofstream file;
-            if (!options->output.empty()) {
-              file.open(partial, std::ios::binary | std::ios::trunc);
-              if (!file) throw CommandError(ExitCode::failure, "cannot write '" + partial + "'");
-            }
-            std::ostream& out = options->output.empty() ? context.streams.out : file;
+            // Refused paths fail here, before the server is asked anything (export_file.hpp).
+            ExportFile file(options->output, context.streams.out);
+            std::ostream& out = file.stream();
             Connection connection(context.connection);
+            // Ctrl-C cancels the call in flight, so the temporary is removed on the way out
+            // rather than left behind by an abrupt exit. The state is shared with the handler,
+            // which may still be running on the watcher thread as this scope ends.
+            struct InFlight {
+              std::mutex mutex;
+              grpc::ClientContext* call = nullptr;
+              bool interrupted = false;
+            };
+            auto in_flight = std::make_shared<InFlight>();
+            InterruptScope interrupt(context.interrupts, [in_flight] {
+              const std::lock_guard lock(in_flight->mutex);
+              in_flight->interrupted = true;
+              if (in_flight->call) in_flight->call->TryCancel();
+            });
             std::size_t written = 0;
-            try {
-              if (format == Format::csv) write_csv_row(out, outcome_csv_header());
-              do {
-                auto call = connection.context();
-                v1::QueryCatalogueResponse response;
-                connection.check(connection.stub().QueryCatalogue(call.get(), request, &response),
-                                 "querying the catalogue");
-                for (const auto& entry : response.entries()) {
-                  if (!entry.has_outcome()) continue;
-                  if (format == Format::csv)
-                    write_csv_row(out, outcome_csv_row(entry.outcome()));
-                  else
-                    out << json_text(entry.outcome(), false) << '\n';
-                  ++written;
-                }
-                request.set_page_token(response.next_page_token());
-              } while (!request.page_token().empty());
-              out.flush();
-              if (!out) throw CommandError(ExitCode::failure, "writing the export failed");
-            } catch (...) {
-              if (!options->output.empty()) {
-                file.close();
-                std::remove(partial.c_str());
+            if (format == Format::csv) write_csv_row(out, outcome_csv_header());
+            do {
+              auto call = connection.context();
+              {
+                const std::lock_guard lock(in_flight->mutex);
+                if (in_flight->interrupted)
+                  throw CommandError(ExitCode::cancelled, "export interrupted");
+                in_flight->call = call.get();
               }
-              throw;
-            }
-            if (!options->output.empty()) {
-              file.close();
-              if (std::rename(partial.c_str(), options->output.c_str()) != 0)
-                throw CommandError(ExitCode::failure,
-                                   "cannot rename '" + partial + "' to '" + options->output + "'");
-            }
+              v1::QueryCatalogueResponse response;
+              const grpc::Status status =
+                  connection.stub().QueryCatalogue(call.get(), request, &response);
+              {
+                const std::lock_guard lock(in_flight->mutex);
+                in_flight->call = nullptr;
+                if (in_flight->interrupted)
+                  throw CommandError(ExitCode::cancelled, "export interrupted");
+              }
+              connection.check(status, "querying the catalogue");
+              for (const auto& entry : response.entries()) {
+                if (!entry.has_outcome()) continue;
+                if (format == Format::csv)
+                  write_csv_row(out, outcome_csv_row(entry.outcome()));
+                else
+                  out << json_text(entry.outcome(), false) << '\n';
+                ++written;
+              }
+              request.set_page_token(response.next_page_token());
+            } while (!request.page_token().empty());
+            file.commit();
             context.streams.err << "fourpop: exported " << written << " outcome records"
-                                << (options->output.empty() ? "" : " to " + options->output)
-                                << '\n';
+                                << file.destination() << '\n';
             return 0;
           }};
 }
