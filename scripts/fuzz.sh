@@ -32,7 +32,7 @@ read -r -a system_libs <<<"$(pkg-config --libs grpc++ protobuf sqlite3 spdlog li
 libs=("$build_dir/lib/libfourpop_client.a" "$build_dir/lib/libfourpop_server.a"
       "$build_dir/lib/libfourpop_api.a" "$build_dir/lib/libfourpop_core.a"
       "$build_dir/lib/libfourpop_proto.a"
-      "${system_libs[@]}" -lgrpc++_reflection
+      "$build_dir/lib/libfourpop_reflection_proto.a" "${system_libs[@]}"
       -L/usr/lib/x86_64-linux-gnu/hdf5/serial "-Wl,-rpath,/usr/lib/x86_64-linux-gnu/hdf5/serial"
       -lhdf5 -lgomp -lpthread)
 

@@ -1,7 +1,10 @@
 // Input edges and the audit trail against a real gRPC server in this process: refused
 // authentication leaves an audit line (peer, method, reason, never the token), rate-limited; a 20
 // KB name comes back as a short INVALID_ARGUMENT naming the field; a message above the 4 MiB
-// receive limit is refused naming the limit; a NaN filter bound is refused and ±inf is an open end.
+// receive limit is refused naming the limit; a NaN filter bound is refused and ±inf is an open end;
+// reflection needs the token like the API.
+#include <google/protobuf/descriptor.pb.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -9,12 +12,14 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "fourpop/api/convert.hpp"
 #include "fourpop/v1/service.grpc.pb.h"
 #include "grpc/auth.hpp"
 #include "grpc/collision_service.hpp"
+#include "grpc/reflection_service.hpp"
 #include "job/core_runner.hpp"
 #include "support/fixtures.hpp"
 
@@ -61,6 +66,53 @@ std::unique_ptr<grpc::ClientContext> context(const std::string& authorization = 
   c->set_deadline(std::chrono::system_clock::now() + 10s);
   if (!authorization.empty()) c->AddMetadata("authorization", authorization);
   return c;
+}
+
+// One grpc.reflection.v1alpha ServerReflectionInfo call asking list_services, as raw bytes (so it
+// needs no generated reflection code): the status, and the bytes of the first answer.
+struct ReflectionReply {
+  grpc::Status status;
+  std::string bytes;
+};
+
+ReflectionReply list_services(const std::string& address, const std::string& authorization = {}) {
+  grpc::GenericStub generic(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  auto call_context = context(authorization);
+  grpc::CompletionQueue queue;
+  auto call = generic.PrepareCall(
+      call_context.get(), "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &queue);
+  // One operation at a time, each waited for: the tags need not differ.
+  const auto wait = [&queue] {
+    void* tag = nullptr;
+    bool ok = false;
+    queue.Next(&tag, &ok);
+    return ok;
+  };
+  ReflectionReply reply;
+  call->StartCall(nullptr);
+  wait();
+  const std::string request("\x3a\x00", 2);  // field 7, list_services = ""
+  grpc::Slice slice(request);
+  call->Write(grpc::ByteBuffer(&slice, 1), nullptr);
+  wait();
+  call->WritesDone(nullptr);
+  wait();
+  grpc::ByteBuffer answer;
+  call->Read(&answer, nullptr);
+  if (wait()) {
+    std::vector<grpc::Slice> slices;
+    (void)answer.Dump(&slices);
+    for (const auto& part : slices)
+      reply.bytes.append(reinterpret_cast<const char*>(part.begin()), part.size());
+  }
+  call->Finish(&reply.status, nullptr);
+  wait();
+  queue.Shutdown();
+  void* tag = nullptr;
+  bool ok = false;
+  while (queue.Next(&tag, &ok)) {
+  }
+  return reply;
 }
 
 // Captures what the default logger writes while it lives.
@@ -204,6 +256,67 @@ TEST(ServerHardening, NanFilterBoundsAreRefusedAndInfinitiesAreOpenEnds) {
   filter->set_max(inf);
   status = api->QueryCatalogue(context().get(), query, &found);
   EXPECT_TRUE(status.ok()) << status.error_message();
+}
+
+// Reflection answered without a token on plain TCP while TLS (the metadata processor) asked for
+// one: with a token configured it is now required for reflection as for every CollisionService
+// call, on any transport; only the health service needs none.
+TEST(ServerHardening, ReflectionNeedsTheTokenWhenOneIsConfigured) {
+  TempDir dir;
+  const std::string token = "reflection-token";
+  {
+    Daemon daemon(dir.file("c.db"), token);
+    LogCapture log;
+    const auto refused = list_services(daemon.address());
+    EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::UNAUTHENTICATED)
+        << refused.status.error_message();
+    EXPECT_FALSE(contains(refused.bytes, "fourpop.v1.CollisionService"));
+    EXPECT_EQ(list_services(daemon.address(), "Bearer wrong").status.error_code(),
+              grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_TRUE(contains(log.text(),
+                         "/grpc.reflection.v1alpha.ServerReflection/"
+                         "ServerReflectionInfo: no 'authorization' metadata"))
+        << log.text();
+    const auto answered = list_services(daemon.address(), "Bearer " + token);
+    EXPECT_TRUE(answered.status.ok()) << answered.status.error_message();
+    EXPECT_TRUE(contains(answered.bytes, "fourpop.v1.CollisionService")) << answered.bytes;
+  }
+  Daemon open_daemon(dir.file("d.db"), std::nullopt);
+  const auto open = list_services(open_daemon.address());
+  EXPECT_TRUE(open.status.ok()) << open.status.error_message();
+  EXPECT_TRUE(contains(open.bytes, "fourpop.v1.CollisionService")) << open.bytes;
+}
+
+// The daemon's own reflection answers what grpcurl-like tools ask: the services, and a symbol's
+// file with the files it imports, each file once per stream.
+TEST(ServerHardening, ReflectionAnswersWithTheApiDescriptors) {
+  TokenCheck open_check(std::nullopt);
+  ReflectionService service(open_check, {"fourpop.v1.CollisionService"});
+  std::set<std::string> sent;
+  reflection::ServerReflectionRequest request;
+  request.set_file_containing_symbol("fourpop.v1.CollisionService");
+  auto response = service.answer(request, sent);
+  ASSERT_TRUE(response.has_file_descriptor_response()) << response.DebugString().substr(0, 400);
+  std::set<std::string> files;
+  for (const auto& bytes : response.file_descriptor_response().file_descriptor_proto()) {
+    google::protobuf::FileDescriptorProto file;
+    ASSERT_TRUE(file.ParseFromString(bytes));
+    files.insert(file.name());
+  }
+  EXPECT_TRUE(files.count("fourpop/v1/service.proto"));
+  EXPECT_TRUE(files.count("fourpop/v1/collision.proto"));
+  request.set_file_containing_symbol("fourpop.v1.Outcome");
+  response = service.answer(request, sent);
+  ASSERT_TRUE(response.has_file_descriptor_response());
+  EXPECT_EQ(response.file_descriptor_response().file_descriptor_proto_size(), 1);
+  request.set_file_containing_symbol("no.such.Symbol");
+  response = service.answer(request, sent);
+  ASSERT_TRUE(response.has_error_response());
+  EXPECT_EQ(response.error_response().error_code(), int(grpc::StatusCode::NOT_FOUND));
+  request.set_list_services("");
+  response = service.answer(request, sent);
+  ASSERT_EQ(response.list_services_response().service_size(), 1);
+  EXPECT_EQ(response.list_services_response().service(0).name(), "fourpop.v1.CollisionService");
 }
 
 }  // namespace

@@ -127,10 +127,15 @@ std::optional<AuthRefusal> TokenCheck::refusal(
 
 grpc::Status TokenCheck::check(const grpc::ServerContext& context, std::string_view method) const {
   if (!token_) return grpc::Status::OK;
+  return check_call(context, std::string("/fourpop.v1.CollisionService/") + std::string(method));
+}
+
+grpc::Status TokenCheck::check_call(const grpc::ServerContext& context,
+                                    std::string_view full_method) const {
+  if (!token_) return grpc::Status::OK;
   const auto why = refusal(context.client_metadata());
   if (!why) return grpc::Status::OK;
-  log_->refused(context.peer(), std::string("/fourpop.v1.CollisionService/") + std::string(method),
-                describe(*why));
+  log_->refused(context.peer(), full_method, describe(*why));
   return {grpc::StatusCode::UNAUTHENTICATED,
           *why == AuthRefusal::missing
               ? "this server needs 'authorization: Bearer <token>' metadata"

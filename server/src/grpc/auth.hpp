@@ -4,7 +4,8 @@
 // Over plain loopback the handlers check the "authorization: Bearer <token>" metadata themselves
 // (an AuthMetadataProcessor on InsecureServerCredentials aborts the process). Over TLS a
 // BearerTokenProcessor checks it before any handler runs. The health service needs no token
-// either way, so a liveness probe carries no secret.
+// either way, so a liveness probe carries no secret; reflection needs it like the API
+// (grpc/reflection_service.hpp).
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/security/auth_metadata_processor.h>
 
@@ -80,6 +81,8 @@ class TokenCheck {
   // OK or UNAUTHENTICATED for a call's client metadata; a refusal is logged with the peer and
   // `method`.
   grpc::Status check(const grpc::ServerContext& context, std::string_view method) const;
+  // The same for a call of any service, `full_method` as "/package.Service/Method".
+  grpc::Status check_call(const grpc::ServerContext& context, std::string_view full_method) const;
   AuthRefusalLog& log() const { return *log_; }
 
  private:

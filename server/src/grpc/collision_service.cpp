@@ -1,7 +1,6 @@
 #include "grpc/collision_service.hpp"
 
 #include <google/protobuf/util/json_util.h>
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
@@ -14,6 +13,7 @@
 #include "fourpop/api/bearer_token.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
+#include "grpc/reflection_service.hpp"
 
 namespace fourpop::server {
 namespace {
@@ -367,11 +367,15 @@ void ApiServer::start() {
   }
 
   grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   service_ = std::make_unique<CollisionServiceImpl>(jobs_, auth_);
+  // Our own reflection, not gRPC's plugin: that one answers without the token on plain TCP.
+  reflection_ = std::make_unique<ReflectionService>(
+      auth_, std::vector<std::string>{kServiceName, "grpc.health.v1.Health",
+                                      reflection::ServerReflection::service_full_name()});
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options_.listen, credentials, &port_);
   builder.RegisterService(service_.get());
+  builder.RegisterService(reflection_.get());
   builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_receive_bytes));
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {

@@ -17,6 +17,8 @@
 
 namespace fourpop::server {
 
+class ReflectionService;  // grpc/reflection_service.hpp
+
 v1::Job to_proto(const Job& job);
 
 // Error messages sent to clients are at most this long; longer ones are cut with
@@ -63,7 +65,8 @@ struct ApiServerOptions {
   std::size_t max_receive_bytes = 4 * 1024 * 1024;
 };
 
-// The daemon's gRPC server: CollisionService, grpc.health.v1 and reflection on one port.
+// The daemon's gRPC server: CollisionService, grpc.health.v1 and reflection on one port; with a
+// token configured, everything but health needs it.
 class ApiServer {
  public:
   ApiServer(JobService& jobs, ApiServerOptions options);
@@ -81,6 +84,7 @@ class ApiServer {
   ApiServerOptions options_;
   TokenCheck auth_;
   std::unique_ptr<CollisionServiceImpl> service_;
+  std::unique_ptr<ReflectionService> reflection_;
   std::shared_ptr<BearerTokenProcessor> processor_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
