@@ -41,6 +41,8 @@ struct DaemonFlags {
   std::string log_level = "info";
   std::uint64_t max_particles = 2'000'000;
   std::uint64_t max_queued = 10'000;
+  std::size_t max_watches = fourpop::server::WatchLimits{}.per_daemon;
+  std::size_t max_watches_per_peer = fourpop::server::WatchLimits{}.per_peer;
 };
 
 // The stop signals are blocked from the first line of main, so every thread inherits the mask
@@ -89,6 +91,7 @@ int run(const DaemonFlags& flags) {
   api.token = token;
   api.tls_cert_file = flags.tls_cert;
   api.tls_key_file = flags.tls_key;
+  api.watch_limits = {flags.max_watches, flags.max_watches_per_peer};
   server::ApiServer server(jobs, api);
   server.start();  // refuses non-loopback without a token before any job runs
   if (address.port == 0)
@@ -165,6 +168,17 @@ int main(int argc, char** argv) {
                  "QUEUED jobs accepted (more is RESOURCE_EXHAUSTED)")
       ->envname("FOURPOPD_MAX_QUEUED")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
+      ->capture_default_str();
+  app.add_option("--max-watches", flags.max_watches,
+                 "open `watch` streams served at once, each holding a thread (more is "
+                 "RESOURCE_EXHAUSTED)")
+      ->envname("FOURPOPD_MAX_WATCHES")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10'000}))
+      ->capture_default_str();
+  app.add_option("--max-watches-per-peer", flags.max_watches_per_peer,
+                 "open `watch` streams from one client address (more is RESOURCE_EXHAUSTED)")
+      ->envname("FOURPOPD_MAX_WATCHES_PER_PEER")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10'000}))
       ->capture_default_str();
   try {
     app.parse(argc, argv);

@@ -2,7 +2,7 @@
 // authentication leaves an audit line (peer, method, reason, never the token), rate-limited; a 20
 // KB name comes back as a short INVALID_ARGUMENT naming the field; a message above the 4 MiB
 // receive limit is refused naming the limit; a NaN filter bound is refused and ±inf is an open end;
-// reflection needs the token like the API.
+// reflection needs the token like the API; open watches are capped.
 #include <google/protobuf/descriptor.pb.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
@@ -285,6 +285,62 @@ TEST(ServerHardening, ReflectionNeedsTheTokenWhenOneIsConfigured) {
   const auto open = list_services(open_daemon.address());
   EXPECT_TRUE(open.status.ok()) << open.status.error_message();
   EXPECT_TRUE(contains(open.bytes, "fourpop.v1.CollisionService")) << open.bytes;
+}
+
+// Each open WatchJob holds a server thread, and there was no limit: at 1,000 streams ListJobs
+// took 6 s, at 2,000 the catalogue reported "database is locked". Open watches are capped per
+// daemon and per client address (defaults 256 and 64); the excess is refused with
+// RESOURCE_EXHAUSTED naming the limit and its flag, and a closed watch makes room again.
+TEST(ServerHardening, OpenWatchesAreCappedPerClientAddress) {
+  TempDir dir;
+  Daemon daemon(dir.file("c.db"), std::nullopt);
+  auto api = stub(daemon.address());
+  v1::SubmitCollisionRequest submit;
+  *submit.mutable_spec() = api::to_proto(testing::tiny_spec());
+  v1::SubmitCollisionResponse submitted;
+  ASSERT_TRUE(api->SubmitCollision(context().get(), submit, &submitted).ok());
+  v1::WatchJobRequest watch;  // the job stays QUEUED (no worker runs), so each watch stays open
+  watch.set_job_id(submitted.job().id());
+
+  std::vector<std::unique_ptr<grpc::ClientContext>> calls;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::Job>>> streams;
+  const auto open = [&] {
+    calls.push_back(context());
+    streams.push_back(api->WatchJob(calls.back().get(), watch));
+    v1::Job first;
+    return streams.back()->Read(&first);  // an open watch sends the job at once
+  };
+  const auto close_all = [&] {
+    for (auto& call : calls) call->TryCancel();
+    for (auto& stream : streams) (void)stream->Finish();
+    calls.clear();
+    streams.clear();
+  };
+  for (int i = 0; i < 64; ++i) ASSERT_TRUE(open()) << "watch " << i;
+  EXPECT_FALSE(open());
+  const grpc::Status refused = streams.back()->Finish();
+  streams.pop_back();
+  calls.pop_back();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
+  EXPECT_TRUE(contains(refused.error_message(), "64 open watches")) << refused.error_message();
+  EXPECT_TRUE(contains(refused.error_message(), "--max-watches-per-peer"))
+      << refused.error_message();
+  // Other calls are still served while the watches are open.
+  v1::ListJobsResponse listed;
+  EXPECT_TRUE(api->ListJobs(context().get(), {}, &listed).ok());
+
+  calls.front()->TryCancel();
+  (void)streams.front()->Finish();
+  calls.erase(calls.begin());
+  streams.erase(streams.begin());
+  EXPECT_TRUE(testing::eventually([&] {
+    if (open()) return true;
+    (void)streams.back()->Finish();
+    streams.pop_back();
+    calls.pop_back();
+    return false;
+  }));
+  close_all();
 }
 
 // The daemon's own reflection answers what grpcurl-like tools ask: the services, and a symbol's

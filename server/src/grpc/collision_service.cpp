@@ -201,12 +201,20 @@ grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
                                             const v1::WatchJobRequest* request,
                                             grpc::ServerWriter<v1::Job>* writer) {
   if (auto status = auth_.check(*context, "WatchJob"); !status.ok()) return status;
+  // Each open watch holds this thread until the job ends: capped (grpc/watch_slots.hpp).
+  std::string refusal;
+  const auto slot = watch_slots_.acquire(context->peer(), refusal);
+  if (!slot) {
+    spdlog::warn("WatchJob refused for {}: {}", printable_for_log(context->peer()), refusal);
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, refusal};
+  }
   return guarded("WatchJob", [&]() -> grpc::Status {
     std::string last_sent;
     std::uint64_t seen = jobs_.change_count();
     auto last_write = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     for (;;) {
-      const Job job = jobs_.get(request->job_id());
+      const Job job =
+          watch_reads_.get(request->job_id(), seen, [&] { return jobs_.get(request->job_id()); });
       const v1::Job message = to_proto(job);
       std::string serialized = message.SerializeAsString();
       if (serialized != last_sent) {
@@ -367,7 +375,7 @@ void ApiServer::start() {
   }
 
   grpc::EnableDefaultHealthCheckService(true);
-  service_ = std::make_unique<CollisionServiceImpl>(jobs_, auth_);
+  service_ = std::make_unique<CollisionServiceImpl>(jobs_, auth_, options_.watch_limits);
   // Our own reflection, not gRPC's plugin: that one answers without the token on plain TCP.
   reflection_ = std::make_unique<ReflectionService>(
       auth_, std::vector<std::string>{kServiceName, "grpc.health.v1.Health",

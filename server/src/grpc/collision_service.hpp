@@ -13,6 +13,7 @@
 #include "fourpop/v1/service.grpc.pb.h"
 #include "grpc/auth.hpp"
 #include "grpc/listen_address.hpp"
+#include "grpc/watch_slots.hpp"
 #include "job/job_service.hpp"
 
 namespace fourpop::server {
@@ -28,7 +29,8 @@ std::string bounded_error_message(std::string message);
 
 class CollisionServiceImpl final : public v1::CollisionService::Service {
  public:
-  CollisionServiceImpl(JobService& jobs, const TokenCheck& auth) : jobs_(jobs), auth_(auth) {}
+  CollisionServiceImpl(JobService& jobs, const TokenCheck& auth, WatchLimits watch_limits = {})
+      : jobs_(jobs), auth_(auth), watch_slots_(watch_limits) {}
   // Ends open Watch streams (UNAVAILABLE) so a shutdown need not wait for its deadline.
   void close() { closing_ = true; }
 
@@ -54,6 +56,8 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
  private:
   JobService& jobs_;
   const TokenCheck& auth_;
+  WatchSlots watch_slots_;
+  WatchJobReads watch_reads_;
   std::atomic<bool> closing_{false};
 };
 
@@ -63,6 +67,7 @@ struct ApiServerOptions {
   std::string tls_cert_file;         // PEM; with tls_key_file, serve TLS
   std::string tls_key_file;
   std::size_t max_receive_bytes = 4 * 1024 * 1024;
+  WatchLimits watch_limits;  // open WatchJob streams, per daemon and per client address
 };
 
 // The daemon's gRPC server: CollisionService, grpc.health.v1 and reflection on one port; with a
