@@ -391,9 +391,10 @@ v1::Outcome to_proto(const Outcome& o) {
 }
 
 v1::CollisionSpec spec_from_json(const std::string& json) {
-  // Trailing commas, duplicate keys, bare NaN and 1e999 are refused here naming the key, line and
-  // column; protobuf's parser would accept the first two and report a parser excerpt for the rest.
-  check_strict_json(json);
+  // Trailing commas, duplicate keys, bare NaN and 1e999 and quoted numbers are refused here naming
+  // the key, line and column; protobuf's parser would accept the first two and the quoted numbers
+  // (hex included) and report a parser excerpt for the rest.
+  check_strict_json(json, v1::CollisionSpec::descriptor());
   v1::CollisionSpec spec;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;  // a misspelt field must not silently fall back to 0

@@ -1,5 +1,7 @@
 #include "fourpop/api/strict_json.hpp"
 
+#include <google/protobuf/descriptor.h>
+
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +14,8 @@
 
 namespace fourpop::api {
 namespace {
+
+namespace pb = google::protobuf;
 
 constexpr std::size_t kShownBytes = 48;
 
@@ -44,13 +48,49 @@ std::string snake_case(std::string_view key) {
   return out;
 }
 
+// What the schema (when there is one) says the value at hand is: the value of `field`, or for the
+// document itself a `message`. Both null: unknown (protobuf refuses unknown fields later).
+struct Expect {
+  const pb::Descriptor* message = nullptr;
+  const pb::FieldDescriptor* field = nullptr;
+};
+
+// Field types whose JSON value must be a bare number. protobuf writes 64-bit integers as quoted
+// decimals (so it reads them back), and accepts any of these quoted, hex and '+' included.
+bool is_number(const pb::FieldDescriptor& field) {
+  switch (field.cpp_type()) {
+    case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+    case pb::FieldDescriptor::CPPTYPE_FLOAT:
+    case pb::FieldDescriptor::CPPTYPE_INT32:
+    case pb::FieldDescriptor::CPPTYPE_UINT32:
+    case pb::FieldDescriptor::CPPTYPE_INT64:
+    case pb::FieldDescriptor::CPPTYPE_UINT64:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool is_quoted_decimal_integer(const pb::FieldDescriptor& field, std::string_view text) {
+  const bool is_64 = field.cpp_type() == pb::FieldDescriptor::CPPTYPE_INT64 ||
+                     field.cpp_type() == pb::FieldDescriptor::CPPTYPE_UINT64;
+  if (!is_64) return false;
+  if (!text.empty() && text.front() == '-' &&
+      field.cpp_type() == pb::FieldDescriptor::CPPTYPE_INT64)
+    text.remove_prefix(1);
+  if (text.empty() || (text.front() == '0' && text.size() > 1)) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
 class Checker {
  public:
-  explicit Checker(std::string_view text) : text_(text) {}
+  Checker(std::string_view text, const pb::Descriptor* schema) : text_(text), schema_(schema) {}
 
   void document() {
     skip_space();
-    value(0);
+    value(0, Expect{schema_, nullptr});
     skip_space();
     if (pos_ != text_.size()) fail("unexpected '" + excerpt() + "' after the JSON value");
   }
@@ -98,13 +138,20 @@ class Checker {
     if (at_end()) fail(std::string("the JSON ends where ") + what + " should follow");
   }
 
-  void value(std::size_t depth) {
+  void value(std::size_t depth, Expect expect) {
     expect_more("a value");
     const char c = peek();
-    if (c == '{') return object(depth + 1);
-    if (c == '[') return array(depth + 1);
+    if (c == '{') return object(depth + 1, expect);
+    if (c == '[') return array(depth + 1, expect);
     if (c == '"') {
-      string();
+      const std::size_t start = pos_;
+      const std::string text = string();
+      if (expect.field && is_number(*expect.field) &&
+          !is_quoted_decimal_integer(*expect.field, text)) {
+        pos_ = start;
+        fail("\"" + shorten(text) + "\" is a string; the field takes a number, not a string " +
+             "(write it bare, as a JSON number such as 2.5 or 1e-3)");
+      }
       return;
     }
     if (c == '-' || (c >= '0' && c <= '9')) return number();
@@ -120,9 +167,18 @@ class Checker {
     fail("'" + token + "' is not a JSON value");
   }
 
-  void object(std::size_t depth) {
+  void object(std::size_t depth, Expect expect) {
     if (depth > kMaxJsonDepth) fail("nesting is deeper than " + std::to_string(kMaxJsonDepth));
     const bool is_map = !path_.empty() && path_.back() == "overrides";
+    // The schema of what this object holds: a map's value field, or a message's fields.
+    const pb::FieldDescriptor* map_value = nullptr;
+    const pb::Descriptor* message = expect.message;
+    if (expect.field && expect.field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (expect.field->is_map())
+        map_value = expect.field->message_type()->map_value();
+      else
+        message = expect.field->message_type();
+    }
     ++pos_;  // '{'
     skip_space();
     if (peek() == '}') {
@@ -150,7 +206,14 @@ class Checker {
       if (peek() != ':') fail("expected ':' after the key, found '" + excerpt() + "'");
       ++pos_;
       skip_space();
-      value(depth);
+      Expect child;
+      if (map_value) {
+        child.field = map_value;
+      } else if (message) {
+        child.field = message->FindFieldByName(identity);
+        if (!child.field) child.field = message->FindFieldByCamelcaseName(key);
+      }
+      value(depth, child);
       path_.pop_back();
       skip_space();
       expect_more("',' or '}'");
@@ -166,7 +229,10 @@ class Checker {
     }
   }
 
-  void array(std::size_t depth) {
+  void array(std::size_t depth, Expect expect) {
+    // Each element of a repeated field is one value of that field.
+    const Expect element{nullptr,
+                         expect.field && expect.field->is_repeated() ? expect.field : nullptr};
     if (depth > kMaxJsonDepth) fail("nesting is deeper than " + std::to_string(kMaxJsonDepth));
     ++pos_;  // '['
     skip_space();
@@ -178,7 +244,7 @@ class Checker {
       skip_space();
       if (peek() == ']') fail("trailing comma before ']'");
       path_.push_back("[" + std::to_string(index) + "]");
-      value(depth);
+      value(depth, element);
       path_.pop_back();
       skip_space();
       expect_more("',' or ']'");
@@ -339,14 +405,15 @@ class Checker {
   }
 
   std::string_view text_;
+  const pb::Descriptor* schema_;
   std::size_t pos_ = 0;
   std::vector<std::string> path_;
 };
 
 }  // namespace
 
-void check_strict_json(std::string_view json) {
-  Checker(json).document();
+void check_strict_json(std::string_view json, const google::protobuf::Descriptor* schema) {
+  Checker(json, schema).document();
 }
 
 }  // namespace fourpop::api

@@ -98,6 +98,30 @@ TEST(SpecJson, BareNanInfinityAndHugeNumbersNameTheField) {
   EXPECT_TRUE(contains(e.what(), "out of the range of a double")) << e.what();
 }
 
+// protobuf's JSON parser reads a quoted number for a numeric field, hex and a '+' included:
+// "0x10" ran at 16 m/s. A quoted number is a wrong type, refused naming the field, in messages,
+// in the overrides map and in nested messages alike; strings and enum names stay quoted.
+TEST(SpecJson, QuotedNumbersAreRefusedNamingTheField) {
+  for (const char* value : {"\"0x10\"", "\"0X1p3\"", "\"+2\"", "\"2\"", "\"1e1\"", "\"NaN\""}) {
+    const std::string json = "{" + kBody + ",\n \"velocity_mps\": " + value + "}";
+    const auto e = refusal(json);
+    EXPECT_EQ(e.field(), "velocity_mps") << value << ": " << e.what();
+    EXPECT_TRUE(contains(e.what(), "line 4, column 18")) << value << ": " << e.what();
+    EXPECT_TRUE(contains(e.what(), "a number, not a string")) << value << ": " << e.what();
+  }
+  auto e = refusal(R"({"target": {"radius_m": "0.03"}})");
+  EXPECT_EQ(e.field(), "target.radius_m") << e.what();
+  e = refusal(R"({"target": {"angularVelocityRadps": {"x": "1"}}})");
+  EXPECT_EQ(e.field(), "target.angular_velocity_radps.x") << e.what();
+  e = refusal(R"({"material": {"overrides": {"bulk_modulus_rbd_pa": "1e6"}}})");
+  EXPECT_EQ(e.field(), "material.overrides.bulk_modulus_rbd_pa") << e.what();
+  e = refusal(R"({"numerics": {"threads": "2"}})");
+  EXPECT_EQ(e.field(), "numerics.threads") << e.what();
+  // Text fields keep their strings.
+  EXPECT_NO_THROW(
+      spec_from_json(R"({"material": {"preset": "sio2-geretshauser2010"}, )" + kBody + "}"));
+}
+
 TEST(SpecJson, MalformedDocumentsAreRefusedWithoutCrashing) {
   for (const char* bad :
        {"", "{", "}", "[", "{\"a\"", "{\"a\":", "{\"a\":1", "{\"a\" 1}", "{a:1}", "{\"a\":1}}",
