@@ -229,6 +229,11 @@ TEST_F(ClientDaemon, RefusalsMapToExitCodes) {
   const auto invalid = fourpop("submit " + kTiny + " --target-phi 0.9");
   EXPECT_EQ(invalid.code, 2) << invalid.err;
   EXPECT_NE(invalid.err.find("target.filling_factor"), std::string::npos) << invalid.err;
+  std::string filters;
+  for (int i = 0; i < 1000; ++i) filters += " --filter velocity_mps=0:";
+  const auto too_many = fourpop("query" + filters);
+  EXPECT_EQ(too_many.code, 2) << too_many.err;
+  EXPECT_NE(too_many.err.find("at most 64"), std::string::npos) << too_many.err;
 }
 
 // gRPC aborts the client (exit 134) on a metadata value outside printable ASCII and prints the

@@ -2,7 +2,7 @@
 // authentication leaves an audit line (peer, method, reason, never the token), rate-limited; a 20
 // KB name comes back as a short INVALID_ARGUMENT naming the field; a message above the 4 MiB
 // receive limit is refused naming the limit; a NaN filter bound is refused and ±inf is an open end;
-// reflection needs the token like the API; open watches are capped.
+// reflection needs the token like the API; filters and open watches are capped.
 #include <google/protobuf/descriptor.pb.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
@@ -285,6 +285,35 @@ TEST(ServerHardening, ReflectionNeedsTheTokenWhenOneIsConfigured) {
   const auto open = list_services(open_daemon.address());
   EXPECT_TRUE(open.status.ok()) << open.status.error_message();
   EXPECT_TRUE(contains(open.bytes, "fourpop.v1.CollisionService")) << open.bytes;
+}
+
+// About 1,000 filters made SQLite give up ("Expression tree is too large"): INTERNAL. The number
+// of filters (and of class names) is capped with an INVALID_ARGUMENT that names the limit.
+TEST(ServerHardening, TooManyFiltersAreRefusedNamingTheLimit) {
+  TempDir dir;
+  Daemon daemon(dir.file("c.db"), std::nullopt);
+  auto api = stub(daemon.address());
+  v1::QueryCatalogueRequest query;
+  v1::QueryCatalogueResponse found;
+  for (int i = 0; i < 64; ++i) {
+    auto* filter = query.add_filters();
+    filter->set_field("velocity_mps");
+    filter->set_min(0.0);
+  }
+  auto status = api->QueryCatalogue(context().get(), query, &found);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  for (int i = 64; i < 1000; ++i) *query.add_filters() = query.filters(0);
+  status = api->QueryCatalogue(context().get(), query, &found);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_EQ(status.error_message().rfind("filters: ", 0), 0u) << status.error_message();
+  EXPECT_TRUE(contains(status.error_message(), "at most 64")) << status.error_message();
+  EXPECT_TRUE(contains(status.error_message(), "1000")) << status.error_message();
+
+  query.clear_filters();
+  for (int i = 0; i < 40000; ++i) query.add_broad(v1::FRAGMENTATION);
+  status = api->QueryCatalogue(context().get(), query, &found);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_EQ(status.error_message().rfind("broad: ", 0), 0u) << status.error_message();
 }
 
 // Each open WatchJob holds a server thread, and there was no limit: at 1,000 streams ListJobs

@@ -65,6 +65,11 @@ struct RangeCondition {
   std::optional<double> min, max;
 };
 
+// Caps on one query's conditions (Catalogue::query refuses more with InvalidArgument naming the
+// field and the cap): range filters, and names in each of broad, guttler and states.
+inline constexpr std::size_t kMaxQueryFilters = 64;
+inline constexpr std::size_t kMaxQueryNames = 64;
+
 struct CatalogueQuery {
   std::vector<RangeCondition> ranges;
   std::vector<std::string> broad;    // proto enum names ("FRAGMENTATION"); empty = any

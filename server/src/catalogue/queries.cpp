@@ -164,6 +164,17 @@ ListJobsResult Catalogue::list_jobs(const ListJobsQuery& query) {
 
 CatalogueResult Catalogue::query(const CatalogueQuery& query) {
   const std::uint32_t page_size = effective_page_size(query.page_size);
+  // Each bound is one more AND in the WHERE clause and each name one more bound variable: about
+  // 1,000 filters exceed SQLite's expression depth (an INTERNAL error), so the request is capped.
+  const auto cap = [](const char* field, std::size_t given, std::size_t limit, const char* what) {
+    if (given > limit)
+      throw server::InvalidArgument(field, "at most " + std::to_string(limit) + " " + what +
+                                               " per query (got " + std::to_string(given) + ")");
+  };
+  cap("filters", query.ranges.size(), kMaxQueryFilters, "filters");
+  cap("broad", query.broad.size(), kMaxQueryNames, "broad classes");
+  cap("guttler", query.guttler.size(), kMaxQueryNames, "Güttler types");
+  cap("states", query.states.size(), kMaxQueryNames, "states");
   std::ostringstream fingerprint_text;
   fingerprint_text.precision(17);
   fingerprint_text << "query|";
