@@ -37,10 +37,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--token-file", c.token_file, "file whose first line is the token");
   app.add_flag("--tls", c.tls, "connect with TLS");
   app.add_option("--ca-cert", c.ca_cert, "PEM roots to trust with --tls (default: system roots)");
-  app.add_option("--timeout", c.timeout_s, "deadline of each call, s (watch streams have none)")
+  app.add_option("--timeout", c.timeout_s,
+                 "deadline of each call, s, in [0.001, 86400] (watch streams have none)")
       ->default_val(10.0)
       ->check(decimal_number())
-      ->check(CLI::PositiveNumber);
+      ->check(timeout_seconds());
   app.add_option("--format", context.format_name, "output format")
       ->check(CLI::IsMember({"table", "json", "jsonl", "csv"}));
 

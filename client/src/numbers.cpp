@@ -81,6 +81,17 @@ CLI::Validator decimal_number() {
       "DECIMAL");
 }
 
+CLI::Validator timeout_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto value = parse_decimal(text);
+        if (value && *value >= kMinTimeoutS && *value <= kMaxTimeoutS) return {};
+        return "'" + shorten_for_message(text) +
+               "' is out of range: a timeout is in [0.001, 86400] s (a millisecond to a day)";
+      },
+      "SECONDS");
+}
+
 CLI::Validator decimal_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

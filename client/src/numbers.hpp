@@ -29,6 +29,13 @@ CLI::Validator decimal_number();
 // as 16, "010" as 8 and ignore an empty value. Attach with ->transform (it rewrites "010").
 CLI::Validator decimal_integer();
 
+// The range of --timeout, s: a millisecond to a day. Beyond about 9.2e15 s the deadline
+// overflows the clock and every call failed at once; a day is longer than any unary call takes.
+inline constexpr double kMinTimeoutS = 0.001;
+inline constexpr double kMaxTimeoutS = 86400.0;
+// A CLI11 check (after decimal_number) that a timeout is in [kMinTimeoutS, kMaxTimeoutS].
+CLI::Validator timeout_seconds();
+
 // `text` cut to at most `limit` bytes (on a UTF-8 boundary) with "…" and the full size appended
 // when cut: for echoing user input in messages without echoing megabytes.
 std::string shorten_for_message(std::string_view text, std::size_t limit = 64);

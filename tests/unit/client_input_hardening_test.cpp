@@ -77,6 +77,23 @@ TEST(ClientDecimal, SpecFlagsRefuseEmptyHexAndNonFiniteNamingTheFlag) {
   EXPECT_TRUE(contains(sweep.err, "--velocities")) << sweep.err;
 }
 
+// --timeout of about 9.2e15 s or more overflowed the deadline, so every call failed at once with
+// exit 5; 0 was refused with a 309-digit range. It is bounded to [0.001, 86400] s (a millisecond
+// to a day) and the refusal says the bound in a short message.
+TEST(ClientDecimal, TimeoutIsBoundedAndTheRefusalSaysTheBound) {
+  for (const char* bad : {"0", "-1", "1e-9", "86401", "9.2e15", "1e300"}) {
+    const auto result = run({"--timeout", bad, "--server", "127.0.0.1:1", "health"});
+    EXPECT_EQ(result.code, 2) << bad << ": " << result.err;
+    EXPECT_TRUE(contains(result.err, "--timeout")) << result.err;
+    EXPECT_TRUE(contains(result.err, "[0.001, 86400] s")) << result.err;
+    EXPECT_LT(result.err.size(), 300u) << result.err;
+  }
+  // At the bound the call is made: nothing listens on port 1, so it is unreachable (exit 5).
+  const auto longest = run({"--timeout", "86400", "--server", "127.0.0.1:1", "health"});
+  EXPECT_EQ(longest.code, 5) << longest.err;
+  EXPECT_TRUE(contains(longest.err, "cannot reach")) << longest.err;
+}
+
 TEST(ClientDecimal, IntegerFlagsRefuseHexOctalAndEmptyNamingTheFlag) {
   for (const char* bad : {"0x10", "010x", "", "1.5", "4e2"}) {
     const auto priority = run({"submit", "--priority", bad, "--target-radius", "0.03"});
