@@ -132,6 +132,37 @@ TEST(ServerJobService, RefusesInvalidSpecsNamingTheFieldAndEnforcesCaps) {
   EXPECT_EQ(catalogue.count_jobs(JobState::queued), 50u);
 }
 
+// φ = 1e-300 was inside the declared (0, 0.58) and the job failed at step 0 with NaN. The lower
+// bound is the material's φ_min, the loosest packing its compressive strength Σ(φ) describes
+// (docs/model.md §3): below it the submission is refused naming the field and the range.
+TEST(ServerJobService, RefusesAFillingFactorBelowTheMaterialsPhiMin) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"));
+  ScriptedRunner script;
+  JobService service(catalogue, script.runner(), options());
+  for (const double phi : {1e-300, 0.05, 0.1199}) {
+    auto spec = tiny_spec();
+    spec.target.filling_factor = phi;
+    try {
+      service.submit({spec, false}, 0);
+      ADD_FAILURE() << "accepted filling factor " << phi;
+    } catch (const SpecError& error) {
+      EXPECT_EQ(error.field(), "target.filling_factor");
+      const std::string what = error.what();
+      EXPECT_NE(what.find("φ_min = 0.12"), std::string::npos) << what;
+      EXPECT_NE(what.find("allowed range [0.12, 0.58)"), std::string::npos) << what;
+    }
+  }
+  auto loosest = tiny_spec(2.0);
+  loosest.projectile.filling_factor = 0.12;
+  EXPECT_NO_THROW(service.submit({loosest, false}, 0));
+  // A material whose Σ(φ) reaches looser packings takes them.
+  auto looser = tiny_spec(3.0);
+  looser.material.overrides["filling_factor_min"] = 0.05;
+  looser.target.filling_factor = 0.08;
+  EXPECT_NO_THROW(service.submit({looser, false}, 0));
+}
+
 TEST(ServerJobService, DuplicateSubmissionReturnsTheSameJob) {
   TempDir dir;
   catalogue::Catalogue catalogue(dir.file("c.db"));

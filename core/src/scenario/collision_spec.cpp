@@ -169,12 +169,21 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   MaterialParameters material = material_preset(spec.material.preset);
   apply_material_overrides(material, spec.material.overrides);
   validate_material(material);
+  // A body's φ lies where the material's Σ(φ) is defined: from φ_min, its loosest packing
+  // (below it the model has no compressive strength and the run fails with NaN at step 0), to
+  // below φ_max (docs/model.md §3).
   for (const BodySpec* body : {&spec.target, &spec.projectile}) {
-    if (body->filling_factor >= material.filling_factor_max) {
+    const bool below = body->filling_factor < material.filling_factor_min;
+    if (below || body->filling_factor >= material.filling_factor_max) {
       std::ostringstream m;
-      m << "value " << body->filling_factor
-        << " must be below the material's φ_max = " << material.filling_factor_max
-        << " (allowed range (0, " << material.filling_factor_max << "))";
+      m << "value " << body->filling_factor;
+      if (below)
+        m << " is below the material's φ_min = " << material.filling_factor_min
+          << ", the loosest packing its compressive strength Σ(φ) describes";
+      else
+        m << " must be below the material's φ_max = " << material.filling_factor_max;
+      m << " (allowed range [" << material.filling_factor_min << ", " << material.filling_factor_max
+        << "))";
       throw SpecError(body == &spec.target ? "target.filling_factor" : "projectile.filling_factor",
                       m.str());
     }
