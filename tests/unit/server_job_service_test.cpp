@@ -4,8 +4,11 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
+#include <thread>
 
+#include "catalogue/sqlite.hpp"
 #include "fourpop/error.hpp"
 #include "job/job_service.hpp"
 #include "support/fixtures.hpp"
@@ -73,6 +76,24 @@ class ScriptedRunner {
   int started_ = 0;
   std::vector<double> ran_;
   std::vector<std::uint32_t> threads_;
+};
+
+// Holds the catalogue's write lock from a second connection until released: the daemon's writes
+// are refused, as on a full disk, while its reads go on (WAL).
+class WriteBlocker {
+ public:
+  explicit WriteBlocker(const std::string& path) : connection_(path, false, 0) {
+    connection_.execute("BEGIN EXCLUSIVE");
+  }
+  ~WriteBlocker() { release(); }
+  void release() {
+    if (held_) connection_.execute("ROLLBACK");
+    held_ = false;
+  }
+
+ private:
+  catalogue::Connection connection_;
+  bool held_ = true;
 };
 
 JobServiceOptions options(unsigned workers = 1) {
@@ -161,6 +182,66 @@ TEST(ServerJobService, RefusesAFillingFactorBelowTheMaterialsPhiMin) {
   looser.material.overrides["filling_factor_min"] = 0.05;
   looser.target.filling_factor = 0.08;
   EXPECT_NO_THROW(service.submit({looser, false}, 0));
+}
+
+// A job whose outcome could not be stored stayed RUNNING for ever: the worker let go of it, so
+// watch never ended, a stop did not requeue it and cancel recorded "cancelled while queued". Now
+// the outcome is retried with backoff and stored once the catalogue takes writes again.
+TEST(ServerJobService, AnOutcomeTheCatalogueRefusesAtFirstIsStoredOnARetry) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"), catalogue::CatalogueOptions{20});
+  ScriptedRunner script;
+  JobService service(catalogue, script.runner(), options());
+  script.hold();
+  service.start();
+  const auto id = service.submit({tiny_spec(1.0), false}, 0).job.id;
+  ASSERT_TRUE(script.wait_started(1));
+  WriteBlocker blocker(dir.file("c.db"));
+  script.release();
+  std::this_thread::sleep_for(400ms);  // the first attempts to store the outcome are refused
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::running);
+  blocker.release();
+  EXPECT_TRUE(eventually([&] { return finished(service, id); }, 20s));
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::succeeded) << catalogue.get_job(id).error;
+  EXPECT_TRUE(catalogue.check_integrity().ok());
+}
+
+// When the outcome cannot be stored after every attempt, the job ends FAILED with the reason: at
+// once for watchers and cancel (the service answers from memory while the catalogue still
+// refuses), and in the catalogue as soon as it takes the write.
+TEST(ServerJobService, AnOutcomeThatCannotBeStoredEndsTheJobFailedWithTheReason) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"), catalogue::CatalogueOptions{20});
+  ScriptedRunner script;
+  auto o = options();
+  o.storage_attempts = 3;
+  o.storage_retry_delay = 20ms;
+  JobService service(catalogue, script.runner(), o);
+  script.hold();
+  service.start();
+  const auto id = service.submit({tiny_spec(1.0), false}, 0).job.id;
+  ASSERT_TRUE(script.wait_started(1));
+  auto blocker = std::make_unique<WriteBlocker>(dir.file("c.db"));
+  script.release();
+  ASSERT_TRUE(eventually([&] { return finished(service, id); }, 20s));
+  const Job seen = service.get(id);
+  EXPECT_EQ(seen.state, JobState::failed);
+  EXPECT_NE(seen.error.find("the outcome could not be stored"), std::string::npos) << seen.error;
+  EXPECT_NE(seen.error.find("not yet in the catalogue"), std::string::npos) << seen.error;
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::running);
+  EXPECT_THROW(service.cancel(id), FailedPrecondition);
+  blocker.reset();
+  EXPECT_TRUE(eventually([&] { return catalogue.get_job(id).state == JobState::failed; }, 20s));
+  const Job stored = catalogue.get_job(id);
+  EXPECT_NE(stored.error.find("the outcome could not be stored"), std::string::npos)
+      << stored.error;
+  EXPECT_EQ(stored.error.find("not yet in the catalogue"), std::string::npos) << stored.error;
+  EXPECT_EQ(service.get(id).error, stored.error);
+  EXPECT_TRUE(catalogue.check_integrity().ok());
+  // The queue goes on.
+  const auto next = service.submit({tiny_spec(2.0), false}, 0).job.id;
+  EXPECT_TRUE(eventually([&] { return finished(service, next); }, 20s));
+  EXPECT_EQ(service.get(next).state, JobState::succeeded);
 }
 
 TEST(ServerJobService, DuplicateSubmissionReturnsTheSameJob) {

@@ -105,6 +105,16 @@ void JobService::stop() {
     if (worker.joinable()) worker.join();
   workers_.clear();
   std::lock_guard lock(mutex_);
+  retry_unstored();
+  {
+    std::lock_guard held(unstored_mutex_);
+    for (const auto& [id, end] : unstored_)
+      spdlog::error(
+          "job {} stays RUNNING in the catalogue: its end ({}) could not be stored; the next "
+          "start requeues it",
+          id, job_state_name(end.state));
+    unstored_.clear();
+  }
   started_ = false;
 }
 
@@ -212,10 +222,20 @@ SweepResult JobService::submit_sweep(const SubmittedSpec& base, const SweepAxes&
 Job JobService::cancel(const std::string& job_id, std::chrono::milliseconds wait) {
   {
     std::lock_guard lock(mutex_);
+    {
+      std::lock_guard held(unstored_mutex_);
+      if (const auto unstored = unstored_.find(job_id); unstored != unstored_.end())
+        throw FailedPrecondition("job " + job_id + " has ended " +
+                                 job_state_name(unstored->second.state) +
+                                 " (not yet in the catalogue, which refuses writes)");
+    }
     const auto running = running_.find(job_id);
+    const Job current = catalogue_.get_job(job_id);  // NotFound for an unknown id
     // A job whose end is recorded is finished even while its worker has not let go of it yet.
-    const bool still_running =
-        running != running_.end() && !is_finished(catalogue_.get_job(job_id).state);
+    const bool still_running = running != running_.end() && !is_finished(current.state);
+    // RUNNING in the catalogue with no worker here: not "queued", and not ours to cancel.
+    if (running == running_.end() && current.state == JobState::running)
+      throw FailedPrecondition("job " + job_id + " is RUNNING in another daemon");
     if (!still_running) {
       // Claims happen under mutex_, so a job not in running_ cannot start while we look.
       if (catalogue_.record_cancelled(job_id, "cancelled by request while queued")) {
@@ -270,6 +290,7 @@ void JobService::worker_loop(unsigned index) {
     {
       std::unique_lock lock(mutex_);
       if (stopping_) break;
+      retry_unstored();
       try {
         job = catalogue_.claim_next();
       } catch (const std::exception& error) {
@@ -327,42 +348,41 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     } catch (const std::exception& error) {
       spdlog::warn("job {}: last progress not stored: {}", id, error.what());
     }
-    try {
-      catalogue_.record_failure(id, message);
-    } catch (const std::exception& error) {
-      spdlog::error("job {}: failure not stored: {}", id, error.what());
-    }
+    record_end_or_keep(id, {JobState::failed, message});
   };
   try {
     Outcome outcome = runner_(job.spec, progress, stop.get_token());
     if (cancel_requested()) {
-      catalogue_.record_cancelled(id,
-                                  "cancelled by request while running (its run had just finished)");
-      spdlog::info("job {} cancelled", id);
+      record_end_or_keep(id, {JobState::cancelled,
+                              "cancelled by request while running (its run had just finished)"});
       return;
     }
     v1::Outcome message = api::to_proto(outcome);
     message.set_job_id(id);
     try {
-      catalogue_.record_success(id, message);
-      spdlog::info("job {} succeeded ({} steps, {:.1f} s wall)", id, outcome.diagnostics.steps,
-                   outcome.diagnostics.wall_time_s);
+      // A full disk or a lock held elsewhere may clear: the outcome is retried before the job is
+      // given up as FAILED (docs/service.md, "Storage failures").
+      if (const auto error =
+              store_end(id, "the outcome", [&] { catalogue_.record_success(id, message); })) {
+        fail("the outcome could not be stored (" + std::to_string(options_.storage_attempts) +
+             " attempts): " + *error);
+      } else {
+        spdlog::info("job {} succeeded ({} steps, {:.1f} s wall)", id, outcome.diagnostics.steps,
+                     outcome.diagnostics.wall_time_s);
+      }
     } catch (const FailedPrecondition& error) {
       spdlog::warn("{}", error.what());
-    } catch (const catalogue::DatabaseError& error) {
-      fail(std::string("the outcome could not be stored: ") + error.what());
     }
   } catch (const Cancelled&) {
-    try {
-      if (cancel_requested()) {
-        catalogue_.record_cancelled(id, "cancelled by request while running");
-        spdlog::info("job {} cancelled", id);
-      } else {
-        catalogue_.requeue(id, "requeued: the daemon stopped while it ran");
-        spdlog::info("job {} interrupted by shutdown, back in the queue", id);
-      }
-    } catch (const std::exception& error) {
-      spdlog::error("job {}: cancellation not stored: {}", id, error.what());
+    if (cancel_requested()) {
+      record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
+    } else if (const auto error = store_end(id, "the requeue", [&] {
+                 catalogue_.requeue(id, "requeued: the daemon stopped while it ran");
+               })) {
+      spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
+                    *error);
+    } else {
+      spdlog::info("job {} interrupted by shutdown, back in the queue", id);
     }
   } catch (const SpecError& error) {
     fail(std::string("invalid spec: ") + error.what());
@@ -375,6 +395,86 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   } catch (...) {
     fail("internal error: unknown exception");
   }
+}
+
+Job JobService::get(const std::string& job_id) {
+  Job job = catalogue_.get_job(job_id);
+  std::lock_guard lock(unstored_mutex_);
+  const auto unstored = unstored_.find(job_id);
+  if (unstored == unstored_.end() || job.state != JobState::running) return job;
+  job.state = unstored->second.state;
+  if (job.state == JobState::failed)
+    job.error = unstored->second.reason +
+                " [not yet in the catalogue, which refuses writes: fourpopd retries once a "
+                "second; a restart before that requeues the job]";
+  return job;
+}
+
+std::optional<std::string> JobService::store_end(const std::string& job_id, const char* what,
+                                                 const std::function<void()>& write) {
+  auto delay = options_.storage_retry_delay;
+  const unsigned attempts = std::max(1u, options_.storage_attempts);
+  for (unsigned attempt = 1;; ++attempt) {
+    try {
+      write();
+      return std::nullopt;
+    } catch (const FailedPrecondition&) {
+      throw;
+    } catch (const std::exception& error) {
+      if (attempt >= attempts || stopping()) {
+        spdlog::error("job {}: {} not stored ({} attempt(s)): {}", job_id, what, attempt,
+                      error.what());
+        return std::string(error.what());
+      }
+      spdlog::warn("job {}: {} not stored (attempt {} of {}), again in {} ms: {}", job_id, what,
+                   attempt, attempts, delay.count(), error.what());
+      std::unique_lock lock(mutex_);
+      work_available_.wait_for(lock, delay, [&] { return stopping_; });
+      delay = std::min(delay * 2, std::chrono::milliseconds(8000));
+    }
+  }
+}
+
+void JobService::record_end_or_keep(const std::string& job_id, UnstoredEnd end) {
+  const bool failed = end.state == JobState::failed;
+  const auto error = store_end(job_id, failed ? "the failure" : "the cancellation", [&] {
+    if (failed)
+      catalogue_.record_failure(job_id, end.reason);
+    else
+      catalogue_.record_cancelled(job_id, end.reason);
+  });
+  if (!error) {
+    if (!failed) spdlog::info("job {} cancelled", job_id);
+    return;
+  }
+  spdlog::error("job {}: its end ({}) is kept in memory and retried once a second", job_id,
+                job_state_name(end.state));
+  std::lock_guard lock(unstored_mutex_);
+  unstored_[job_id] = std::move(end);
+}
+
+void JobService::retry_unstored() {
+  std::map<std::string, UnstoredEnd> pending;
+  {
+    std::lock_guard lock(unstored_mutex_);
+    pending = unstored_;
+  }
+  bool changed = false;
+  for (const auto& [id, end] : pending) {
+    try {
+      if (end.state == JobState::failed)
+        catalogue_.record_failure(id, end.reason);
+      else
+        catalogue_.record_cancelled(id, end.reason);
+    } catch (const std::exception&) {
+      continue;  // still refused: next time
+    }
+    spdlog::info("job {}: its end ({}) is stored now", id, job_state_name(end.state));
+    std::lock_guard lock(unstored_mutex_);
+    unstored_.erase(id);
+    changed = true;
+  }
+  if (changed) notify_change();
 }
 
 }  // namespace fourpop::server

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <stop_token>
 #include <string>
@@ -35,6 +36,12 @@ struct JobServiceOptions {
   std::string code_version = fourpop::code_version();
   std::chrono::milliseconds progress_interval{
       1000};  // at most one progress write per job per interval
+  // A job's end (outcome, failure, cancel, requeue) the catalogue refuses (a full disk, a lock
+  // held elsewhere) is tried this many times, waiting storage_retry_delay after the first
+  // refusal and twice as long after each next one (at most 8 s); docs/service.md, "Storage
+  // failures".
+  unsigned storage_attempts = 6;
+  std::chrono::milliseconds storage_retry_delay{250};
   // Snapshot output goes under <data_dir>/snapshots/<job id>/<spec's snapshots.directory>; with
   // no data_dir a spec asking for snapshots is refused (a client never picks a server path).
   std::string data_dir;
@@ -91,7 +98,9 @@ class JobService {
   // job returns it; a SUCCEEDED or FAILED one is FailedPrecondition; unknown is NotFound.
   Job cancel(const std::string& job_id, std::chrono::milliseconds wait = std::chrono::seconds(5));
 
-  Job get(const std::string& job_id) { return catalogue_.get_job(job_id); }
+  // The job as the catalogue has it, except a job whose end could not be stored yet: that one is
+  // shown in its final state (with the reason, and that it is not yet in the catalogue).
+  Job get(const std::string& job_id);
   catalogue::Catalogue& catalogue() { return catalogue_; }
   const JobServiceOptions& options() const { return options_; }
 
@@ -108,7 +117,21 @@ class JobService {
     bool cancel_requested = false;  // by a user (else a stop is the daemon stopping)
   };
 
+  // The end of a run that every storage attempt failed to record: kept here and written as
+  // soon as the catalogue takes it (retry_unstored, once a second); a restart before that finds
+  // the job RUNNING and requeues it.
+  struct UnstoredEnd {
+    JobState state;      // FAILED or CANCELLED
+    std::string reason;  // the error of a FAILED job, the event reason of a CANCELLED one
+  };
+
   void worker_loop(unsigned index);
+  // Runs `write` until it succeeds, storage_attempts times at most with backoff (cut short when
+  // the service stops); nullopt once stored, else the last error. FailedPrecondition passes.
+  std::optional<std::string> store_end(const std::string& job_id, const char* what,
+                                       const std::function<void()>& write);
+  void record_end_or_keep(const std::string& job_id, UnstoredEnd end);
+  void retry_unstored();
   void run_job(const Job& job, std::stop_source stop);
   void notify_change();
   CollisionSpec resolve(const SubmittedSpec& submitted, const std::string& job_id);
@@ -122,6 +145,8 @@ class JobService {
   std::mutex mutex_;  // guards running_, stopping_, started_, and orders claims against cancels
   std::condition_variable work_available_;
   std::map<std::string, RunningJob> running_;
+  std::mutex unstored_mutex_;  // guards unstored_ (taken after mutex_ when both are held)
+  std::map<std::string, UnstoredEnd> unstored_;
   bool stopping_ = false;
   bool started_ = false;
   std::vector<std::thread> workers_;
