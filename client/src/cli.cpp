@@ -56,6 +56,18 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // CLI11 says only "A subcommand is required" for `fourpop frobnicate`: name the word.
+    if (app.get_subcommands().empty()) {
+      for (const auto& word : app.remaining()) {
+        if (word.empty() || word.front() == '-') continue;
+        std::string names;
+        for (const auto& command : commands)
+          names += (names.empty() ? "" : ", ") + command.app->get_name();
+        err << "fourpop: unknown command '" << shorten_for_message(word) << "' (commands: " << names
+            << "; see fourpop --help)\n";
+        return as_int(ExitCode::usage);
+      }
+    }
     return as_int(exit_code_for_parse_error(app.exit(e, out, err)));
   }
 

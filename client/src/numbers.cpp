@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "exit_codes.hpp"
+#include "fourpop/error.hpp"
 
 namespace fourpop::client {
 namespace {
@@ -56,10 +57,10 @@ std::optional<double> parse_decimal(std::string_view text, std::string* why) {
 }
 
 std::string shorten_for_message(std::string_view text, std::size_t limit) {
-  if (text.size() <= limit) return std::string(text);
+  if (text.size() <= limit) return printable(text);
   std::size_t cut = limit;
   while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
-  return std::string(text.substr(0, cut)) + "…(" + std::to_string(text.size()) + " bytes)";
+  return printable(text.substr(0, cut)) + "…(" + std::to_string(text.size()) + " bytes)";
 }
 
 double parse_decimal_or_throw(std::string_view text, const std::string& what) {

@@ -57,8 +57,9 @@ Enum parse_enum(const std::string& text, const char* what, const Descriptor* des
     if (!allowed.empty()) allowed += ", ";
     allowed += descriptor->value(i)->name();
   }
-  throw CommandError(ExitCode::usage,
-                     std::string("unknown ") + what + " '" + text + "' (allowed: " + allowed + ")");
+  throw CommandError(ExitCode::usage, std::string("unknown ") + what + " '" +
+                                          shorten_for_message(text) + "' (allowed: " + allowed +
+                                          ")");
 }
 
 }  // namespace

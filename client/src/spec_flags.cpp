@@ -101,11 +101,11 @@ void apply_spec_flags(const SpecFlags& flags, v1::CollisionSpec& spec) {
     const auto equals = assignment.find('=');
     if (equals == std::string::npos || equals == 0)
       throw CommandError(ExitCode::usage,
-                         "--material-override '" + assignment +
+                         "--material-override '" + shorten_for_message(assignment) +
                              "' is not NAME=VALUE (e.g. bulk_modulus_rbd_pa=4500)");
     const std::string name = assignment.substr(0, equals);
-    (*spec.mutable_material()->mutable_overrides())[name] =
-        parse_decimal_or_throw(assignment.substr(equals + 1), "--material-override " + name);
+    (*spec.mutable_material()->mutable_overrides())[name] = parse_decimal_or_throw(
+        assignment.substr(equals + 1), "--material-override " + shorten_for_message(name));
   }
 }
 

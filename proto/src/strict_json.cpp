@@ -20,16 +20,11 @@ namespace pb = google::protobuf;
 constexpr std::size_t kShownBytes = 48;
 
 std::string shorten(std::string_view text) {
-  std::string out;
   std::size_t cut = std::min(text.size(), kShownBytes);
   while (cut > 0 && cut < text.size() && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
     --cut;
-  for (char c : text.substr(0, cut)) {
-    if (static_cast<unsigned char>(c) < 0x20)
-      out += '?';
-    else
-      out += c;
-  }
+  // Control bytes and random (not UTF-8) bytes are shown escaped, never raw.
+  std::string out = printable(text.substr(0, cut));
   if (cut < text.size()) out += "…";
   return out;
 }

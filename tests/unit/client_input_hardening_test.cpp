@@ -1,6 +1,7 @@
 // Client-side input edges: numbers on the command line are decimal (no hex, no empty value, no
 // inf/nan), --spacing 0 is refused, --filter takes ±inf as an open end and refuses NaN, and spec
-// files are capped and must be regular files. Each test failed before the fix.
+// files are capped and must be regular files; echoed input is short and printable. Each test
+// failed before the fix.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -13,6 +14,7 @@
 
 #include "cli.hpp"
 #include "exit_codes.hpp"
+#include "fourpop/error.hpp"
 #include "numbers.hpp"
 #include "query_flags.hpp"
 #include "spec_flags.hpp"
@@ -216,6 +218,54 @@ TEST(ClientSpecFile, StrictJsonErrorsReachTheUserNamingTheKey) {
   EXPECT_TRUE(contains(result.err, "velocity_mps")) << result.err;
   EXPECT_TRUE(contains(result.err, "duplicate")) << result.err;
   EXPECT_TRUE(contains(result.err, "line 2")) << result.err;
+}
+
+// What a message echoes is short and printable: a 20 KB --material-override or --class was echoed
+// whole, a NUL in a name cut the message there (what() is a C string), random bytes in a spec
+// file came back raw, and an unknown command was not named.
+TEST(ClientMessages, EchoedInputIsShortPrintableAndWhole) {
+  const std::string huge(20000, 'n');
+  for (const auto& args :
+       {run_args({"--velocity", "1", "--material-override", huge}),
+        run_args({"--velocity", "1", "--material-override", huge + "=0x1"}),
+        std::vector<std::string>{"query", "--server", "127.0.0.1:1", "--class", huge}}) {
+    const auto result = run(args);
+    EXPECT_EQ(result.code, 2) << result.err.substr(0, 200);
+    EXPECT_LT(result.err.size(), 600u) << result.err.substr(0, 200);
+    EXPECT_TRUE(contains(result.err, "20000 bytes")) << result.err.substr(0, 300);
+  }
+
+  const auto unknown = run({"--server", "127.0.0.1:1", "frobnicate"});
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_TRUE(contains(unknown.err, "unknown command 'frobnicate'")) << unknown.err;
+  EXPECT_TRUE(contains(unknown.err, "submit")) << unknown.err;
+
+  testing::TempDir dir;
+  const std::string body =
+      R"("target": {"radius_m": 0.03, "filling_factor": 0.35}, "projectile": {"radius_m": 0.015,
+      "filling_factor": 0.35}, "velocity_mps": 1, "end_time_s": 0.001)";
+  const std::string nul = dir.file("nul.json");
+  std::ofstream(nul) << R"({"material": {"preset": "ab\u0000cdef"}, )" << body << "}";
+  auto result = run({"run", "--spec", nul});
+  EXPECT_EQ(result.code, 2);
+  EXPECT_TRUE(contains(result.err, "unknown preset 'ab\\x00cdef' (allowed: ")) << result.err;
+  const std::string nul_override = dir.file("nul-override.json");
+  std::ofstream(nul_override) << R"({"material": {"overrides": {"k\u0000x": 1}}, )" << body << "}";
+  result = run({"run", "--spec", nul_override});
+  EXPECT_EQ(result.code, 2);
+  EXPECT_TRUE(contains(result.err, "material.overrides.k\\x00x: unknown material parameter"))
+      << result.err;
+
+  const std::string random = dir.file("random.json");
+  {
+    std::ofstream out(random, std::ios::binary);
+    for (int i = 0; i < 256; ++i) out << static_cast<char>((i * 167 + 13) % 256);
+  }
+  result = run({"run", "--spec", random});
+  EXPECT_EQ(result.code, 2);
+  std::string without_newlines = result.err;
+  std::erase(without_newlines, '\n');
+  EXPECT_EQ(printable(without_newlines), without_newlines) << result.err;
 }
 
 }  // namespace

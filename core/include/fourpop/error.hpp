@@ -4,8 +4,14 @@
 // Cancelled -> the job is CANCELLED.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace fourpop {
+
+// Text from a spec file or a command line made safe to quote in a message: a control byte (NUL
+// included, which cut the message where what() is read as a C string), DEL, and a byte that is
+// not part of well-formed UTF-8 (random bytes) each become "\xNN"; the rest is kept as it is.
+std::string printable(std::string_view text);
 
 // An input value outside its declared range. `field` is the spec path ("target.radius_m").
 class SpecError : public std::invalid_argument {

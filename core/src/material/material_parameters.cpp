@@ -50,7 +50,7 @@ MaterialParameters material_preset(std::string_view name) {
   std::ostringstream known;
   for (std::size_t i = 0; i < kPresetNames.size(); ++i) known << (i ? ", " : "") << kPresetNames[i];
   throw SpecError("material.preset",
-                  "unknown preset '" + std::string(name) + "' (allowed: " + known.str() + ")");
+                  "unknown preset '" + printable(name) + "' (allowed: " + known.str() + ")");
 }
 
 void apply_material_overrides(MaterialParameters& parameters,
@@ -63,7 +63,7 @@ void apply_material_overrides(MaterialParameters& parameters,
       std::ostringstream known;
       for (std::size_t i = 0; i < kDeclarations.size(); ++i)
         known << (i ? ", " : "") << kDeclarations[i].range.name;
-      throw SpecError("material.overrides." + name,
+      throw SpecError("material.overrides." + printable(name),
                       "unknown material parameter (allowed: " + known.str() + ")");
     }
     ParameterDeclaration named = found->range;

@@ -70,10 +70,10 @@ void check(std::string_view name, double value) {
 constexpr std::size_t kMaxNameBytes = 64;
 
 std::string name_excerpt(std::string_view name) {
-  if (name.size() <= kMaxNameBytes) return std::string(name);
+  if (name.size() <= kMaxNameBytes) return printable(name);
   std::size_t cut = 32;
   while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;
-  return std::string(name.substr(0, cut)) + "…";
+  return printable(name.substr(0, cut)) + "…";
 }
 
 void check_name(const std::string& field, std::string_view name) {
