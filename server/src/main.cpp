@@ -26,6 +26,7 @@
 #include "grpc/listen_address.hpp"
 #include "job/core_runner.hpp"
 #include "job/job_service.hpp"
+#include "log_format.hpp"
 
 namespace {
 
@@ -43,7 +44,28 @@ struct DaemonFlags {
   std::uint64_t max_queued = 10'000;
   std::size_t max_watches = fourpop::server::WatchLimits{}.per_daemon;
   std::size_t max_watches_per_peer = fourpop::server::WatchLimits{}.per_peer;
+  bool check_catalogue = false;
 };
+
+// --check-catalogue: the catalogue's integrity check (Catalogue::check_integrity) as a command,
+// without starting a daemon: 0 when every check passes, 1 when one fails or the catalogue cannot
+// be read. It takes no lock: a running daemon's catalogue is checked from a read snapshot.
+int check_catalogue(const std::string& db) {
+  if (!std::filesystem::exists(db)) {
+    std::cerr << "fourpopd: --check-catalogue: no catalogue at " << db << '\n';
+    return 1;
+  }
+  fourpop::catalogue::Catalogue catalogue(db);
+  const auto report = catalogue.check_integrity();
+  if (report.ok()) {
+    std::cout << "catalogue " << db << ": integrity ok (schema version "
+              << fourpop::catalogue::kSchemaVersion << ")\n";
+    return 0;
+  }
+  for (const auto& problem : report.problems) std::cout << "problem: " << problem << '\n';
+  std::cout << "catalogue " << db << ": " << report.problems.size() << " integrity problem(s)\n";
+  return 1;
+}
 
 // The stop signals are blocked from the first line of main, so every thread inherits the mask
 // and a signal that arrives during start-up waits for sigwait; no work happens in a handler.
@@ -180,17 +202,27 @@ int main(int argc, char** argv) {
       ->envname("FOURPOPD_MAX_WATCHES_PER_PEER")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10'000}))
       ->capture_default_str();
+  app.add_flag("--check-catalogue", flags.check_catalogue,
+               "check the integrity of the --db catalogue and exit (0 ok, 1 problems found)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
   }
+  if (flags.check_catalogue) {
+    try {
+      return check_catalogue(flags.db);
+    } catch (const std::exception& error) {
+      std::cerr << "fourpopd: --check-catalogue: " << error.what() << '\n';
+      return 1;
+    }
+  }
 
   auto logger = spdlog::stderr_color_mt("fourpopd");
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(flags.log_level));
-  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %^%l%$ %v", spdlog::pattern_time_type::utc);
+  spdlog::set_formatter(fourpop::server::daemon_log_formatter());
   try {
     return run(flags);
   } catch (const fourpop::server::InvalidTokenError& error) {

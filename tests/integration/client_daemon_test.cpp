@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fourpop/v1/collision.pb.h"
+#include "support/fixtures.hpp"
 #include "support/process.hpp"
 #include "support/temp_dir.hpp"
 
@@ -224,6 +225,11 @@ TEST_F(ClientDaemon, ExportReplacesOnlyRegularFilesAndNeverLeavesItsTemporary) {
 TEST_F(ClientDaemon, RefusalsMapToExitCodes) {
   const auto no_token = fourpop("list", /*with_token=*/false);
   EXPECT_EQ(no_token.code, 4) << no_token.err;
+  // The log names the level as --log-level does ("warn"), not spdlog's "warning".
+  EXPECT_TRUE(fourpop::testing::eventually([&] {
+    return daemon_.log().find("Z warn authentication refused") != std::string::npos;
+  })) << daemon_.log();
+  EXPECT_EQ(daemon_.log().find(" warning "), std::string::npos) << daemon_.log();
   const auto wrong = fourpop("--token wrong list", /*with_token=*/false);
   EXPECT_EQ(wrong.code, 4) << wrong.err;
   const auto invalid = fourpop("submit " + kTiny + " --target-phi 0.9");

@@ -10,8 +10,10 @@
 #include <optional>
 
 #include "catalogue/catalogue.hpp"
+#include "catalogue/sqlite.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/v1/service.grpc.pb.h"
+#include "job/job_service.hpp"
 #include "support/fixtures.hpp"
 #include "support/process.hpp"
 
@@ -27,6 +29,11 @@ using testing::unused_port;
 
 // fourpopd on 127.0.0.1:port with the catalogue `db`, one worker of one thread, plus `extra`;
 // its output goes to a log file of its own in `dir`.
+// `fourpopd --check-catalogue --db DB`
+testing::Process check_catalogue(const std::string& db) {
+  return testing::run_process({FOURPOP_BIN_DIR "/fourpopd", "--check-catalogue", "--db", db});
+}
+
 void launch_daemon(DaemonProcess& daemon, const TempDir& dir, const std::string& db, int port,
                    const std::vector<std::string>& extra = {}) {
   static int started = 0;
@@ -133,8 +140,8 @@ TEST(ServerDaemonProcess, KillNineWhileRunningThenRestartFinishesTheJobExactlyOn
   {
     catalogue::Catalogue catalogue(db);  // what the dead daemon left
     EXPECT_EQ(catalogue.get_job(running).state, JobState::running);
-    EXPECT_TRUE(catalogue.check_integrity().ok());
   }
+  EXPECT_EQ(check_catalogue(db).code, 0) << check_catalogue(db).describe();
   DaemonProcess daemon;
   launch_daemon(daemon, dir, db, port);
   Api api(port);
@@ -156,6 +163,40 @@ TEST(ServerDaemonProcess, KillNineWhileRunningThenRestartFinishesTheJobExactlyOn
   const auto report = catalogue.check_integrity();
   EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems.front());
   EXPECT_EQ(catalogue.count_jobs(JobState::succeeded), 2u);
+  EXPECT_EQ(check_catalogue(db).code, 0) << check_catalogue(db).describe();
+}
+
+// The integrity check was only a C++ function; `fourpopd --check-catalogue` runs it with an exit
+// code: 0 for a sound catalogue, 1 naming each problem, 1 for a missing file (never created).
+TEST(ServerDaemonProcess, CheckCatalogueExitsZeroWhenSoundAndOneNamingEachProblem) {
+  TempDir dir;
+  const std::string db = dir.file("c.db");
+  std::string id;
+  {
+    catalogue::Catalogue catalogue(db);
+    JobService jobs(
+        catalogue,
+        [](const CollisionSpec&, const ProgressCallback&, std::stop_token) -> Outcome {
+          throw Cancelled();
+        },
+        JobServiceOptions{});
+    id = jobs.submit({testing::tiny_spec(), false}, 0).job.id;  // QUEUED, never run
+  }
+  const auto sound = check_catalogue(db);
+  EXPECT_EQ(sound.code, 0) << sound.describe();
+  EXPECT_NE(sound.out.find("integrity ok"), std::string::npos) << sound.out;
+  {
+    catalogue::Connection connection(db, false, 1000);  // a SUCCEEDED job without its outcome
+    connection.execute(
+        "UPDATE jobs SET state = 'SUCCEEDED', finished_at = created_at WHERE id = '" + id + "'");
+  }
+  const auto broken = check_catalogue(db);
+  EXPECT_EQ(broken.code, 1) << broken.describe();
+  EXPECT_NE(broken.out.find("SUCCEEDED job without an outcome: " + id), std::string::npos)
+      << broken.out;
+  const auto missing = check_catalogue(dir.file("none.db"));
+  EXPECT_EQ(missing.code, 1) << missing.describe();
+  EXPECT_FALSE(std::filesystem::exists(dir.file("none.db")));
 }
 
 TEST(ServerDaemonProcess, SigtermPutsTheRunningJobBackInTheQueueAndExitsZero) {
