@@ -37,10 +37,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--token-file", c.token_file, "file whose first line is the token");
   app.add_flag("--tls", c.tls, "connect with TLS");
   app.add_option("--ca-cert", c.ca_cert, "PEM roots to trust with --tls (default: system roots)");
-  app.add_option("--timeout", c.timeout_s, "deadline of each call, s (watch streams have none)")
+  app.add_option("--timeout", c.timeout_s,
+                 "deadline of each call, s, in [0.001, 86400] (watch streams have none)")
       ->default_val(10.0)
       ->check(decimal_number())
-      ->check(CLI::PositiveNumber);
+      ->check(timeout_seconds());
   app.add_option("--format", context.format_name, "output format")
       ->check(CLI::IsMember({"table", "json", "jsonl", "csv"}));
 
@@ -55,6 +56,18 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // CLI11 says only "A subcommand is required" for `fourpop frobnicate`: name the word.
+    if (app.get_subcommands().empty()) {
+      for (const auto& word : app.remaining()) {
+        if (word.empty() || word.front() == '-') continue;
+        std::string names;
+        for (const auto& command : commands)
+          names += (names.empty() ? "" : ", ") + command.app->get_name();
+        err << "fourpop: unknown command '" << shorten_for_message(word) << "' (commands: " << names
+            << "; see fourpop --help)\n";
+        return as_int(ExitCode::usage);
+      }
+    }
     return as_int(exit_code_for_parse_error(app.exit(e, out, err)));
   }
 

@@ -1,15 +1,20 @@
 // End to end: a real fourpopd on a free loopback port with a temporary catalogue, driven only by
 // the `fourpop` binary: submit --wait, status, show, list, query, export, cancel, watch, the
 // not-found / usage / unauthenticated exit codes.
+#include <fcntl.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "fourpop/v1/collision.pb.h"
+#include "support/fixtures.hpp"
 #include "support/process.hpp"
 #include "support/temp_dir.hpp"
 
@@ -150,14 +155,91 @@ TEST_F(ClientDaemon, CancelAQueuedOrRunningJob) {
   EXPECT_NE(fourpop("status " + job).out.find("CANCELLED"), std::string::npos);
 }
 
+// `export -o PATH` wrote PATH.partial and renamed it over whatever PATH was: a symbolic link
+// became a regular file, a FIFO (or, as root, a device node) was replaced, `-o -` made a file
+// named "-", a failed rename left PATH.partial. Now a regular file is replaced through a
+// temporary beside it (keeping its permissions), a FIFO is written as it is, '-' is standard
+// output, a link or a directory is refused naming --output (exit 2), and nothing is left behind.
+TEST_F(ClientDaemon, ExportReplacesOnlyRegularFilesAndNeverLeavesItsTemporary) {
+  const fs::path work = dir_->path() / "exports";
+  fs::create_directory(work);
+  const auto names = [&work] {
+    std::set<std::string> found;
+    for (const auto& entry : fs::directory_iterator(work))
+      found.insert(entry.path().filename().string());
+    return found;
+  };
+
+  const auto to_stdout = fourpop("export -o -");
+  ASSERT_EQ(to_stdout.code, 0) << to_stdout.err;
+  EXPECT_EQ(to_stdout.out.rfind("job_id,", 0), 0u) << to_stdout.out;
+  EXPECT_FALSE(fs::exists(dir_->path() / "-"));
+
+  const fs::path file = work / "old.csv";
+  std::ofstream(file) << "old contents\n";
+  const auto mode = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read;
+  fs::permissions(file, mode);
+  const auto replaced = fourpop("export -o " + file.string());
+  ASSERT_EQ(replaced.code, 0) << replaced.err;
+  EXPECT_EQ(slurp(file).rfind("job_id,", 0), 0u);
+  EXPECT_EQ(fs::status(file).permissions() & fs::perms::all, mode);
+
+  const fs::path link = work / "link.csv";
+  fs::create_symlink(file, link);
+  std::ofstream(file) << "kept\n";
+  const auto linked = fourpop("export -o " + link.string());
+  EXPECT_EQ(linked.code, 2) << linked.err;
+  EXPECT_NE(linked.err.find("--output: '" + link.string() + "' is a symbolic link"),
+            std::string::npos)
+      << linked.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(slurp(file), "kept\n");
+
+  const fs::path directory = work / "dir";
+  fs::create_directory(directory);
+  const auto into_directory = fourpop("export -o " + directory.string());
+  EXPECT_EQ(into_directory.code, 2) << into_directory.err;
+  EXPECT_NE(into_directory.err.find("is a directory"), std::string::npos) << into_directory.err;
+
+  const fs::path fifo = work / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // Holding the FIFO open for reading lets the export's open for writing return at once.
+  const int reader = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  ASSERT_GE(reader, 0);
+  const auto piped = fourpop("export -o " + fifo.string());
+  EXPECT_EQ(piped.code, 0) << piped.err;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  char buffer[8192];
+  const ssize_t got = ::read(reader, buffer, sizeof buffer);
+  ::close(reader);
+  ASSERT_GT(got, 0);
+  EXPECT_EQ(std::string(buffer, static_cast<std::size_t>(got)).rfind("job_id,", 0), 0u);
+
+  // A failure after the temporary was made (no server to answer) removes it.
+  ASSERT_TRUE(daemon_.stop());
+  const auto unreachable = fourpop("--timeout 2 export -o " + (work / "new.csv").string());
+  EXPECT_EQ(unreachable.code, 5) << unreachable.err;
+  EXPECT_EQ(names(), (std::set<std::string>{"dir", "link.csv", "old.csv", "pipe"}));
+}
+
 TEST_F(ClientDaemon, RefusalsMapToExitCodes) {
   const auto no_token = fourpop("list", /*with_token=*/false);
   EXPECT_EQ(no_token.code, 4) << no_token.err;
+  // The log names the level as --log-level does ("warn"), not spdlog's "warning".
+  EXPECT_TRUE(fourpop::testing::eventually([&] {
+    return daemon_.log().find("Z warn authentication refused") != std::string::npos;
+  })) << daemon_.log();
+  EXPECT_EQ(daemon_.log().find(" warning "), std::string::npos) << daemon_.log();
   const auto wrong = fourpop("--token wrong list", /*with_token=*/false);
   EXPECT_EQ(wrong.code, 4) << wrong.err;
   const auto invalid = fourpop("submit " + kTiny + " --target-phi 0.9");
   EXPECT_EQ(invalid.code, 2) << invalid.err;
   EXPECT_NE(invalid.err.find("target.filling_factor"), std::string::npos) << invalid.err;
+  std::string filters;
+  for (int i = 0; i < 1000; ++i) filters += " --filter velocity_mps=0:";
+  const auto too_many = fourpop("query" + filters);
+  EXPECT_EQ(too_many.code, 2) << too_many.err;
+  EXPECT_NE(too_many.err.find("at most 64"), std::string::npos) << too_many.err;
 }
 
 // gRPC aborts the client (exit 134) on a metadata value outside printable ASCII and prints the

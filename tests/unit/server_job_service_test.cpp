@@ -4,8 +4,11 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
+#include <thread>
 
+#include "catalogue/sqlite.hpp"
 #include "fourpop/error.hpp"
 #include "job/job_service.hpp"
 #include "support/fixtures.hpp"
@@ -75,6 +78,24 @@ class ScriptedRunner {
   std::vector<std::uint32_t> threads_;
 };
 
+// Holds the catalogue's write lock from a second connection until released: the daemon's writes
+// are refused, as on a full disk, while its reads go on (WAL).
+class WriteBlocker {
+ public:
+  explicit WriteBlocker(const std::string& path) : connection_(path, false, 0) {
+    connection_.execute("BEGIN EXCLUSIVE");
+  }
+  ~WriteBlocker() { release(); }
+  void release() {
+    if (held_) connection_.execute("ROLLBACK");
+    held_ = false;
+  }
+
+ private:
+  catalogue::Connection connection_;
+  bool held_ = true;
+};
+
 JobServiceOptions options(unsigned workers = 1) {
   JobServiceOptions o;
   o.workers = workers;
@@ -130,6 +151,97 @@ TEST(ServerJobService, RefusesInvalidSpecsNamingTheFieldAndEnforcesCaps) {
   for (int i = 0; i < 50; ++i) service.submit({tiny_spec(1.0 + i), false}, 0);
   EXPECT_THROW(service.submit({tiny_spec(99.0), false}, 0), ResourceExhausted);
   EXPECT_EQ(catalogue.count_jobs(JobState::queued), 50u);
+}
+
+// φ = 1e-300 was inside the declared (0, 0.58) and the job failed at step 0 with NaN. The lower
+// bound is the material's φ_min, the loosest packing its compressive strength Σ(φ) describes
+// (docs/model.md §3): below it the submission is refused naming the field and the range.
+TEST(ServerJobService, RefusesAFillingFactorBelowTheMaterialsPhiMin) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"));
+  ScriptedRunner script;
+  JobService service(catalogue, script.runner(), options());
+  for (const double phi : {1e-300, 0.05, 0.1199}) {
+    auto spec = tiny_spec();
+    spec.target.filling_factor = phi;
+    try {
+      service.submit({spec, false}, 0);
+      ADD_FAILURE() << "accepted filling factor " << phi;
+    } catch (const SpecError& error) {
+      EXPECT_EQ(error.field(), "target.filling_factor");
+      const std::string what = error.what();
+      EXPECT_NE(what.find("φ_min = 0.12"), std::string::npos) << what;
+      EXPECT_NE(what.find("allowed range [0.12, 0.58)"), std::string::npos) << what;
+    }
+  }
+  auto loosest = tiny_spec(2.0);
+  loosest.projectile.filling_factor = 0.12;
+  EXPECT_NO_THROW(service.submit({loosest, false}, 0));
+  // A material whose Σ(φ) reaches looser packings takes them.
+  auto looser = tiny_spec(3.0);
+  looser.material.overrides["filling_factor_min"] = 0.05;
+  looser.target.filling_factor = 0.08;
+  EXPECT_NO_THROW(service.submit({looser, false}, 0));
+}
+
+// A job whose outcome could not be stored stayed RUNNING for ever: the worker let go of it, so
+// watch never ended, a stop did not requeue it and cancel recorded "cancelled while queued". Now
+// the outcome is retried with backoff and stored once the catalogue takes writes again.
+TEST(ServerJobService, AnOutcomeTheCatalogueRefusesAtFirstIsStoredOnARetry) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"), catalogue::CatalogueOptions{20});
+  ScriptedRunner script;
+  JobService service(catalogue, script.runner(), options());
+  script.hold();
+  service.start();
+  const auto id = service.submit({tiny_spec(1.0), false}, 0).job.id;
+  ASSERT_TRUE(script.wait_started(1));
+  WriteBlocker blocker(dir.file("c.db"));
+  script.release();
+  std::this_thread::sleep_for(400ms);  // the first attempts to store the outcome are refused
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::running);
+  blocker.release();
+  EXPECT_TRUE(eventually([&] { return finished(service, id); }, 20s));
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::succeeded) << catalogue.get_job(id).error;
+  EXPECT_TRUE(catalogue.check_integrity().ok());
+}
+
+// When the outcome cannot be stored after every attempt, the job ends FAILED with the reason: at
+// once for watchers and cancel (the service answers from memory while the catalogue still
+// refuses), and in the catalogue as soon as it takes the write.
+TEST(ServerJobService, AnOutcomeThatCannotBeStoredEndsTheJobFailedWithTheReason) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"), catalogue::CatalogueOptions{20});
+  ScriptedRunner script;
+  auto o = options();
+  o.storage_attempts = 3;
+  o.storage_retry_delay = 20ms;
+  JobService service(catalogue, script.runner(), o);
+  script.hold();
+  service.start();
+  const auto id = service.submit({tiny_spec(1.0), false}, 0).job.id;
+  ASSERT_TRUE(script.wait_started(1));
+  auto blocker = std::make_unique<WriteBlocker>(dir.file("c.db"));
+  script.release();
+  ASSERT_TRUE(eventually([&] { return finished(service, id); }, 20s));
+  const Job seen = service.get(id);
+  EXPECT_EQ(seen.state, JobState::failed);
+  EXPECT_NE(seen.error.find("the outcome could not be stored"), std::string::npos) << seen.error;
+  EXPECT_NE(seen.error.find("not yet in the catalogue"), std::string::npos) << seen.error;
+  EXPECT_EQ(catalogue.get_job(id).state, JobState::running);
+  EXPECT_THROW(service.cancel(id), FailedPrecondition);
+  blocker.reset();
+  EXPECT_TRUE(eventually([&] { return catalogue.get_job(id).state == JobState::failed; }, 20s));
+  const Job stored = catalogue.get_job(id);
+  EXPECT_NE(stored.error.find("the outcome could not be stored"), std::string::npos)
+      << stored.error;
+  EXPECT_EQ(stored.error.find("not yet in the catalogue"), std::string::npos) << stored.error;
+  EXPECT_EQ(service.get(id).error, stored.error);
+  EXPECT_TRUE(catalogue.check_integrity().ok());
+  // The queue goes on.
+  const auto next = service.submit({tiny_spec(2.0), false}, 0).job.id;
+  EXPECT_TRUE(eventually([&] { return finished(service, next); }, 20s));
+  EXPECT_EQ(service.get(next).state, JobState::succeeded);
 }
 
 TEST(ServerJobService, DuplicateSubmissionReturnsTheSameJob) {

@@ -1,7 +1,6 @@
 #include "grpc/collision_service.hpp"
 
 #include <google/protobuf/util/json_util.h>
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
@@ -14,6 +13,7 @@
 #include "fourpop/api/bearer_token.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
+#include "grpc/reflection_service.hpp"
 
 namespace fourpop::server {
 namespace {
@@ -201,12 +201,20 @@ grpc::Status CollisionServiceImpl::WatchJob(grpc::ServerContext* context,
                                             const v1::WatchJobRequest* request,
                                             grpc::ServerWriter<v1::Job>* writer) {
   if (auto status = auth_.check(*context, "WatchJob"); !status.ok()) return status;
+  // Each open watch holds this thread until the job ends: capped (grpc/watch_slots.hpp).
+  std::string refusal;
+  const auto slot = watch_slots_.acquire(context->peer(), refusal);
+  if (!slot) {
+    spdlog::warn("WatchJob refused for {}: {}", printable_for_log(context->peer()), refusal);
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, refusal};
+  }
   return guarded("WatchJob", [&]() -> grpc::Status {
     std::string last_sent;
     std::uint64_t seen = jobs_.change_count();
     auto last_write = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     for (;;) {
-      const Job job = jobs_.get(request->job_id());
+      const Job job =
+          watch_reads_.get(request->job_id(), seen, [&] { return jobs_.get(request->job_id()); });
       const v1::Job message = to_proto(job);
       std::string serialized = message.SerializeAsString();
       if (serialized != last_sent) {
@@ -367,11 +375,15 @@ void ApiServer::start() {
   }
 
   grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  service_ = std::make_unique<CollisionServiceImpl>(jobs_, auth_);
+  service_ = std::make_unique<CollisionServiceImpl>(jobs_, auth_, options_.watch_limits);
+  // Our own reflection, not gRPC's plugin: that one answers without the token on plain TCP.
+  reflection_ = std::make_unique<ReflectionService>(
+      auth_, std::vector<std::string>{kServiceName, "grpc.health.v1.Health",
+                                      reflection::ServerReflection::service_full_name()});
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options_.listen, credentials, &port_);
   builder.RegisterService(service_.get());
+  builder.RegisterService(reflection_.get());
   builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_receive_bytes));
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {

@@ -13,9 +13,12 @@
 #include "fourpop/v1/service.grpc.pb.h"
 #include "grpc/auth.hpp"
 #include "grpc/listen_address.hpp"
+#include "grpc/watch_slots.hpp"
 #include "job/job_service.hpp"
 
 namespace fourpop::server {
+
+class ReflectionService;  // grpc/reflection_service.hpp
 
 v1::Job to_proto(const Job& job);
 
@@ -26,7 +29,8 @@ std::string bounded_error_message(std::string message);
 
 class CollisionServiceImpl final : public v1::CollisionService::Service {
  public:
-  CollisionServiceImpl(JobService& jobs, const TokenCheck& auth) : jobs_(jobs), auth_(auth) {}
+  CollisionServiceImpl(JobService& jobs, const TokenCheck& auth, WatchLimits watch_limits = {})
+      : jobs_(jobs), auth_(auth), watch_slots_(watch_limits) {}
   // Ends open Watch streams (UNAVAILABLE) so a shutdown need not wait for its deadline.
   void close() { closing_ = true; }
 
@@ -52,6 +56,8 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
  private:
   JobService& jobs_;
   const TokenCheck& auth_;
+  WatchSlots watch_slots_;
+  WatchJobReads watch_reads_;
   std::atomic<bool> closing_{false};
 };
 
@@ -61,9 +67,11 @@ struct ApiServerOptions {
   std::string tls_cert_file;         // PEM; with tls_key_file, serve TLS
   std::string tls_key_file;
   std::size_t max_receive_bytes = 4 * 1024 * 1024;
+  WatchLimits watch_limits;  // open WatchJob streams, per daemon and per client address
 };
 
-// The daemon's gRPC server: CollisionService, grpc.health.v1 and reflection on one port.
+// The daemon's gRPC server: CollisionService, grpc.health.v1 and reflection on one port; with a
+// token configured, everything but health needs it.
 class ApiServer {
  public:
   ApiServer(JobService& jobs, ApiServerOptions options);
@@ -81,6 +89,7 @@ class ApiServer {
   ApiServerOptions options_;
   TokenCheck auth_;
   std::unique_ptr<CollisionServiceImpl> service_;
+  std::unique_ptr<ReflectionService> reflection_;
   std::shared_ptr<BearerTokenProcessor> processor_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
