@@ -62,20 +62,6 @@ std::string number(double v) {
 
 }  // namespace
 
-const char* stop_reason_name(StopReason r) {
-  switch (r) {
-    case StopReason::settled:
-      return "STOP_SETTLED";
-    case StopReason::cap_reached:
-      return "STOP_CAP_REACHED";
-    case StopReason::cancelled:
-      return "STOP_CANCELLED";
-    case StopReason::unspecified:
-      break;
-  }
-  return "STOP_REASON_UNSPECIFIED";
-}
-
 std::map<std::string, std::string> numerics_choices(const Numerics& n) {
   return {
       {"kernel", kernel_name(n.kernel)},

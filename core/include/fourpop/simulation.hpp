@@ -86,7 +86,6 @@ struct SimulationDiagnostics {
 };
 
 enum class StopReason : std::uint8_t { unspecified, settled, cap_reached, cancelled };
-const char* stop_reason_name(StopReason r);  // "STOP_SETTLED", ... (proto enum names)
 
 // How the run ended and why it was or was not settled.
 struct SettlingResult {

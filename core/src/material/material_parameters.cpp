@@ -41,10 +41,6 @@ std::span<const MaterialParameterDeclaration> material_parameter_declarations() 
   return kDeclarations;
 }
 
-std::span<const std::string_view> material_preset_names() {
-  return kPresetNames;
-}
-
 MaterialParameters material_preset(std::string_view name) {
   if (name.empty() || name == kDefaultMaterialPreset) return MaterialParameters{};
   std::ostringstream known;

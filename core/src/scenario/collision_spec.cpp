@@ -91,10 +91,6 @@ void check_body(const std::string& which, const BodySpec& body) {
 
 }  // namespace
 
-std::span<const ParameterDeclaration> spec_parameter_declarations() {
-  return kSpecParameters;
-}
-
 std::uint64_t estimated_particle_count(const CollisionSpec& spec) {
   const double cell = std::pow(spec.lattice_spacing_m, 3);
   const double volume = 4.0 / 3.0 * std::numbers::pi *

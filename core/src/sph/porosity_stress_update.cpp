@@ -38,15 +38,16 @@ PorosityUpdate failed_dust_expansion(double phi, const PorosityHistory& history,
 // Untouched with failure off.
 double tensile_plastic_strain_after(double strain, const PorosityHistory& before,
                                     const PorosityUpdate& update, const MaterialUpdate& model) {
-  if (model.tensile_failure == TensileFailureCriterion::none) return strain;
-  const double shift =
+  if (model.tensile_failure == TensileFailureCriterion::none ||
+      update.regime == PorosityRegime::elastic)
+    return strain;
+  if (update.regime == PorosityRegime::plastic_compaction &&
+      model.tensile_failure_healing == TensileFailureHealing::compaction)
+    return 0;
+  const double shift =  // the log only on plastic updates: elastic ones are most
       std::log(before.reference_filling_factor / update.history.reference_filling_factor);
-  if (update.regime == PorosityRegime::plastic_compaction)
-    return model.tensile_failure_healing == TensileFailureHealing::compaction
-               ? 0
-               : std::max(0.0, strain + shift);
-  if (update.regime == PorosityRegime::plastic_expansion) return strain + shift;
-  return strain;
+  return update.regime == PorosityRegime::plastic_compaction ? std::max(0.0, strain + shift)
+                                                             : strain + shift;
 }
 
 // Rankine (criterion principal_stress): whether particle i's largest principal stress

@@ -124,10 +124,6 @@ std::string Statement::column_text(int column) const {
   return std::string(text, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)));
 }
 
-int Statement::column_count() const {
-  return sqlite3_column_count(stmt_);
-}
-
 WriteTransaction::WriteTransaction(Connection& connection) : connection_(connection) {
   connection_.execute("BEGIN IMMEDIATE");
 }

@@ -84,7 +84,6 @@ class Statement {
   double column_double(int column) const;  // NULL reads as NaN
   std::int64_t column_int(int column) const;
   std::string column_text(int column) const;  // NULL reads as ""
-  int column_count() const;
 
  private:
   sqlite3* db_ = nullptr;

@@ -121,7 +121,6 @@ class KickDriftKick {
   std::uint64_t rejected_steps() const noexcept { return rejected_; }
   double min_step_taken() const noexcept { return min_dt_; }
   double proposed_time_step() const noexcept { return proposed_dt_; }
-  const TimeStepLimit& last_limit() const noexcept { return limit_; }
   // Accepted steps by what set them (index = TimeStepLimiter), and the sum over accepted steps of
   // the Courant limit alone of the step's end state (s).
   const std::array<std::uint64_t, kTimeStepLimiters>& steps_by_limiter() const noexcept {

@@ -40,9 +40,6 @@ inline constexpr std::string_view kDefaultMaterialPreset = "sio2-geretshauser201
 // The preset's parameters; throws SpecError("material.preset") for an unknown name.
 MaterialParameters material_preset(std::string_view name);
 
-// Names of the known presets.
-std::span<const std::string_view> material_preset_names();
-
 // Applies overrides by parameter name; throws SpecError("material.overrides.NAME") for an unknown
 // name or a value out of range.
 void apply_material_overrides(MaterialParameters& parameters,

@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <map>
 #include <optional>
-#include <span>
 #include <string>
 
 #include "fourpop/geometry/vec3.hpp"
@@ -125,9 +124,6 @@ struct CollisionSpec {
 // Upper bound on the particles of one run, set by the daemon or CLI (the core's own bound is
 // kMaxParticlesPerRun).
 inline constexpr std::uint64_t kMaxParticlesPerRun = 20'000'000;
-
-// The declared ranges of every numeric spec field, by spec path ("target.radius_m").
-std::span<const ParameterDeclaration> spec_parameter_declarations();
 
 // Particles the two lattice spheres will hold, estimated from volumes (exact counting is done by
 // the scenario set-up); used to refuse a spec before anything is allocated.
