@@ -8,6 +8,7 @@
 
 #include "fourpop/error.hpp"
 #include "fourpop/kernel/smoothing_kernel.hpp"
+#include "fourpop/sph/density_floor.hpp"
 #include "fourpop/sph/pair_rates.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
 
@@ -51,7 +52,8 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
       sph_(SphOptions::from(numerics)),
       options_(std::move(options)),
       threads_(resolve_threads(numerics.threads)),
-      support_factor_(SmoothingKernel(numerics.kernel).support_factor()) {
+      support_factor_(SmoothingKernel(numerics.kernel).support_factor()),
+      unit_self_weight_(kernel_unit_self_weight(numerics.kernel)) {
   if (!options_.prescribed.empty() && options_.prescribed.size() != p_.size())
     throw std::invalid_argument("KickDriftKick: prescribed flags must match the particle count");
   if (options_.resort_interval > 0) resort();
@@ -233,6 +235,7 @@ double KickDriftKick::step(double max_dt) {
         for (std::size_t i = 0; i < n; ++i)
           if (fixed.empty() || !fixed[i]) u[i] = u0[i] + dt * rate[i];
       }
+      apply_density_floor(p_, unit_self_weight_, fixed);
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();
@@ -264,14 +267,17 @@ double KickDriftKick::step(double max_dt) {
     const SphRates& t = trial_;
     // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
 #pragma omp parallel num_threads(team())
-    for (const IntegratedField& field : kIntegratedFields) {
-      double* u = (p_.*field.state).data();
-      const double* u0 = saved_[field.saved].data();
-      const double* rate0 = (r.*field.rate).data();
-      const double* rate1 = (t.*field.rate).data();
+    {
+      for (const IntegratedField& field : kIntegratedFields) {
+        double* u = (p_.*field.state).data();
+        const double* u0 = saved_[field.saved].data();
+        const double* rate0 = (r.*field.rate).data();
+        const double* rate1 = (t.*field.rate).data();
 #pragma omp for schedule(static) nowait
-      for (std::size_t i = 0; i < n; ++i)
-        if (fixed.empty() || !fixed[i]) u[i] = u0[i] + half_dt * (rate0[i] + rate1[i]);
+        for (std::size_t i = 0; i < n; ++i)
+          if (fixed.empty() || !fixed[i]) u[i] = u0[i] + half_dt * (rate0[i] + rate1[i]);
+      }
+      apply_density_floor(p_, unit_self_weight_, fixed);
     }
     times_.integration_s += seconds_since(start);
     start = Clock::now();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/sph/density_floor.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 
 namespace fourpop {
@@ -50,6 +51,7 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
   const double delta = numerics.max_relative_change;
   const double delta_stress = numerics.max_stress_change;
   const double alpha = numerics.viscosity_alpha, beta = numerics.viscosity_beta;
+  const double unit_self_weight = kernel_unit_self_weight(numerics.kernel);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) continue;
@@ -66,8 +68,11 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
       const double t = courant * std::sqrt(h / a);
       if (t < best) best = t, limiter = 1;
     }
+    // A particle at its density floor cannot thin further: its expansion limits nothing.
     const double drho = std::abs(rates.density_rate[i]);
-    if (drho > 0) {
+    const bool floored =
+        rates.density_rate[i] < 0 && p.density[i] <= density_floor(p.mass[i], h, unit_self_weight);
+    if (drho > 0 && !floored) {
       const double t = delta * p.density[i] / drho;
       if (t < best) best = t, limiter = 2;
     }

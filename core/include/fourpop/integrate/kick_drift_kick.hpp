@@ -4,8 +4,10 @@
 //   predicted state  x₁ = x₀ + dt v₀ + dt²/2 a₀,  (v, ρ, S)* = (v, ρ, S)₀ + dt · rate₀
 //   rates at the predicted state  → rate*
 //   corrected state  (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*)
-// The step is rejected (state restored, history untouched) when the limits evaluated with rate*
-// allow less than dt / kRejectionRatio; accepted steps commit the porosity history.
+// and both ρ* and ρ₁ are raised to the density floor m W(0, h) where below it
+// (sph/density_floor.hpp). The step is rejected (state restored, history untouched) when the limits
+// evaluated with rate* allow less than dt / kRejectionRatio; accepted steps commit the porosity
+// history.
 //
 // Tests drive it directly: particles flagged `prescribed` are not integrated (they drift with
 // their own velocity and keep ρ, S, p) and `boundary_update` may overwrite their state before
@@ -164,6 +166,7 @@ class KickDriftKick {
   StepperOptions options_;
   int threads_ = 1;
   double support_factor_ = 2.0;
+  double unit_self_weight_ = 0;  // W(0, 1) of the kernel: the density floor (sph/density_floor.hpp)
 
   CellList cells_;
   NeighbourList list_;

@@ -30,7 +30,7 @@ struct TimeStepLimit {
 //   Courant   C h / (c_s + 0.6 (α c_s + β max_j μ_ij))       (Monaghan 1992, viscous signal terms)
 //             c_s = c_l, or on the compaction branch max(c_l, sqrt(dΣ/dρ)) (docs/model.md §4)
 //   force     C sqrt(h / |a|)
-//   density   δ ρ / |dρ/dt|
+//   density   δ ρ / |dρ/dt|   (not for a particle at its density floor whose ρ falls)
 //   stress    δ_S (sqrt(3 J2(S)) + Y(φ)) / sqrt(3 J2(dS/dt)) (von Mises measure, floor = strength;
 //             only when δ_S > 0, off by default)
 // with C = numerics.courant_factor, δ = numerics.max_relative_change and
