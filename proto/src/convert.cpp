@@ -2,6 +2,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "fourpop/api/strict_json.hpp"
@@ -233,6 +235,18 @@ v1::CollisionSpec to_proto(const CollisionSpec& spec) {
     out.mutable_snapshots()->set_directory(spec.snapshots.directory);
     out.mutable_snapshots()->set_count(spec.snapshots.count);
   }
+  return out;
+}
+
+v1::Progress to_proto(const SimulationProgress& p) {
+  v1::Progress out;
+  out.set_simulated_time_s(p.simulated_time_s);
+  out.set_end_time_s(p.end_time_s);
+  out.set_step(p.step);
+  out.set_particles(p.particles);
+  out.set_eta_s(std::isfinite(p.eta_s) ? p.eta_s : 0.0);
+  out.set_settling(p.settling);
+  if (p.end_time_s > 0) out.set_fraction(std::clamp(p.simulated_time_s / p.end_time_s, 0.0, 1.0));
   return out;
 }
 

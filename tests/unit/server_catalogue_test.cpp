@@ -10,6 +10,7 @@
 #include "catalogue/schema.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/version.hpp"
+#include "job/job_service.hpp"
 #include "support/fixtures.hpp"
 
 namespace fourpop::catalogue {
@@ -20,8 +21,7 @@ using testing::TempDir;
 using testing::tiny_spec;
 
 NewJob new_job(const std::string& id, const CollisionSpec& spec, int priority = 0) {
-  return {id, spec, api::canonical_spec_json(spec), api::to_json(api::to_proto(spec), false),
-          priority};
+  return server::new_job_record(id, spec, priority);
 }
 
 v1::Outcome stand_in_message(const CollisionSpec& spec) {

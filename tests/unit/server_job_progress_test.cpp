@@ -66,9 +66,7 @@ TEST(ServerJobProgress, RecordSuccessStoresTheOutcomesStepCount) {
   TempDir dir;
   catalogue::Catalogue catalogue(dir.file("c.db"));
   const CollisionSpec spec = tiny_spec(2.0);
-  catalogue.submit({{"job-a", spec, api::canonical_spec_json(spec),
-                     api::to_json(api::to_proto(spec), false), 0}},
-                   "v-test", 10);
+  catalogue.submit({server::new_job_record("job-a", spec, 0)}, "v-test", 10);
   ASSERT_TRUE(catalogue.claim_next());
   catalogue.record_progress("job-a", JobProgress{0.001, 0.002, 3, 560, 1.0, "contact"});
   v1::Outcome outcome = api::to_proto(testing::stand_in_outcome(spec));

@@ -9,7 +9,9 @@
 #include <thread>
 
 #include "catalogue/sqlite.hpp"
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/error.hpp"
+#include "fourpop/v1/service.pb.h"
 #include "job/job_service.hpp"
 #include "support/fixtures.hpp"
 
@@ -394,6 +396,39 @@ TEST(ServerJobService, SweepExpandsTheGridAllOrNothing) {
     EXPECT_NE(std::string(error.what()).find("sweep point 2"), std::string::npos);
   }
   EXPECT_EQ(catalogue.count_jobs(JobState::queued), 6u);
+}
+
+// The daemon reads each sweep axis from the SweepGrid field named in kSweepAxes: the two must be
+// the same set, or a new grid field would be silently ignored (or an axis never filled).
+TEST(ServerJobService, EverySweepGridFieldIsASweepAxisAndBack) {
+  const auto* grid = v1::SweepGrid::descriptor();
+  ASSERT_EQ(std::size_t(grid->field_count()), std::size(kSweepAxes));
+  for (const SweepAxis& axis : kSweepAxes) {
+    const auto* field = grid->FindFieldByName(axis.grid_field);
+    ASSERT_NE(field, nullptr) << axis.grid_field;
+    EXPECT_TRUE(field->is_repeated()) << axis.grid_field;
+    EXPECT_EQ(field->cpp_type(), google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE)
+        << axis.grid_field;
+  }
+}
+
+// The end time is resolved once, at submission: an unset one is the core's automatic cap, and a
+// listing shows it before the run has reported any progress.
+TEST(ServerJobService, AJobCarriesTheEndTimeResolvedAtSubmission) {
+  TempDir dir;
+  catalogue::Catalogue catalogue(dir.file("c.db"));
+  ScriptedRunner script;
+  JobService service(catalogue, script.runner(), options());
+  CollisionSpec spec = tiny_spec();
+  spec.end_time_s.reset();
+  const double cap = end_time_cap_s(spec);
+  const auto automatic = service.submit({spec, false}, 0);
+  EXPECT_DOUBLE_EQ(automatic.job.end_time_s, cap);
+  EXPECT_GT(cap, 0);
+  spec.end_time_s = 0.004;
+  const auto fixed = service.submit({spec, false}, 0);
+  EXPECT_DOUBLE_EQ(fixed.job.end_time_s, 0.004);
+  EXPECT_DOUBLE_EQ(service.get(automatic.job.id).end_time_s, cap);
 }
 
 }  // namespace

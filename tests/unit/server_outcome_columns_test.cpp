@@ -14,6 +14,7 @@
 #include "catalogue/schema.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/api/outcome_columns.hpp"
+#include "job/job_service.hpp"
 #include "outcome_format.hpp"
 #include "support/fixtures.hpp"
 
@@ -104,9 +105,7 @@ TEST(OutcomeColumns, ASuccessStoresEveryColumnAsTheTableReadsIt) {
   TempDir dir;
   Catalogue catalogue(dir.file("c.db"));
   const auto spec = tiny_spec(3.0);
-  catalogue.submit({{"job-a", spec, api::canonical_spec_json(spec),
-                     api::to_json(api::to_proto(spec), false), 0}},
-                   "v-test", 10);
+  catalogue.submit({server::new_job_record("job-a", spec, 0)}, "v-test", 10);
   ASSERT_TRUE(catalogue.claim_next());
   v1::Outcome outcome = api::to_proto(testing::stand_in_outcome(spec));
   outcome.mutable_provenance()->set_created_at("2026-01-02T03:04:05Z");

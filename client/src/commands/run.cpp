@@ -30,14 +30,7 @@ class RunProgress {
     if (now - last_ < (live_ ? std::chrono::milliseconds(100) : std::chrono::milliseconds(10'000)))
       return;
     last_ = now;
-    v1::Progress progress;
-    progress.set_simulated_time_s(p.simulated_time_s);
-    progress.set_end_time_s(p.end_time_s);
-    progress.set_step(p.step);
-    progress.set_particles(p.particles);
-    progress.set_eta_s(p.eta_s);
-    progress.set_settling(p.settling);
-    if (p.end_time_s > 0) progress.set_fraction(p.simulated_time_s / p.end_time_s);
+    const v1::Progress progress = api::to_proto(p);
     if (live_) {
       err_ << '\r' << progress_bar(progress) << "\x1b[K" << std::flush;
       shown_ = true;

@@ -34,6 +34,7 @@ struct NewJob {
       canonical_spec;     // api::canonical_spec_json(spec): the run's identity with code_version
   std::string spec_json;  // protobuf JSON of the spec, to rebuild it
   int priority = 0;
+  double end_time_s = 0;  // the spec's end time, or the automatic cap it resolves to, s
 };
 
 struct SweepRecord {

@@ -6,30 +6,55 @@
 #include <set>
 
 #include "catalogue/catalogue.hpp"
-#include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/convert.hpp"
 
 namespace fourpop::catalogue {
 
+namespace {
+
+// The specs table's search columns beside canonical_spec, spec_json and material_preset: what
+// queries filter and sort on, so each is a column of its own.
+struct SpecColumn {
+  const char* name;
+  double (*value)(const NewJob& job);
+};
+constexpr SpecColumn kSpecColumns[] = {
+    {"target_radius_m", [](const NewJob& j) { return j.spec.target.radius_m; }},
+    {"target_filling_factor", [](const NewJob& j) { return j.spec.target.filling_factor; }},
+    {"projectile_radius_m", [](const NewJob& j) { return j.spec.projectile.radius_m; }},
+    {"projectile_filling_factor", [](const NewJob& j) { return j.spec.projectile.filling_factor; }},
+    {"velocity_mps", [](const NewJob& j) { return j.spec.velocity_mps; }},
+    {"impact_parameter_m", [](const NewJob& j) { return j.spec.impact_parameter_m; }},
+    {"lattice_spacing_m", [](const NewJob& j) { return j.spec.lattice_spacing_m; }},
+    {"end_time_s", [](const NewJob& j) { return j.end_time_s; }},
+};
+constexpr int kSpecColumnCount = int(std::size(kSpecColumns));
+
+std::string spec_insert_sql() {
+  std::string names = "canonical_spec, spec_json, material_preset", values = "?, ?, ?";
+  for (const SpecColumn& column : kSpecColumns) {
+    names += ", " + std::string(column.name);
+    values += ", ?";
+  }
+  return "INSERT INTO specs (" + names + ") VALUES (" + values +
+         ") ON CONFLICT (canonical_spec) DO NOTHING";
+}
+
+}  // namespace
+
+const std::string& job_column_list() {
+  static const std::string list = [] {
+    std::string out;
+    for (const JobColumn& column : kJobColumns)
+      out += (out.empty() ? "" : ", ") + std::string(column.name);
+    return out;
+  }();
+  return list;
+}
+
 Job read_job(const Statement& row, int first) {
   Job job;
-  job.id = row.column_text(first + 0);
-  job.state = server::job_state_from_name(row.column_text(first + 1)).value_or(JobState::queued);
-  job.priority = static_cast<int>(row.column_int(first + 2));
-  job.sweep_id = row.column_text(first + 3);
-  job.created_at = row.column_text(first + 4);
-  job.started_at = row.column_text(first + 5);
-  job.finished_at = row.column_text(first + 6);
-  job.error = row.column_text(first + 7);
-  job.attempts = static_cast<std::uint32_t>(row.column_int(first + 8));
-  job.progress.simulated_time_s = row.column_double(first + 9);
-  job.progress.end_time_s = row.column_double(first + 10);
-  job.progress.step = static_cast<std::uint64_t>(row.column_int(first + 11));
-  job.progress.particles = static_cast<std::uint64_t>(row.column_int(first + 12));
-  job.progress.eta_s = row.column_double(first + 13);
-  job.code_version = row.column_text(first + 14);
-  job.spec = api::from_proto(api::spec_from_json(row.column_text(first + 15)));
-  job.progress.settling = row.column_text(first + 16);
+  for (int k = 0; k < kJobColumnCount; ++k) kJobColumns[k].read(row, first + k, job);
   return job;
 }
 
@@ -59,11 +84,7 @@ std::vector<Submitted> Catalogue::submit(const std::vector<NewJob>& jobs,
         "SELECT j.id FROM jobs j JOIN specs s ON s.id = j.spec_id "
         "WHERE s.canonical_spec = ? AND j.code_version = ? "
         "AND j.state IN ('QUEUED', 'RUNNING', 'SUCCEEDED') ORDER BY j.seq DESC LIMIT 1");
-    auto insert_spec = writer_->prepare(
-        "INSERT INTO specs (canonical_spec, spec_json, target_radius_m, target_filling_factor, "
-        "projectile_radius_m, projectile_filling_factor, velocity_mps, impact_parameter_m, "
-        "lattice_spacing_m, end_time_s, material_preset) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
-        "ON CONFLICT (canonical_spec) DO NOTHING");
+    auto insert_spec = writer_->prepare(spec_insert_sql());
     auto find_spec = writer_->prepare("SELECT id FROM specs WHERE canonical_spec = ?");
     auto insert_job = writer_->prepare(
         "INSERT INTO jobs (id, spec_id, code_version, state, priority, sweep_id, created_at) "
@@ -80,18 +101,11 @@ std::vector<Submitted> Catalogue::submit(const std::vector<NewJob>& jobs,
         continue;
       }
       insert_spec.reset();
-      const auto& s = job.spec;
       insert_spec.bind(1, job.canonical_spec)
           .bind(2, job.spec_json)
-          .bind(3, s.target.radius_m)
-          .bind(4, s.target.filling_factor)
-          .bind(5, s.projectile.radius_m)
-          .bind(6, s.projectile.filling_factor)
-          .bind(7, s.velocity_mps)
-          .bind(8, s.impact_parameter_m)
-          .bind(9, s.lattice_spacing_m)
-          .bind(10, s.end_time_s ? *s.end_time_s : end_time_cap_s(s))  // auto: the resolved cap
-          .bind(11, s.material.preset);
+          .bind(3, job.spec.material.preset);
+      for (int k = 0; k < kSpecColumnCount; ++k)
+        insert_spec.bind(4 + k, kSpecColumns[k].value(job));
       insert_spec.run();
       find_spec.reset();
       find_spec.bind(1, job.canonical_spec);
@@ -249,7 +263,7 @@ int Catalogue::requeue_running(const std::string& reason) {
 
 std::optional<Job> Catalogue::find_job(const std::string& job_id) {
   ReaderLease reader(*this);
-  auto select = reader->prepare(std::string("SELECT ") + kJobColumns +
+  auto select = reader->prepare("SELECT " + job_column_list() +
                                 " FROM jobs j JOIN specs s ON s.id = j.spec_id WHERE j.id = ?");
   select.bind(1, job_id);
   if (!select.step()) return std::nullopt;

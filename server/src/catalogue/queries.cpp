@@ -147,7 +147,7 @@ ListJobsResult Catalogue::list_jobs(const ListJobsQuery& query) {
   const std::uint64_t offset = parse_page_token(query.page_token, fingerprint);
 
   ReaderLease reader(*this);
-  auto select = reader->prepare(std::string("SELECT ") + kJobColumns + from + where +
+  auto select = reader->prepare("SELECT " + job_column_list() + from + where +
                                 " ORDER BY j.seq LIMIT ? OFFSET ?");
   int index = 1;
   for (const auto& value : binds) select.bind(index++, value);
@@ -267,8 +267,8 @@ CatalogueResult Catalogue::query(const CatalogueQuery& query) {
     count.step();
     result.total = static_cast<std::uint64_t>(count.column_int(0));
   }
-  auto select = reader->prepare(std::string("SELECT ") + kJobColumns + ", o.outcome_json" + from +
-                                where + order + " LIMIT ? OFFSET ?");
+  auto select = reader->prepare("SELECT " + job_column_list() + ", o.outcome_json" + from + where +
+                                order + " LIMIT ? OFFSET ?");
   int index = bind_all(select);
   select.bind(index++, static_cast<std::int64_t>(page_size) + 1);
   select.bind(index++, static_cast<std::int64_t>(offset));

@@ -9,12 +9,18 @@
 #include <string>
 #include <string_view>
 
+#include "job/job.hpp"
+
 namespace fourpop::catalogue {
 
-// A SQLite call that failed; `code` is the extended result code.
-class DatabaseError : public std::runtime_error {
+// A SQLite call that failed; `code` is the extended result code. Above the catalogue it is a
+// server::StorageError, busy when SQLite said BUSY or LOCKED.
+class DatabaseError : public server::StorageError {
  public:
-  DatabaseError(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  DatabaseError(int code, const std::string& message)
+      : server::StorageError(message,
+                             (code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED),
+        code_(code) {}
   int code() const noexcept { return code_; }
 
  private:

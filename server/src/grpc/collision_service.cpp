@@ -1,5 +1,6 @@
 #include "grpc/collision_service.hpp"
 
+#include <google/protobuf/reflection.h>
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
@@ -8,8 +9,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "catalogue/sqlite.hpp"
-#include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/bearer_token.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
@@ -56,11 +55,9 @@ grpc::Status guarded(const char* method, Body&& body) {
     return status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
   } catch (const FailedPrecondition& error) {
     return status(grpc::StatusCode::FAILED_PRECONDITION, error.what());
-  } catch (const catalogue::DatabaseError& error) {
+  } catch (const StorageError& error) {
     spdlog::error("{}: catalogue error: {}", method, error.what());
-    const int primary = error.code() & 0xff;
-    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
-      return {grpc::StatusCode::UNAVAILABLE, "the catalogue is busy, retry"};
+    if (error.busy()) return {grpc::StatusCode::UNAVAILABLE, "the catalogue is busy, retry"};
     return {grpc::StatusCode::INTERNAL,
             bounded_error_message(std::string("catalogue error: ") + error.what())};
   } catch (const std::exception& error) {
@@ -134,18 +131,14 @@ v1::Job to_proto(const Job& job) {
   out.set_finished_at(job.finished_at);
   out.set_error(job.error);
   out.set_attempts(job.attempts);
-  auto* progress = out.mutable_progress();
-  progress->set_simulated_time_s(job.progress.simulated_time_s);
-  const double end_time =
-      job.progress.end_time_s > 0 ? job.progress.end_time_s : end_time_cap_s(job.spec);
-  progress->set_end_time_s(end_time);
-  progress->set_step(job.progress.step);
-  progress->set_particles(job.progress.particles);
-  progress->set_eta_s(std::isfinite(job.progress.eta_s) ? job.progress.eta_s : 0.0);
-  double fraction = end_time > 0 ? job.progress.simulated_time_s / end_time : 0.0;
-  if (job.state == JobState::succeeded) fraction = 1.0;
-  progress->set_fraction(std::clamp(fraction, 0.0, 1.0));
-  progress->set_settling(job.state == JobState::succeeded ? "" : job.progress.settling);
+  // Before its first report a job shows the end time resolved at submission.
+  SimulationProgress progress = job.progress;
+  if (!(progress.end_time_s > 0)) progress.end_time_s = job.end_time_s;
+  *out.mutable_progress() = api::to_proto(progress);
+  if (job.state == JobState::succeeded) {
+    out.mutable_progress()->set_fraction(1.0);
+    out.mutable_progress()->clear_settling();
+  }
   return out;
 }
 
@@ -170,16 +163,15 @@ grpc::Status CollisionServiceImpl::SubmitSweep(grpc::ServerContext* context,
     if (!request->has_base()) throw SpecError("base", "a base collision spec is required");
     const auto& grid = request->grid();
     SweepAxes axes;
-    axes.velocity_mps.assign(grid.velocity_mps().begin(), grid.velocity_mps().end());
-    axes.target_radius_m.assign(grid.target_radius_m().begin(), grid.target_radius_m().end());
-    axes.projectile_radius_m.assign(grid.projectile_radius_m().begin(),
-                                    grid.projectile_radius_m().end());
-    axes.target_filling_factor.assign(grid.target_filling_factor().begin(),
-                                      grid.target_filling_factor().end());
-    axes.projectile_filling_factor.assign(grid.projectile_filling_factor().begin(),
-                                          grid.projectile_filling_factor().end());
-    axes.impact_parameter_m.assign(grid.impact_parameter_m().begin(),
-                                   grid.impact_parameter_m().end());
+    // Each axis's list from the grid field of its name (tests/unit/server_job_service_test.cpp
+    // checks that the grid's fields and kSweepAxes are the same set).
+    const auto* reflection = grid.GetReflection();
+    for (const SweepAxis& axis : kSweepAxes) {
+      const auto* field = grid.GetDescriptor()->FindFieldByName(axis.grid_field);
+      if (field == nullptr) throw std::logic_error(std::string("no SweepGrid.") + axis.grid_field);
+      const auto values = reflection->GetRepeatedFieldRef<double>(grid, field);
+      (axes.*axis.values).assign(values.begin(), values.end());
+    }
     const auto result = jobs_.submit_sweep(submitted_spec(request->base()), axes,
                                            request->priority(), api::to_json(grid, false));
     response->set_sweep_id(result.sweep_id);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/simulation.hpp"
 
 namespace fourpop::server {
 
@@ -21,14 +22,8 @@ inline bool is_finished(JobState state) {
   return state == JobState::succeeded || state == JobState::failed || state == JobState::cancelled;
 }
 
-struct JobProgress {
-  double simulated_time_s = 0;  // s
-  double end_time_s = 0;        // s
-  std::uint64_t step = 0;
-  std::uint64_t particles = 0;
-  double eta_s = 0;      // s; NaN when unknown
-  std::string settling;  // settling state of the last check ("contact", "settling 12/20 ms", ...)
-};
+// A running job's progress: the core's own record (the newest the run reported).
+using JobProgress = SimulationProgress;
 
 struct Job {
   std::string id;
@@ -39,6 +34,7 @@ struct Job {
   std::string created_at, started_at, finished_at;  // RFC 3339 UTC, empty when not yet
   std::string error;
   JobProgress progress;
+  double end_time_s = 0;  // the end time resolved at submission (the automatic cap if unset), s
   std::uint32_t attempts = 0;
   std::string code_version;
 };
@@ -63,6 +59,16 @@ class ResourceExhausted : public std::runtime_error {  // -> RESOURCE_EXHAUSTED
 class FailedPrecondition : public std::runtime_error {  // -> FAILED_PRECONDITION
  public:
   using std::runtime_error::runtime_error;
+};
+// The catalogue could not be read or written (the storage layer's own errors derive from this):
+// -> UNAVAILABLE when `busy` (another writer held it past the busy timeout: retry), else INTERNAL.
+class StorageError : public std::runtime_error {
+ public:
+  StorageError(const std::string& message, bool busy) : std::runtime_error(message), busy_(busy) {}
+  bool busy() const noexcept { return busy_; }
+
+ private:
+  bool busy_;
 };
 // A request argument that is not a spec field (filter field, page token): -> INVALID_ARGUMENT.
 class InvalidArgument : public std::invalid_argument {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
 
@@ -22,20 +23,12 @@ std::string spec_error_message(const SpecError& error) {
   return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
-template <typename Values>
-std::vector<double> or_base(const Values& values, double base) {
-  if (values.empty()) return {base};
-  return {values.begin(), values.end()};
-}
-
 }  // namespace
 
 std::uint64_t sweep_size(const SweepAxes& axes) {
   std::uint64_t size = 1;
-  for (const auto* axis :
-       {&axes.velocity_mps, &axes.target_radius_m, &axes.projectile_radius_m,
-        &axes.target_filling_factor, &axes.projectile_filling_factor, &axes.impact_parameter_m}) {
-    const std::uint64_t n = axis->empty() ? 1 : axis->size();
+  for (const SweepAxis& axis : kSweepAxes) {
+    const std::uint64_t n = std::max<std::size_t>(1, (axes.*axis.values).size());
     if (size > UINT64_MAX / n) return UINT64_MAX;
     size *= n;
   }
@@ -44,21 +37,22 @@ std::uint64_t sweep_size(const SweepAxes& axes) {
 
 std::vector<CollisionSpec> expand_sweep(const CollisionSpec& base, const SweepAxes& axes) {
   std::vector<CollisionSpec> points;
-  for (double v : or_base(axes.velocity_mps, base.velocity_mps))
-    for (double rt : or_base(axes.target_radius_m, base.target.radius_m))
-      for (double rp : or_base(axes.projectile_radius_m, base.projectile.radius_m))
-        for (double ft : or_base(axes.target_filling_factor, base.target.filling_factor))
-          for (double fp : or_base(axes.projectile_filling_factor, base.projectile.filling_factor))
-            for (double b : or_base(axes.impact_parameter_m, base.impact_parameter_m)) {
-              CollisionSpec point = base;
-              point.velocity_mps = v;
-              point.target.radius_m = rt;
-              point.projectile.radius_m = rp;
-              point.target.filling_factor = ft;
-              point.projectile.filling_factor = fp;
-              point.impact_parameter_m = b;
-              points.push_back(std::move(point));
-            }
+  CollisionSpec point = base;
+  // Axis k's values (or the base's one) around every combination of the axes after it.
+  const auto expand = [&](const auto& self, std::size_t k) -> void {
+    if (k == std::size(kSweepAxes)) {
+      points.push_back(point);
+      return;
+    }
+    const SweepAxis& axis = kSweepAxes[k];
+    const std::vector<double>& values = axes.*axis.values;
+    if (values.empty()) return self(self, k + 1);
+    for (double value : values) {
+      axis.field(point) = value;
+      self(self, k + 1);
+    }
+  };
+  expand(expand, 0);
   return points;
 }
 
@@ -152,6 +146,16 @@ CollisionSpec JobService::resolve(const SubmittedSpec& submitted, const std::str
   return spec;
 }
 
+catalogue::NewJob new_job_record(std::string id, const CollisionSpec& spec, int priority) {
+  const double end_time_s = spec.end_time_s ? *spec.end_time_s : end_time_cap_s(spec);
+  return {std::move(id),
+          spec,
+          api::canonical_spec_json(spec),
+          api::to_json(api::to_proto(spec), false),
+          priority,
+          end_time_s};
+}
+
 void JobService::check_limits(const CollisionSpec& spec, const std::string& where) {
   validate_spec(spec, kMaxParticlesPerRun);  // field ranges: SpecError -> INVALID_ARGUMENT
   const std::uint64_t particles = estimated_particle_count(spec);
@@ -166,9 +170,8 @@ catalogue::Submitted JobService::submit(const SubmittedSpec& submitted, int prio
   const std::string id = new_id("job");
   const CollisionSpec spec = resolve(submitted, id);
   check_limits(spec, "");
-  catalogue::NewJob job{id, spec, api::canonical_spec_json(spec),
-                        api::to_json(api::to_proto(spec), false), priority};
-  auto results = catalogue_.submit({job}, options_.code_version, options_.max_queued);
+  auto results = catalogue_.submit({new_job_record(id, spec, priority)}, options_.code_version,
+                                   options_.max_queued);
   if (!results.front().duplicate) {
     spdlog::info("job {} queued (priority {})", results.front().job.id, priority);
     notify_change();
@@ -187,27 +190,24 @@ SweepResult JobService::submit_sweep(const SubmittedSpec& base, const SweepAxes&
   if (!base.spec.snapshots.directory.empty())
     throw SpecError("snapshots.directory", "sweeps write no snapshots (leave it empty)");
   const CollisionSpec base_spec = resolve(base, "");
-  const auto points = expand_sweep(base_spec, axes);
+  auto points = expand_sweep(base_spec, axes);
   std::vector<catalogue::NewJob> jobs;
   std::map<std::string, std::size_t> seen;  // canonical spec -> first index (repeated grid values)
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto& point = points[i];
+    auto& point = points[i];  // non-const only for the axis accessors, which read here
     std::ostringstream where;
-    where << "sweep point " << i << " (velocity_mps=" << point.velocity_mps
-          << ", target.radius_m=" << point.target.radius_m
-          << ", projectile.radius_m=" << point.projectile.radius_m
-          << ", target.filling_factor=" << point.target.filling_factor
-          << ", projectile.filling_factor=" << point.projectile.filling_factor
-          << ", impact_parameter_m=" << point.impact_parameter_m << "): ";
+    where << "sweep point " << i << " (";
+    for (const SweepAxis& axis : kSweepAxes)
+      where << (&axis == kSweepAxes ? "" : ", ") << axis.spec_field << '=' << axis.field(point);
+    where << "): ";
     try {
       check_limits(point, where.str());
     } catch (const SpecError& error) {
       throw SpecError(error.field(), where.str() + spec_error_message(error));
     }
-    std::string canonical = api::canonical_spec_json(point);
-    if (!seen.emplace(canonical, i).second) continue;
-    jobs.push_back({new_id("job"), point, std::move(canonical),
-                    api::to_json(api::to_proto(point), false), priority});
+    catalogue::NewJob job = new_job_record(new_id("job"), point, priority);
+    if (!seen.emplace(job.canonical_spec, i).second) continue;
+    jobs.push_back(std::move(job));
   }
   catalogue::SweepRecord sweep{new_id("sweep"), api::to_json(api::to_proto(base_spec), false),
                                grid_json.empty() ? std::string("{}") : grid_json};
@@ -321,8 +321,7 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
   // The newest progress seen, stored or not: a failed job keeps its last step.
   std::optional<JobProgress> latest, stored;
   const ProgressCallback progress = [&](const SimulationProgress& p) {
-    latest =
-        JobProgress{p.simulated_time_s, p.end_time_s, p.step, p.particles, p.eta_s, p.settling};
+    latest = p;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_write < options_.progress_interval) return;
     last_write = now;

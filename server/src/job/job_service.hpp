@@ -63,14 +63,44 @@ struct SweepAxes {
   std::vector<double> impact_parameter_m;
 };
 
+// One axis of a sweep: the grid's list (`grid_field`, as in fourpop.v1.SweepGrid) and the spec
+// field it sets (`spec_field`, as in messages).
+struct SweepAxis {
+  const char* grid_field;
+  const char* spec_field;
+  std::vector<double> SweepAxes::*values;
+  double& (*field)(CollisionSpec& spec);
+};
+
+// The axes in grid order: the first varies slowest.
+inline constexpr SweepAxis kSweepAxes[] = {
+    {"velocity_mps", "velocity_mps", &SweepAxes::velocity_mps,
+     [](CollisionSpec& s) -> double& { return s.velocity_mps; }},
+    {"target_radius_m", "target.radius_m", &SweepAxes::target_radius_m,
+     [](CollisionSpec& s) -> double& { return s.target.radius_m; }},
+    {"projectile_radius_m", "projectile.radius_m", &SweepAxes::projectile_radius_m,
+     [](CollisionSpec& s) -> double& { return s.projectile.radius_m; }},
+    {"target_filling_factor", "target.filling_factor", &SweepAxes::target_filling_factor,
+     [](CollisionSpec& s) -> double& { return s.target.filling_factor; }},
+    {"projectile_filling_factor", "projectile.filling_factor",
+     &SweepAxes::projectile_filling_factor,
+     [](CollisionSpec& s) -> double& { return s.projectile.filling_factor; }},
+    {"impact_parameter_m", "impact_parameter_m", &SweepAxes::impact_parameter_m,
+     [](CollisionSpec& s) -> double& { return s.impact_parameter_m; }},
+};
+
 struct SweepResult {
   std::string sweep_id;
   std::vector<catalogue::Submitted> jobs;  // one per distinct grid point, in grid order
 };
 
-// The cartesian product of the axes over the base spec, velocity varying slowest.
+// The cartesian product of the axes over the base spec, in kSweepAxes order (velocity slowest).
 std::vector<CollisionSpec> expand_sweep(const CollisionSpec& base, const SweepAxes& axes);
 std::uint64_t sweep_size(const SweepAxes& axes);
+
+// The catalogue's record of a resolved spec: its canonical form, its JSON and its end time, which
+// is resolved here, once (the spec's, or the core's automatic cap: analysis/settling.hpp).
+catalogue::NewJob new_job_record(std::string id, const CollisionSpec& spec, int priority);
 
 class JobService {
  public:

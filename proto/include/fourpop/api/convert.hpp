@@ -5,7 +5,9 @@
 
 #include "fourpop/analysis/outcome.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
+#include "fourpop/simulation.hpp"
 #include "fourpop/v1/collision.pb.h"
+#include "fourpop/v1/service.pb.h"
 
 namespace fourpop::api {
 
@@ -15,6 +17,10 @@ CollisionSpec from_proto(const v1::CollisionSpec& message);
 v1::CollisionSpec to_proto(const CollisionSpec& spec);  // every numerics field set (resolved)
 
 v1::Outcome to_proto(const Outcome& outcome);
+
+// A run's progress as the API shows it, for `fourpop run` and the daemon alike: fraction =
+// simulated / end time, clamped to [0, 1] (0 while the end time is unknown), an unknown ETA as 0.
+v1::Progress to_proto(const SimulationProgress& progress);
 
 // The spec-file format: protobuf JSON of fourpop.v1.CollisionSpec. Strict JSON first
 // (check_strict_json: no trailing comma, no duplicate key, finite numbers; SpecError naming the
