@@ -252,7 +252,9 @@ TEST(ClientExitCodes, InvalidRunSpecExitsTwoNamingTheField) {
            "--spacing", "0.005", "--end-time", "0.002", "--target-phi", "0.9"});
   EXPECT_EQ(result.code, 2);
   EXPECT_NE(result.err.find("target.filling_factor"), std::string::npos) << result.err;
-  EXPECT_NE(result.err.find("0.58"), std::string::npos) << result.err;  // the allowed range
+  // The material's range, not a fixed declaration's: φ ≥ φ_max was once refused as outside
+  // "(0, 0.58)", which said nothing of φ_min.
+  EXPECT_NE(result.err.find("allowed range [0.12, 0.58)"), std::string::npos) << result.err;
 }
 
 TEST(ClientExitCodes, UnreadableTokenFileIsAUsageError) {

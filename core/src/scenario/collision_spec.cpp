@@ -17,10 +17,11 @@ namespace {
 // is cheap: the particle-count limit below bounds the cost.
 constexpr std::array<ParameterDeclaration, 29> kSpecParameters{{
     {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
-    {"target.filling_factor", "1", 0.0, 0.58, false, false, "target filling factor (< φ_max)"},
+    // (0, 1): a fraction; validate_spec then checks the material's own [φ_min, φ_max).
+    {"target.filling_factor", "1", 0.0, 1.0, false, false, "target filling factor"},
     {"target.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "target spin, per component"},
     {"projectile.radius_m", "m", 0.0, 100.0, false, true, "projectile radius"},
-    {"projectile.filling_factor", "1", 0.0, 0.58, false, false, "projectile filling factor"},
+    {"projectile.filling_factor", "1", 0.0, 1.0, false, false, "projectile filling factor"},
     {"projectile.angular_velocity_radps", "rad/s", -1e4, 1e4, true, true, "projectile spin"},
     {"velocity_mps", "m/s", 0.0, 1000.0, false, true, "relative speed"},
     {"impact_parameter_m", "m", 0.0, kInfinity, true, false, "impact parameter (< r_t + r_p)"},
