@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include "fourpop/material/sirono_porosity.hpp"
-#include "fourpop/sph/artificial_viscosity.hpp"
+#include "fourpop/sph/balsara_switch.hpp"
+#include "fourpop/sph/pair_terms.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 
 namespace fourpop {

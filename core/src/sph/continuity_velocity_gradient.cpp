@@ -4,6 +4,7 @@
 
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/sph/artificial_stress.hpp"
+#include "fourpop/sph/pair_terms.hpp"
 
 namespace fourpop {
 namespace {

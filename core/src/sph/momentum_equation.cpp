@@ -3,7 +3,8 @@
 #include <cmath>
 
 #include "fourpop/sph/artificial_stress.hpp"
-#include "fourpop/sph/artificial_viscosity.hpp"
+#include "fourpop/sph/balsara_switch.hpp"
+#include "fourpop/sph/pair_terms.hpp"
 
 namespace fourpop {
 

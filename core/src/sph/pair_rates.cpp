@@ -16,8 +16,9 @@
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/sph/artificial_stress.hpp"
-#include "fourpop/sph/artificial_viscosity.hpp"
+#include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
+#include "fourpop/sph/pair_terms.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 
 // The pair loops are compiled for AVX-512, AVX2 + FMA and the baseline instruction set; the
@@ -137,6 +138,12 @@ struct alignas(64) LaneSums {
   double g[9][kBlock], s[3][kBlock], t[3][kBlock], v[3][kBlock], mu[kBlock];
 };
 
+// The symmetric tensor whose six components start at field k of a block, in lane l.
+[[gnu::always_inline]] inline SymmetricTensor3 lane_tensor(const double (&f)[kFields][kBlock],
+                                                           std::size_t k, std::size_t l) {
+  return {f[k][l], f[k + 1][l], f[k + 2][l], f[k + 3][l], f[k + 4][l], f[k + 5][l]};
+}
+
 inline double lane_total(const double (&lanes)[kBlock]) {
   double total = 0;
   for (double x : lanes) total += x;
@@ -144,8 +151,9 @@ inline double lane_total(const double (&lanes)[kBlock]) {
 }
 
 // Rows [begin, end) of the full list. Row i's sums are reduced over its neighbours j in SIMD
-// lanes: every pair term is formed from i's side only, with branch-free selects for the
-// support test, the kernel's pieces and the viscosity's approaching test.
+// lanes: every pair term (fourpop/sph/pair_terms.hpp) is formed from i's side only, with
+// branch-free selects for the support test, the kernel's pieces and the viscosity's
+// approaching test.
 template <class K, Pass kPass, Tensile kTensile>
 FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, std::size_t end) {
   constexpr bool kGradient = kPass != Pass::momentum_with_switch;
@@ -179,63 +187,44 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
       const auto& b = block.f;
 #pragma omp simd
       for (std::size_t l = 0; l < kBlock; ++l) {
+        // Lane l's pair: the terms of fourpop/sph/pair_terms.hpp, formed from i's side only.
+        // r_ij and v_ij as scalars, made into PairVector values at each call: a named aggregate
+        // here would be addressed, and a per-lane array in memory stops the vectoriser.
         const double dx = a.x - b[kX][l], dy = a.y - b[kY][l], dz = a.z - b[kZ][l];
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        // The skin's extra pairs: outside the support |r| < 2h̄ (the cell list's own test) a
-        // pair adds nothing.
-        const double support = half_support * (a.h + b[kH][l]);
-        const bool inside = r2 < support * support;
-        const double r = std::sqrt(r2);
-        const double hij = 0.5 * (a.h + b[kH][l]);
-        const double inv_h = 1.0 / hij;
-        const double q = r * inv_h;
-        const double inv_h2 = inv_h * inv_h;
-        // ∇_i W_ij = F r_ij.
-        const double F =
-            inside ? K::norm * inv_h2 * inv_h2 * inv_h * K::shape_slope_over_q(q) : 0.0;
         const double dvx = a.vx - b[kVx][l], dvy = a.vy - b[kVy][l], dvz = a.vz - b[kVz][l];
+        const double r2 = pair_dot({dx, dy, dz}, {dx, dy, dz});
+        const PairKernel kernel = pair_kernel<K>(r2, a.h, b[kH][l], half_support);
         if constexpr (kGradient) {
-          // docs/model.md §4, (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij.
-          const double s = -b[kVolume][l] * F;
-          acc.g[0][l] += s * dvx * dx, acc.g[1][l] += s * dvx * dy, acc.g[2][l] += s * dvx * dz;
-          acc.g[3][l] += s * dvy * dx, acc.g[4][l] += s * dvy * dy, acc.g[5][l] += s * dvy * dz;
-          acc.g[6][l] += s * dvz * dx, acc.g[7][l] += s * dvz * dy, acc.g[8][l] += s * dvz * dz;
+          const Tensor3 g =
+              velocity_gradient_term(b[kVolume][l], kernel.gradient, {dvx, dvy, dvz}, {dx, dy, dz});
+          acc.g[0][l] += g.t[0][0], acc.g[1][l] += g.t[0][1], acc.g[2][l] += g.t[0][2];
+          acc.g[3][l] += g.t[1][0], acc.g[4][l] += g.t[1][1], acc.g[5][l] += g.t[1][2];
+          acc.g[6][l] += g.t[2][0], acc.g[7][l] += g.t[2][1], acc.g[8][l] += g.t[2][2];
         }
         if constexpr (kMomentum) {
           // docs/model.md §4, momentum: m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j) − Π_ij I) · ∇W.
-          // Every pair quantity is symmetric in i and j, so j's row forms the opposite force.
           double mu;
-          double viscosity =
-              monaghan_viscosity(dvx * dx + dvy * dy + dvz * dz, r2, hij, 0.5 * (a.c + b[kC][l]),
-                                 0.5 * (a.rho + b[kRho][l]), alpha, beta, mu);
-          if constexpr (kBalsara) viscosity *= 0.5 * (vf[i] + vf[row[l]]);
-          acc.mu[l] = std::max(acc.mu[l], inside ? -mu : 0.0);
-          const double si = b[kMass][l] * F;
-          const double txx = a.s.xx + b[kS][l], tyy = a.s.yy + b[kS + 1][l];
-          const double tzz = a.s.zz + b[kS + 2][l], txy = a.s.xy + b[kS + 3][l];
-          const double txz = a.s.xz + b[kS + 4][l], tyz = a.s.yz + b[kS + 5][l];
-          acc.s[0][l] += si * (txx * dx + txy * dy + txz * dz);
-          acc.s[1][l] += si * (txy * dx + tyy * dy + tyz * dz);
-          acc.s[2][l] += si * (txz * dx + tyz * dy + tzz * dz);
+          double viscosity = monaghan_viscosity(pair_dot({dvx, dvy, dvz}, {dx, dy, dz}), r2,
+                                                kernel.h, pair_mean(a.c, b[kC][l]),
+                                                pair_mean(a.rho, b[kRho][l]), alpha, beta, mu);
+          if constexpr (kBalsara) viscosity *= pair_mean(vf[i], vf[row[l]]);
+          acc.mu[l] = std::max(acc.mu[l], kernel.inside ? -mu : 0.0);
+          const double mass_gradient = b[kMass][l] * kernel.gradient;
+          const PairVector stress =
+              momentum_stress_term(mass_gradient, a.s, lane_tensor(b, kS, l), {dx, dy, dz});
+          acc.s[0][l] += stress.x, acc.s[1][l] += stress.y, acc.s[2][l] += stress.z;
           if constexpr (kTensile != Tensile::off) {
-            // f_ij = W(r)/W(Δp_ij) = w(q)/w(Δp_ij/h̄), Δp_ij the pair-mean current spacing. A
-            // pair with R_i = R_j = 0 (both compressed) adds exactly zero; so does one whose
-            // mean spacing lies beyond the support, where no weight can be formed.
-            const double reference =
-                K::shape(artificial_stress_reference_q(0.5 * (a.spacing + b[kSpacing][l]) * inv_h));
-            const double ratio = reference > 0 ? K::shape(q) / reference : 0.0;
-            const double ratio2 = ratio * ratio;
-            const double w = si * (kTensile == Tensile::exponent_four ? ratio2 * ratio2
-                                                                      : std::pow(ratio, exponent));
-            const double qxx = a.r.xx + b[kR][l], qyy = a.r.yy + b[kR + 1][l];
-            const double qzz = a.r.zz + b[kR + 2][l], qxy = a.r.xy + b[kR + 3][l];
-            const double qxz = a.r.xz + b[kR + 4][l], qyz = a.r.yz + b[kR + 5][l];
-            acc.t[0][l] += w * (qxx * dx + qxy * dy + qxz * dz);
-            acc.t[1][l] += w * (qxy * dx + qyy * dy + qyz * dz);
-            acc.t[2][l] += w * (qxz * dx + qyz * dy + qzz * dz);
+            const double ratio = artificial_stress_ratio<K>(
+                kernel.q, pair_mean(a.spacing, b[kSpacing][l]), kernel.inv_h);
+            const double weight =
+                mass_gradient *
+                artificial_stress_power<kTensile == Tensile::exponent_four>(ratio, exponent);
+            const PairVector tensile =
+                artificial_stress_term(weight, a.r, lane_tensor(b, kR, l), {dx, dy, dz});
+            acc.t[0][l] += tensile.x, acc.t[1][l] += tensile.y, acc.t[2][l] += tensile.z;
           }
-          const double v = si * viscosity;
-          acc.v[0][l] -= v * dx, acc.v[1][l] -= v * dy, acc.v[2][l] -= v * dz;
+          const PairVector viscous = viscosity_term(mass_gradient, viscosity, {dx, dy, dz});
+          acc.v[0][l] += viscous.x, acc.v[1][l] += viscous.y, acc.v[2][l] += viscous.z;
         }
       }
     }
@@ -362,7 +351,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
           rates.syz_rate[i] = 0;
     } else {
       // docs/model.md §4, continuity: dρ_i/dt = −ρ_i tr(∇v)_i.
-      rates.density_rate[i] = -p.density[i] * g.trace();
+      rates.density_rate[i] = continuity_rate(p.density[i], g);
       const SymmetricTensor3 ds = jaumann_stress_rate(g, p.deviator(i), w.shear_modulus[i]);
       rates.sxx_rate[i] = ds.xx, rates.syy_rate[i] = ds.yy, rates.sxy_rate[i] = ds.xy;
       rates.sxz_rate[i] = ds.xz, rates.syz_rate[i] = ds.yz;

@@ -5,7 +5,7 @@
 
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/sph/artificial_stress.hpp"
-#include "fourpop/sph/artificial_viscosity.hpp"
+#include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 
 namespace fourpop {
