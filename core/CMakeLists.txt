@@ -18,8 +18,8 @@ set(FOURPOP_TARGET_ARCH "" CACHE STRING
 if(FOURPOP_TARGET_ARCH)
   target_compile_options(fourpop_core PRIVATE -march=${FOURPOP_TARGET_ARCH})
 endif()
-# The pair loops (src/sph/pair_rates.cpp) are SIMD loops with selects: without errno from sqrt
+# The pair loops (src/sph/solid_body_rates.cpp) are SIMD loops with selects: without errno from sqrt
 # and with FP operations known not to trap, the compiler may evaluate both sides of a select
 # and vectorise them. Neither flag changes a computed value (unlike -ffast-math).
-set_source_files_properties(src/sph/pair_rates.cpp PROPERTIES
+set_source_files_properties(src/sph/solid_body_rates.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

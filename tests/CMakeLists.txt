@@ -23,15 +23,16 @@ set(fourpop_test_links_eigen unit/sph_jaumann_rotation_test)
 
 # fourpop::test_support: what the tests share, included as "support/...": temporary directories,
 # processes (free ports, commands run through the shell or exec'd, a background daemon always
-# stopped), the brute-force neighbour search the cell list is checked against, the keys of an
-# outcome's JSON, and tiny specs and stand-in outcomes. Header-only;
-# every test links it.
+# stopped), the brute-force neighbour search the cell list is checked against, the brute-force
+# SPH right-hand sides the integrator's pair pass is checked against (the same pair terms,
+# fourpop/sph/pair_terms.hpp), the keys of an outcome's JSON, and tiny specs and stand-in
+# outcomes. Header-only; every test links it.
 add_library(fourpop_test_support INTERFACE)
 add_library(fourpop::test_support ALIAS fourpop_test_support)
 target_sources(fourpop_test_support INTERFACE
   FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   FILES support/temp_dir.hpp support/process.hpp support/brute_force_neighbours.hpp
-        support/outcome_json.hpp support/fixtures.hpp)
+        support/reference_sph_rates.hpp support/outcome_json.hpp support/fixtures.hpp)
 target_link_libraries(fourpop_test_support INTERFACE fourpop::core Threads::Threads)
 
 # Every tests/<label>/*_test.cpp is one executable whose tests carry the directory's ctest label.

@@ -11,7 +11,7 @@
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
-#include "fourpop/sph/continuity_velocity_gradient.hpp"
+#include "support/reference_sph_rates.hpp"
 
 namespace fourpop {
 namespace {
@@ -33,9 +33,9 @@ TEST(ArtificialStress, WeightIsOneAtTheCurrentSpacingOfACompactedLattice) {
     cells.build(p.x, p.y, p.z, 2 * 1.2 * dx);
     cells.neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0, 1, list);
     SphOptions options;
-    SphWorkspace work;
+    testing::ReferenceSphScratch work;
     SphRates rates;
-    continuity_and_velocity_gradient(p, list, options, {}, 1, work, rates);
+    testing::reference_solid_body_rates(p, m, list, 2.0, options, {}, work, rates);
     std::size_t nearest = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {

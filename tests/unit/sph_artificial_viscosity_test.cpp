@@ -6,7 +6,7 @@
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/pair_terms.hpp"
-#include "fourpop/sph/solid_body_rates.hpp"
+#include "fourpop/sph/particle_terms.hpp"
 
 namespace fourpop {
 namespace {

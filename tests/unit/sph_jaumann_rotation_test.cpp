@@ -7,10 +7,9 @@
 
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
-#include "fourpop/sph/continuity_velocity_gradient.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
-#include "fourpop/sph/solid_body_rates.hpp"
 #include "support/brute_force_neighbours.hpp"
+#include "support/reference_sph_rates.hpp"
 
 namespace fourpop {
 namespace {
@@ -123,9 +122,9 @@ TEST(Jaumann, SphVelocityGradientOfRigidRotation) {
               {w.x(), w.y(), w.z()}, 0.35, dx, 1.2 * dx, BodyId::target, m);
   NeighbourList list = brute_force_neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0);
   SphOptions options;
-  SphWorkspace work;
+  testing::ReferenceSphScratch work;
   SphRates rates;
-  continuity_and_velocity_gradient(p, list, options, {}, 1, work, rates);
+  testing::reference_solid_body_rates(p, m, list, 2.0, options, {}, work, rates);
   const Tensor3 exact = rigid_rotation(w);
   int interior = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {

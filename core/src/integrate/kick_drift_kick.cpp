@@ -9,8 +9,8 @@
 #include "fourpop/error.hpp"
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/sph/density_floor.hpp"
-#include "fourpop/sph/pair_rates.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
+#include "fourpop/sph/solid_body_rates.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>

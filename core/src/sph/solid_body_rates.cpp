@@ -1,129 +1,394 @@
+// The integrator's pass for the SPH right-hand sides (docs/model.md §4; docs/numerics.md,
+// "One pair pass"): every pair term of fourpop/sph/pair_terms.hpp on a FULL list with a skin (the
+// integrator's Verlet list or its pruned copy: pairs beyond the support 2h̄ contribute zero), with
+// the per-particle fields gathered into one record and, without the Balsara switch, continuity,
+// ∇v and momentum in ONE pass over the pairs (σ/ρ², R, c and Δp depend on the state only, not on
+// ∇v). Each row is reduced over its neighbours in SIMD lanes and writes only its own sums, so
+// rows need no locks or per-thread buffers and the result is the same for every thread count.
+// The tests check it against a brute-force reference of the same pair terms
+// (tests/support/reference_sph_rates.hpp).
 #include "fourpop/sph/solid_body_rates.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
+#include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
-#include "fourpop/sph/artificial_stress.hpp"
 #include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
+#include "fourpop/sph/pair_terms.hpp"
+#include "fourpop/sph/particle_terms.hpp"
+
+// The pair loops are compiled for AVX-512, AVX2 + FMA and the baseline instruction set; the
+// loader picks the best the CPU has (GCC function multiversioning). Results differ between
+// these at round-off only (the lane count changes the summation order, FMA the rounding).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(__SANITIZE_ADDRESS__)
+#define FOURPOP_PAIR_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define FOURPOP_PAIR_CLONES
+#endif
 
 namespace fourpop {
-
-SphOptions SphOptions::from(const Numerics& n) {
-  SphOptions o;
-  o.kernel = n.kernel;
-  o.viscosity_alpha = n.viscosity_alpha;
-  o.viscosity_beta = n.viscosity_beta;
-  o.balsara_switch = n.viscosity_switch == ViscositySwitch::balsara;
-  o.viscosity_signal_speed = n.viscosity_signal_speed;
-  o.tensile_correction = n.tensile_correction;
-  o.tensile_epsilon = n.tensile_epsilon;
-  o.tensile_exponent = n.tensile_exponent;
-  o.tensile_scope = n.tensile_correction_scope;
-  return o;
-}
-
 namespace {
-template <class F>
-void for_each_rate_array(SphRates& r, F&& f) {
-  for (auto* v : {&r.ax, &r.ay, &r.az, &r.density_rate, &r.sxx_rate, &r.syy_rate, &r.sxy_rate,
-                  &r.sxz_rate, &r.syz_rate, &r.max_viscous_mu, &r.sound_speed, &r.viscosity_speed,
-                  &r.stress_power, &r.tensile_power, &r.viscous_power})
-    f(*v);
+
+struct Flags {
+  bool tensile, exponent_four, balsara;
+  double exponent, alpha, beta, half_support;
+};
+
+// The artificial-stress term: off, with the default exponent n = 4 (f⁴ by two squarings, which
+// vectorises), or with another n (std::pow per pair, a scalar call).
+enum class Tensile { off, exponent_four, general };
+
+// What a pass computes: ∇v and momentum together (no Balsara switch), ∇v alone, or the
+// momentum alone with the Balsara factor (which needs ∇v first).
+enum class Pass { gradient_and_momentum, gradient, momentum_with_switch };
+
+struct PassInput {
+  const NeighbourList* list;
+  const PairInput* gathered;       // n particles, then the sentinel at index n
+  const double* balsara;           // f_i, only for Pass::momentum_with_switch
+  const std::uint8_t* prescribed;  // may be null
+  Flags flags;
+  PairSums* sums;
+};
+
+// A row is evaluated in blocks of kBlock neighbours: their records are transposed to fields ×
+// lanes, so that the SIMD loop reads each field of all its lanes with unit-stride loads instead
+// of gathering it lane by lane. A row's last block is padded with the index of a sentinel record
+// (far away, massless: every term it forms is exactly zero), so no scalar remainder runs, and
+// each lane sums the same entries for every vector width. 8 lanes (one AVX-512 vector): on the
+// pruned list (~52 entries a row) 16 measured no faster, having more padding to evaluate.
+constexpr std::size_t kBlock = 8;
+constexpr std::size_t kFields = sizeof(PairInput) / sizeof(double);
+struct alignas(64) PairBlock {
+  double f[kFields][kBlock];
+};
+
+// Field indices of PairInput in a PairBlock.
+enum Field : std::size_t {
+  kX = offsetof(PairInput, x) / 8,
+  kY = offsetof(PairInput, y) / 8,
+  kZ = offsetof(PairInput, z) / 8,
+  kH = offsetof(PairInput, h) / 8,
+  kVx = offsetof(PairInput, vx) / 8,
+  kVy = offsetof(PairInput, vy) / 8,
+  kVz = offsetof(PairInput, vz) / 8,
+  kMass = offsetof(PairInput, mass) / 8,
+  kVolume = offsetof(PairInput, volume) / 8,
+  kRho = offsetof(PairInput, rho) / 8,
+  kC = offsetof(PairInput, c) / 8,
+  kSpacing = offsetof(PairInput, spacing) / 8,
+  kS = offsetof(PairInput, s) / 8,  // then yy, zz, xy, xz, yz
+  kR = offsetof(PairInput, r) / 8,
+};
+static_assert(kFields % 4 == 0);
+
+// Four and eight doubles as one value; GCC lowers their shuffles to whatever each clone's
+// vector unit has.
+using Quad = double __attribute__((vector_size(32)));
+using Oct = double __attribute__((vector_size(64)));
+static_assert(kBlock == 8, "load_block writes one Oct per field");
+
+// Records r0..r3's doubles k..k+3, transposed: out[c] = field k + c of the four.
+[[gnu::always_inline]] inline void transpose_quads(const double* r0, const double* r1,
+                                                   const double* r2, const double* r3,
+                                                   std::size_t k, Quad (&out)[4]) {
+  Quad a0, a1, a2, a3;
+  std::memcpy(&a0, r0 + k, sizeof a0);
+  std::memcpy(&a1, r1 + k, sizeof a1);
+  std::memcpy(&a2, r2 + k, sizeof a2);
+  std::memcpy(&a3, r3 + k, sizeof a3);
+  const Quad t0 = __builtin_shufflevector(a0, a1, 0, 4, 2, 6);  // a0k a1k a0k+2 a1k+2
+  const Quad t1 = __builtin_shufflevector(a0, a1, 1, 5, 3, 7);
+  const Quad t2 = __builtin_shufflevector(a2, a3, 0, 4, 2, 6);
+  const Quad t3 = __builtin_shufflevector(a2, a3, 1, 5, 3, 7);
+  out[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  out[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  out[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
 }
+
+// block.f[k][l] = field k of record idx[l]: the records are read four fields at a time and
+// transposed four by four (two shuffle stages), which is cheaper than 24 lane-by-lane gathers.
+// Each field's eight lanes are stored as ONE value, so that the SIMD loop's load of a field
+// is forwarded from a single store (a wide load spanning two narrower stores waits until both
+// have reached the cache: it cost a sixth of the forces phase).
+[[gnu::always_inline]] inline void load_block(const PairInput* in, const std::uint32_t* idx,
+                                              PairBlock& block) {
+  const double* r[kBlock];
+  for (std::size_t l = 0; l < kBlock; ++l) r[l] = reinterpret_cast<const double*>(in + idx[l]);
+  for (std::size_t k = 0; k < kFields; k += 4) {
+    Quad low[4], high[4];
+    transpose_quads(r[0], r[1], r[2], r[3], k, low);
+    transpose_quads(r[4], r[5], r[6], r[7], k, high);
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Oct field = __builtin_shufflevector(low[c], high[c], 0, 1, 2, 3, 4, 5, 6, 7);
+      std::memcpy(&block.f[k + c][0], &field, sizeof field);
+    }
+  }
+}
+
+// Row i's running sums, one per lane of a block, added across lanes in a fixed order at the end.
+struct alignas(64) LaneSums {
+  double g[9][kBlock], s[3][kBlock], t[3][kBlock], v[3][kBlock], mu[kBlock];
+};
+
+// The symmetric tensor whose six components start at field k of a block, in lane l.
+[[gnu::always_inline]] inline SymmetricTensor3 lane_tensor(const double (&f)[kFields][kBlock],
+                                                           std::size_t k, std::size_t l) {
+  return {f[k][l], f[k + 1][l], f[k + 2][l], f[k + 3][l], f[k + 4][l], f[k + 5][l]};
+}
+
+inline double lane_total(const double (&lanes)[kBlock]) {
+  double total = 0;
+  for (double x : lanes) total += x;
+  return total;
+}
+
+// Rows [begin, end) of the full list. Row i's sums are reduced over its neighbours j in SIMD
+// lanes: every pair term (fourpop/sph/pair_terms.hpp) is formed from i's side only, with
+// branch-free selects for the support test, the kernel's pieces and the viscosity's
+// approaching test.
+template <class K, Pass kPass, Tensile kTensile>
+FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, std::size_t end) {
+  constexpr bool kGradient = kPass != Pass::momentum_with_switch;
+  constexpr bool kMomentum = kPass != Pass::gradient;
+  constexpr bool kBalsara = kPass == Pass::momentum_with_switch;
+  const Flags& f = input.flags;
+  const double exponent = f.exponent, alpha = f.alpha, beta = f.beta;
+  const double half_support = f.half_support;
+  const std::uint64_t* offsets = input.list->offsets.data();
+  const std::uint32_t* neighbours = input.list->neighbours.data();
+  const std::uint32_t sentinel = std::uint32_t(input.list->particles());
+  const PairInput* in = input.gathered;
+  const double* vf = input.balsara;
+  PairBlock block;
+  LaneSums acc;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (input.prescribed && input.prescribed[i]) continue;  // its rates are zero
+    const PairInput& a = in[i];
+    const std::uint32_t* first = neighbours + offsets[i];
+    const std::size_t length = offsets[i + 1] - offsets[i];
+    acc = LaneSums{};
+    for (std::size_t k0 = 0; k0 < length; k0 += kBlock) {
+      // The last block is padded with the sentinel.
+      std::uint32_t tail[kBlock];
+      const std::uint32_t* row = first + k0;
+      if (k0 + kBlock > length) {
+        for (std::size_t l = 0; l < kBlock; ++l) tail[l] = k0 + l < length ? row[l] : sentinel;
+        row = tail;
+      }
+      load_block(in, row, block);
+      const auto& b = block.f;
+#pragma omp simd
+      for (std::size_t l = 0; l < kBlock; ++l) {
+        // Lane l's pair: the terms of fourpop/sph/pair_terms.hpp, formed from i's side only.
+        // r_ij and v_ij as scalars, made into PairVector values at each call: a named aggregate
+        // here would be addressed, and a per-lane array in memory stops the vectoriser.
+        const double dx = a.x - b[kX][l], dy = a.y - b[kY][l], dz = a.z - b[kZ][l];
+        const double dvx = a.vx - b[kVx][l], dvy = a.vy - b[kVy][l], dvz = a.vz - b[kVz][l];
+        const double r2 = pair_dot({dx, dy, dz}, {dx, dy, dz});
+        const PairKernel kernel = pair_kernel<K>(r2, a.h, b[kH][l], half_support);
+        if constexpr (kGradient) {
+          const Tensor3 g =
+              velocity_gradient_term(b[kVolume][l], kernel.gradient, {dvx, dvy, dvz}, {dx, dy, dz});
+          acc.g[0][l] += g.t[0][0], acc.g[1][l] += g.t[0][1], acc.g[2][l] += g.t[0][2];
+          acc.g[3][l] += g.t[1][0], acc.g[4][l] += g.t[1][1], acc.g[5][l] += g.t[1][2];
+          acc.g[6][l] += g.t[2][0], acc.g[7][l] += g.t[2][1], acc.g[8][l] += g.t[2][2];
+        }
+        if constexpr (kMomentum) {
+          // docs/model.md §4, momentum: m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j) − Π_ij I) · ∇W.
+          double mu;
+          double viscosity = monaghan_viscosity(pair_dot({dvx, dvy, dvz}, {dx, dy, dz}), r2,
+                                                kernel.h, pair_mean(a.c, b[kC][l]),
+                                                pair_mean(a.rho, b[kRho][l]), alpha, beta, mu);
+          if constexpr (kBalsara) viscosity *= pair_mean(vf[i], vf[row[l]]);
+          acc.mu[l] = std::max(acc.mu[l], kernel.inside ? -mu : 0.0);
+          const double mass_gradient = b[kMass][l] * kernel.gradient;
+          const PairVector stress =
+              momentum_stress_term(mass_gradient, a.s, lane_tensor(b, kS, l), {dx, dy, dz});
+          acc.s[0][l] += stress.x, acc.s[1][l] += stress.y, acc.s[2][l] += stress.z;
+          if constexpr (kTensile != Tensile::off) {
+            const double ratio = artificial_stress_ratio<K>(
+                kernel.q, pair_mean(a.spacing, b[kSpacing][l]), kernel.inv_h);
+            const double weight =
+                mass_gradient *
+                artificial_stress_power<kTensile == Tensile::exponent_four>(ratio, exponent);
+            const PairVector tensile =
+                artificial_stress_term(weight, a.r, lane_tensor(b, kR, l), {dx, dy, dz});
+            acc.t[0][l] += tensile.x, acc.t[1][l] += tensile.y, acc.t[2][l] += tensile.z;
+          }
+          const PairVector viscous = viscosity_term(mass_gradient, viscosity, {dx, dy, dz});
+          acc.v[0][l] += viscous.x, acc.v[1][l] += viscous.y, acc.v[2][l] += viscous.z;
+        }
+      }
+    }
+    PairSums& o = input.sums[i];
+    if constexpr (kGradient)
+      for (int c = 0; c < 9; ++c) o.g.t[c / 3][c % 3] = lane_total(acc.g[c]);
+    if constexpr (kMomentum) {
+      for (int c = 0; c < 3; ++c) {
+        o.as[c] = lane_total(acc.s[c]);
+        o.at[c] = lane_total(acc.t[c]);
+        o.av[c] = lane_total(acc.v[c]);
+      }
+      o.mu = *std::max_element(acc.mu, acc.mu + kBlock);
+    }
+  }
+}
+
+// One pass over all rows on `threads` threads. Rows are independent (each writes only its own
+// sums), so the result does not depend on the thread count or the schedule.
+template <class K, Pass kPass>
+void run_pass(const PassInput& input, int threads) {
+  const std::size_t n = input.list->particles();
+  constexpr std::size_t kChunk = 256;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(dynamic) num_threads(std::max(threads, 1))
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
+    if (!input.flags.tensile)
+      pass_rows<K, kPass, Tensile::off>(input, begin, end);
+    else if (input.flags.exponent_four)
+      pass_rows<K, kPass, Tensile::exponent_four>(input, begin, end);
+    else
+      pass_rows<K, kPass, Tensile::general>(input, begin, end);
+  }
+}
+
 }  // namespace
 
-void SphRates::resize(std::size_t n) {
-  for_each_rate_array(*this, [n](std::vector<double>& v) { v.resize(n, 0.0); });
-}
-
-void SphRates::permute(const std::vector<std::uint32_t>& order) {
-  for_each_rate_array(*this, [&order](std::vector<double>& v) {
-    std::vector<double> sorted(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = v[order[k]];
-    v.swap(sorted);
-  });
-}
-
-double viscosity_signal_speed(double density, double critical_compression, double bulk_modulus,
-                              double longitudinal_speed, const SphOptions& options,
-                              const MaterialParameters& material) {
-  switch (options.viscosity_signal_speed) {
-    case ViscositySignalSpeed::longitudinal:
-      return longitudinal_speed;
-    case ViscositySignalSpeed::bulk:
-      return std::sqrt(bulk_modulus / density);
-    case ViscositySignalSpeed::plastic:
-      break;
-  }
-  const double bulk = std::sqrt(bulk_modulus / density);
-  const double phi = density / material.matrix_density_kgpm3;
-  // On Σ the accepted state sits at its own φc+ (the branch was reset through it), as in
-  // courant_signal_speed.
-  if (!(phi >= critical_compression * (1 - 1e-9))) return bulk;
-  const double plastic =
-      std::sqrt(compressive_strength_slope(phi, material) / material.matrix_density_kgpm3);
-  return std::min(plastic, bulk);
-}
-
-SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, double pressure,
-                                            double density, const SphOptions& options,
-                                            const MaterialParameters& material) {
-  if (!(options.tensile_correction && options.tensile_epsilon > 0)) return {};
-  if (options.tensile_scope == TensileCorrectionScope::elastic &&
-      at_tensile_yield(pressure, density / material.matrix_density_kgpm3, material))
-    return {};
-  return artificial_stress(stress, density, options.tensile_epsilon);
-}
-
-void stress_rates_and_stress_terms(const ParticleSet& p, const MaterialParameters& material,
-                                   const SphOptions& options,
-                                   std::span<const std::uint8_t> prescribed, int threads,
-                                   SphWorkspace& w, SphRates& rates) {
+void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
+                      const NeighbourList& list, double support_factor, const SphOptions& options,
+                      std::span<const std::uint8_t> prescribed, int threads, SphWorkspace& w,
+                      SphRates& rates) {
   const std::size_t n = p.size();
-  w.stress_over_rho2.resize(n);
-  if (options.tensile_correction) w.artificial_stress.assign(n, SymmetricTensor3{});
-  if (w.velocity_gradient.size() != n) w.velocity_gradient.assign(n, Tensor3{});
   rates.resize(n);
-  if (options.balsara_switch) w.viscosity_factor.resize(n);
-  const bool tensile = options.tensile_correction && options.tensile_epsilon > 0;
+  w.gathered.resize(n + 1);
+  if (options.balsara_switch) w.balsara.assign(n + 1, 0.0);
+  w.shear_modulus.resize(n);
+  const Flags f{options.tensile_correction && options.tensile_epsilon > 0,
+                options.tensile_exponent == 4.0,
+                options.balsara_switch,
+                options.tensile_exponent,
+                options.viscosity_alpha,
+                options.viscosity_beta,
+                0.5 * support_factor};
   const double matrix_density = material.matrix_density_kgpm3;
-#pragma omp parallel for schedule(static) num_threads(threads)
+  auto is_prescribed = [&](std::size_t i) { return !prescribed.empty() && prescribed[i]; };
+
+  // Per particle, from the state alone: c_l, c̄, σ/ρ², R, Δp (fourpop/sph/particle_terms.hpp),
+  // gathered with x, v, m, h into one record. Dynamic chunks: the tensile particles (a cubic
+  // solved each) cluster in space.
+#pragma omp parallel for schedule(dynamic, 512) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
     const double phi = rho / matrix_density;  // docs/model.md §2, φ = ρ/ρ_s
-    // The moduli at the particle's current φ (docs/model.md §4, "the particle's current modulus").
     const double bulk = bulk_modulus(phi, material);
-    const double shear = shear_modulus(phi, material);
-    rates.sound_speed[i] = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
-    rates.viscosity_speed[i] = viscosity_signal_speed(rho, p.critical_compression[i], bulk,
-                                                      rates.sound_speed[i], options, material);
-    if (options.balsara_switch) {
-      // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
-      const auto& g = w.velocity_gradient[i].t;
-      const double curl_x = g[2][1] - g[1][2], curl_y = g[0][2] - g[2][0];
-      const double curl_z = g[1][0] - g[0][1];
-      w.viscosity_factor[i] =
-          balsara_factor(w.velocity_gradient[i].trace(),
-                         std::sqrt(curl_x * curl_x + curl_y * curl_y + curl_z * curl_z),
-                         rates.sound_speed[i], p.smoothing_length[i]);
-    }
-    const SymmetricTensor3 s = p.deviator(i);
-    if (prescribed.empty() || !prescribed[i]) {
-      const SymmetricTensor3 ds = jaumann_stress_rate(w.velocity_gradient[i], s, shear);
-      rates.sxx_rate[i] = ds.xx;
-      rates.syy_rate[i] = ds.yy;
-      rates.sxy_rate[i] = ds.xy;
-      rates.sxz_rate[i] = ds.xz;
-      rates.syz_rate[i] = ds.yz;
-    }
+    const double shear = material.shear_to_bulk_ratio * bulk;  // = shear_modulus(φ), one pow
+    w.shear_modulus[i] = shear;
+    const double c = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
+    rates.sound_speed[i] = c;
+    const double c_visc =
+        viscosity_signal_speed(rho, p.critical_compression[i], bulk, c, options, material);
+    rates.viscosity_speed[i] = c_visc;
+    PairInput& g = w.gathered[i];
+    g.x = p.x[i], g.y = p.y[i], g.z = p.z[i], g.h = p.smoothing_length[i];
+    g.vx = p.vx[i], g.vy = p.vy[i], g.vz = p.vz[i];
+    g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c_visc;
     // σ = −p I + S (docs/model.md §2), divided by ρ² for the momentum equation.
-    const SymmetricTensor3 sigma = SymmetricTensor3::stress(p.pressure[i], s);
-    w.stress_over_rho2[i] = sigma * (1.0 / (rho * rho));
-    if (tensile)
-      w.artificial_stress[i] =
-          particle_artificial_stress(sigma, p.pressure[i], rho, options, material);
+    const SymmetricTensor3 sigma = SymmetricTensor3::stress(p.pressure[i], p.deviator(i));
+    g.s = sigma * (1.0 / (rho * rho));
+    g.r = particle_artificial_stress(sigma, p.pressure[i], rho, options, material);
+    // docs/model.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
+    g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
+  }
+
+  // The rows' padding: a massless record 10⁵⁰ m away, outside every support, with zero stress.
+  w.gathered[n] = PairInput{.x = 1e50,
+                            .y = 1e50,
+                            .z = 1e50,
+                            .h = 0,
+                            .vx = 0,
+                            .vy = 0,
+                            .vz = 0,
+                            .mass = 0,
+                            .volume = 0,
+                            .rho = 1,
+                            .c = 0,
+                            .spacing = 0,
+                            .s = {},
+                            .r = {}};
+
+  // ∇v (and in the same pass the momentum equation, unless the Balsara factor needs ∇v first).
+  w.sums.resize(n);
+  PassInput input{
+      &list, w.gathered.data(), w.balsara.data(), prescribed.empty() ? nullptr : prescribed.data(),
+      f,     w.sums.data()};
+  with_kernel(options.kernel, [&](auto kernel) {
+    using K = decltype(kernel);
+    if (f.balsara)
+      run_pass<K, Pass::gradient>(input, threads);
+    else
+      run_pass<K, Pass::gradient_and_momentum>(input, threads);
+  });
+
+  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4).
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool fixed = is_prescribed(i);
+    const Tensor3 g = fixed ? Tensor3{} : w.sums[i].g;
+    if (fixed) {
+      rates.density_rate[i] = 0;
+      rates.sxx_rate[i] = rates.syy_rate[i] = rates.sxy_rate[i] = rates.sxz_rate[i] =
+          rates.syz_rate[i] = 0;
+    } else {
+      // docs/model.md §4, continuity: dρ_i/dt = −ρ_i tr(∇v)_i.
+      rates.density_rate[i] = continuity_rate(p.density[i], g);
+      const SymmetricTensor3 ds = jaumann_stress_rate(g, p.deviator(i), w.shear_modulus[i]);
+      rates.sxx_rate[i] = ds.xx, rates.syy_rate[i] = ds.yy, rates.sxy_rate[i] = ds.xy;
+      rates.sxz_rate[i] = ds.xz, rates.syz_rate[i] = ds.yz;
+    }
+    if (f.balsara) {
+      // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
+      const double cx = g.t[2][1] - g.t[1][2], cy = g.t[0][2] - g.t[2][0];
+      const double cz = g.t[1][0] - g.t[0][1];
+      w.balsara[i] = balsara_factor(g.trace(), std::sqrt(cx * cx + cy * cy + cz * cz),
+                                    rates.sound_speed[i], p.smoothing_length[i]);
+    }
+  }
+
+  if (f.balsara)
+    with_kernel(options.kernel, [&](auto kernel) {
+      run_pass<decltype(kernel), Pass::momentum_with_switch>(input, threads);
+    });
+
+    // dv/dt = stress + (artificial stress + viscosity) parts, and the power m_i v_i·a_i of each
+    // (docs/physics.md, energy channels).
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (is_prescribed(i)) {
+      rates.ax[i] = rates.ay[i] = rates.az[i] = 0;
+      rates.max_viscous_mu[i] = 0;
+      rates.viscous_power[i] = rates.tensile_power[i] = rates.stress_power[i] = 0;
+      continue;
+    }
+    const PairSums& s = w.sums[i];
+    const double ax = s.as[0] + (s.at[0] + s.av[0]);
+    const double ay = s.as[1] + (s.at[1] + s.av[1]);
+    const double az = s.as[2] + (s.at[2] + s.av[2]);
+    rates.ax[i] = ax, rates.ay[i] = ay, rates.az[i] = az;
+    rates.max_viscous_mu[i] = s.mu;
+    const double mi = p.mass[i], vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
+    rates.viscous_power[i] = mi * (vx * s.av[0] + vy * s.av[1] + vz * s.av[2]);
+    rates.tensile_power[i] = mi * (vx * s.at[0] + vy * s.at[1] + vz * s.at[2]);
+    rates.stress_power[i] =
+        mi * (vx * ax + vy * ay + vz * az) - rates.viscous_power[i] - rates.tensile_power[i];
   }
 }
 

@@ -8,7 +8,7 @@
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
-#include "fourpop/sph/solid_body_rates.hpp"
+#include "fourpop/sph/sph_rates.hpp"
 
 namespace fourpop {
 

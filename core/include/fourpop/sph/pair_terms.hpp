@@ -65,7 +65,7 @@ template <class K>
 //   (∂v_a/∂x_b)_i = Σ_j (m_j/ρ_j)(v_j − v_i)_a ∂_b W_ij = Σ_j −(m_j/ρ_j) F (v_ij)_a (r_ij)_b,
 // with `volume_j` = m_j/ρ_j. Its trace is the continuity pair term (continuity_rate below).
 [[gnu::always_inline]] inline Tensor3 velocity_gradient_term(double volume_j, double gradient,
-                                                            PairVector dv, PairVector d) noexcept {
+                                                             PairVector dv, PairVector d) noexcept {
   const double s = -volume_j * gradient;  // v_ij = −(v_j − v_i) carries the sign
   return {{{s * dv.x * d.x, s * dv.x * d.y, s * dv.x * d.z},
            {s * dv.y * d.x, s * dv.y * d.y, s * dv.y * d.z},
@@ -80,8 +80,7 @@ template <class K>
 }
 
 // weight · (A_i + A_j)·r_ij for symmetric A: the shape of the stress and artificial-stress terms.
-[[gnu::always_inline]] inline PairVector symmetric_pair_product(double weight,
-                                                                SymmetricTensor3 a_i,
+[[gnu::always_inline]] inline PairVector symmetric_pair_product(double weight, SymmetricTensor3 a_i,
                                                                 SymmetricTensor3 a_j,
                                                                 PairVector d) noexcept {
   const double txx = a_i.xx + a_j.xx, tyy = a_i.yy + a_j.yy, tzz = a_i.zz + a_j.zz;
@@ -164,8 +163,7 @@ template <bool kExponentFour>
 //   (dv_i/dt)_R = Σ_j m_j f_ij^n (R_i + R_j)·∇_i W_ij = Σ_j m_j F f_ij^n (R_i + R_j)·r_ij,
 // `weight` = m_j F f_ij^n, R the particles' artificial stresses (particle_artificial_stress). A
 // pair with R_i = R_j = 0 (both compressed) adds exactly zero.
-[[gnu::always_inline]] inline PairVector artificial_stress_term(double weight,
-                                                                SymmetricTensor3 r_i,
+[[gnu::always_inline]] inline PairVector artificial_stress_term(double weight, SymmetricTensor3 r_i,
                                                                 SymmetricTensor3 r_j,
                                                                 PairVector d) noexcept {
   return symmetric_pair_product(weight, r_i, r_j, d);

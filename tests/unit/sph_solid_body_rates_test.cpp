@@ -1,8 +1,9 @@
 // The integrator's fast path (solid_body_rates on a Verlet list with a skin) against the
-// full-list reference functions (continuity_and_velocity_gradient, stress_rates_and_stress_terms,
-// momentum_equation), which state the equations of docs/model.md §4 directly: with and without the
-// Balsara switch, with prescribed particles, on a sheared, compressed and partly tensile state
-// so that every term (viscosity, artificial stress, Jaumann rotation) is active.
+// brute-force reference (tests/support/reference_sph_rates.hpp), which forms the same pair terms
+// (fourpop/sph/pair_terms.hpp) in the order of the equations of docs/model.md §4, on a full list:
+// with and without the Balsara switch, with prescribed particles, on a sheared, compressed and
+// partly tensile state so that every term (viscosity, artificial stress, Jaumann rotation) is
+// active.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,16 +12,16 @@
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
-#include "fourpop/sph/continuity_velocity_gradient.hpp"
-#include "fourpop/sph/momentum_equation.hpp"
-#include "fourpop/sph/pair_rates.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 #include "support/brute_force_neighbours.hpp"
+#include "support/reference_sph_rates.hpp"
 
 namespace fourpop {
 namespace {
 
 using testing::brute_force_neighbours;
+using testing::reference_solid_body_rates;
+using testing::ReferenceSphScratch;
 
 ParticleSet perturbed_sphere(const MaterialParameters& m) {
   ParticleSet p;
@@ -69,11 +70,9 @@ SphRates compare(bool balsara, ViscositySignalSpeed speed = ViscositySignalSpeed
   for (double h : p.smoothing_length) max_h = std::max(max_h, h);
 
   const NeighbourList full = brute_force_neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0);
-  SphWorkspace ref_work;
+  ReferenceSphScratch scratch;
   SphRates ref;
-  continuity_and_velocity_gradient(p, full, options, prescribed, 1, ref_work, ref);
-  stress_rates_and_stress_terms(p, m, options, prescribed, 1, ref_work, ref);
-  momentum_equation(p, full, options, prescribed, 1, ref_work, ref);
+  reference_solid_body_rates(p, m, full, 2.0, options, prescribed, scratch, ref);
 
   // A generous skin, so that many listed pairs lie beyond the support and must be skipped.
   const double skin = 0.5 * 2.0 * max_h;
@@ -119,17 +118,17 @@ SphRates compare(bool balsara, ViscositySignalSpeed speed = ViscositySignalSpeed
   return one_thread;
 }
 
-TEST(PairRates, VerletListWithASkinMatchesTheReference) {
+TEST(SolidBodyRates, VerletListWithASkinMatchesTheReference) {
   compare(false);
 }
 
-TEST(PairRates, VerletListWithASkinMatchesTheReferenceWithBalsara) {
+TEST(SolidBodyRates, VerletListWithASkinMatchesTheReferenceWithBalsara) {
   compare(true);
 }
 
 // The viscosity's signal speed (docs/model.md §4) reaches both paths alike, and changes only
 // the viscosity: bulk and plastic speeds are slower than c_l, so less power is removed.
-TEST(PairRates, EverySignalSpeedMatchesTheReferenceAndChangesOnlyTheViscosity) {
+TEST(SolidBodyRates, EverySignalSpeedMatchesTheReferenceAndChangesOnlyTheViscosity) {
   const SphRates longitudinal = compare(false);
   const SphRates bulk = compare(false, ViscositySignalSpeed::bulk);
   const SphRates plastic = compare(false, ViscositySignalSpeed::plastic);
