@@ -12,7 +12,8 @@
 // vectorises. Every pair quantity is symmetric in i and j (pair means, v_ij·r_ij, sums of the two
 // particles' tensors), so j's row forms exactly the opposite of i's pair vector and the pair
 // force is antisymmetric (docs/numerics.md, "One pair pass"). The order of each expression is the
-// order the golden data were computed in: reassociating one changes results at round-off.
+// one the integrator has always used: reassociating one changes its results at round-off, which
+// the golden test (tests/regression/sph_golden_collision_test.cpp) would show.
 #include <cmath>
 
 #include "fourpop/sph/tensor.hpp"
