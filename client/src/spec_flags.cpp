@@ -8,6 +8,7 @@
 #include "connection.hpp"
 #include "exit_codes.hpp"
 #include "fourpop/api/convert.hpp"
+#include "fourpop/scenario/collision_spec.hpp"
 #include "numbers.hpp"
 
 namespace fourpop::client {
@@ -114,8 +115,8 @@ v1::CollisionSpec build_spec(const SpecFlags& flags) {
   if (!flags.spec_file.empty()) {
     spec = api::spec_from_json(read_spec_file(flags.spec_file));
   } else {
-    spec.mutable_target()->set_filling_factor(kDefaultFillingFactor);
-    spec.mutable_projectile()->set_filling_factor(kDefaultFillingFactor);
+    spec.mutable_target()->set_filling_factor(kReferenceFillingFactor);
+    spec.mutable_projectile()->set_filling_factor(kReferenceFillingFactor);
     spec.set_lattice_spacing_m(kDefaultLatticeSpacing_m);
   }
   apply_spec_flags(flags, spec);

@@ -25,10 +25,9 @@ struct SpecFlags {
   std::vector<std::string> material_overrides;  // NAME=VALUE, value in the parameter's SI unit
 };
 
-// Without --spec, the base spec has the paper's reference filling factor (docs/model.md §1) for
-// both bodies and the default lattice spacing; radii, speed and end time must then come from flags.
-inline constexpr double kDefaultFillingFactor = 0.35;
-inline constexpr double kDefaultLatticeSpacing_m = 0.0026;
+// Without --spec, the base spec has the paper's reference filling factor for both bodies and the
+// default lattice spacing (the core's kReferenceFillingFactor and kDefaultLatticeSpacing_m,
+// fourpop/scenario/collision_spec.hpp); radii, speed and end time must then come from flags.
 
 // Spec files are small; larger input is refused before it is read.
 inline constexpr std::uint64_t kMaxSpecFileBytes = 1024 * 1024;

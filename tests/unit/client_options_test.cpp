@@ -12,6 +12,7 @@
 #include "cli.hpp"
 #include "connection.hpp"
 #include "exit_codes.hpp"
+#include "fourpop/scenario/collision_spec.hpp"
 #include "health_check.hpp"
 #include "query_flags.hpp"
 #include "spec_flags.hpp"
@@ -70,8 +71,8 @@ TEST(ClientSpecFlags, EveryFlagSetsItsField) {
 
 TEST(ClientSpecFlags, WithoutSpecFileFillingFactorsAndSpacingTakeTheReferenceDefaults) {
   const auto spec = spec_from_args({"--velocity", "1"});
-  EXPECT_EQ(spec.target().filling_factor(), kDefaultFillingFactor);
-  EXPECT_EQ(spec.projectile().filling_factor(), kDefaultFillingFactor);
+  EXPECT_EQ(spec.target().filling_factor(), kReferenceFillingFactor);
+  EXPECT_EQ(spec.projectile().filling_factor(), kReferenceFillingFactor);
   EXPECT_EQ(spec.lattice_spacing_m(), kDefaultLatticeSpacing_m);
   EXPECT_EQ(spec.velocity_mps(), 1.0);
   EXPECT_EQ(spec.target().radius_m(), 0.0);  // left for validation to refuse by name

@@ -11,6 +11,11 @@
 
 namespace fourpop {
 
+// The paper's reference filling factor of both bodies (docs/model.md §1), the CLI's default
+// without a spec file, and the default lattice spacing, the paper's Δx = 2.6 mm.
+inline constexpr double kReferenceFillingFactor = 0.35;
+inline constexpr double kDefaultLatticeSpacing_m = 0.0026;
+
 struct BodySpec {
   double radius_m = 0.0;                 // m
   double filling_factor = 0.0;           // φ, 1
@@ -110,9 +115,9 @@ struct SnapshotOptions {
 struct CollisionSpec {
   BodySpec target;
   BodySpec projectile;
-  double velocity_mps = 0.0;        // m/s
-  double impact_parameter_m = 0.0;  // m
-  double lattice_spacing_m = 0.0026;
+  double velocity_mps = 0.0;                            // m/s
+  double impact_parameter_m = 0.0;                      // m
+  double lattice_spacing_m = kDefaultLatticeSpacing_m;  // m
   // Maximum simulated time, s: the run ends at its first settled check, or here. Unset = auto,
   // default_end_time_cap_s (analysis/settling.hpp), which scales with geometry and speed.
   std::optional<double> end_time_s;
