@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/strict_json.hpp"
 #include "fourpop/error.hpp"
 #include "fourpop/material/material_parameters.hpp"

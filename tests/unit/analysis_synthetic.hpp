@@ -8,7 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "fourpop/simulation.hpp"
+#include "fourpop/geometry/vec3.hpp"
+#include "fourpop/run_result.hpp"
 
 namespace fourpop::testing {
 

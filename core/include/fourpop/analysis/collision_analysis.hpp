@@ -14,7 +14,7 @@
 #include "fourpop/analysis/guttler_classes.hpp"
 #include "fourpop/analysis/outcome.hpp"
 #include "fourpop/analysis/power_law_fit.hpp"
-#include "fourpop/simulation.hpp"
+#include "fourpop/run_result.hpp"
 
 namespace fourpop {
 

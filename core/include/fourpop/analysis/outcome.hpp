@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "fourpop/run_result.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
-#include "fourpop/simulation.hpp"
 
 namespace fourpop {
 

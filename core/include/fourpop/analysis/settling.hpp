@@ -1,8 +1,9 @@
 #pragma once
 // Settling detection (docs/model.md §8: an outcome is only an outcome once it has settled). Pure
 // logic on a particle set and the history of earlier checks, so it can be tested on synthetic
-// states; the run loop (core/src/simulation.cpp) calls it every `check_interval_s` of simulated
-// time.
+// states; the run loop's settling owner (core/src/run/settling_watch.cpp) calls it every
+// `check_interval_s` of simulated time. SettlingCriteria and NotSettledReason are records of the
+// run, declared with the other run records in fourpop/run_result.hpp.
 //
 // A check labels the fragments (the analysis's friends-of-friends), sorts them into the four
 // populations, and measures for every fragment above the resolution limit that holds material of
@@ -17,22 +18,11 @@
 #include <vector>
 
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/run_result.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
 
 namespace fourpop {
-
-struct SettlingCriteria {
-  double check_interval_s = 0;     // simulated time between checks, s
-  double window_s = 0;             // calm and unchanged over this long before "settled", s
-  double minimum_time_s = 0;       // no settled verdict before this simulated time, s
-  double mass_tolerance = 0.01;    // |Δm| of each population over the window / total mass, 1
-  double count_tolerance = 0.05;   // relative change of a population's fragment count, 1
-  std::uint64_t count_floor = 2;   // ... with this absolute allowance, count
-  double speed_tolerance_mps = 0;  // body-wise speed across a contact, closing speed, m/s
-  std::uint64_t resolution_particles = 2;  // fragments and body parts below this are ignored
-  double linking_length_m = 0;             // friends-of-friends linking length, m
-};
 
 // docs/model.md §3 moduli: c_l = sqrt((K + 4μ/3)/ρ) of a body at rest at its initial filling
 // factor.
@@ -80,16 +70,6 @@ enum class SettlingState : std::uint8_t {
   changing,     // calm, but the populations changed since the last check
   settling,     // calm and unchanged, window not yet complete
   settled,
-};
-
-// Why a run is not settled at a check (kept when the cap comes first).
-enum class NotSettledReason : std::uint8_t {
-  none,
-  in_contact_receding,    // still in contact but receding
-  in_contact_compacting,  // still in contact and approaching
-  fragments_approaching,  // separate fragments still closing on each other
-  partition_changing,     // the populations changed within the window
-  window_incomplete,      // calm and unchanged, but for less than the window
 };
 
 const char* settling_state_name(SettlingState s);         // "contact", ...

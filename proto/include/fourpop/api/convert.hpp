@@ -4,8 +4,8 @@
 #include <string>
 
 #include "fourpop/analysis/outcome.hpp"
+#include "fourpop/run_result.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
-#include "fourpop/simulation.hpp"
 #include "fourpop/v1/collision.pb.h"
 #include "fourpop/v1/service.pb.h"
 

@@ -1,0 +1,26 @@
+#include "progress_reporter.hpp"
+
+namespace fourpop {
+
+ProgressReporter::ProgressReporter(const ProgressCallback& progress, double end_time_s,
+                                   Clock::time_point start)
+    : progress_(progress), end_(end_time_s), last_report_(start) {}
+
+void ProgressReporter::report(Clock::time_point now, double time, std::uint64_t step,
+                              std::uint64_t particles, const std::string& settling) {
+  if (!progress_) return;
+  const double wall = std::chrono::duration<double>(now - last_report_).count();
+  if (wall > 0 && time > last_report_time_) recent_rate_ = (time - last_report_time_) / wall;
+  SimulationProgress p;
+  p.simulated_time_s = time;
+  p.end_time_s = end_;
+  p.step = step;
+  p.particles = particles;
+  p.eta_s = recent_rate_ > 0 ? (end_ - time) / recent_rate_ : 0;
+  p.settling = settling;
+  progress_(p);
+  last_report_ = now;
+  last_report_time_ = time;
+}
+
+}  // namespace fourpop

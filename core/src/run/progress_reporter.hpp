@@ -1,0 +1,40 @@
+#pragma once
+// The run's progress reports (SimulationProgress): one at the start, then one whenever half a
+// second of wall time has passed since the last, and one at the end, each with the time left to
+// the cap estimated from the simulated rate since the last report.
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "fourpop/run_result.hpp"
+
+namespace fourpop {
+
+class ProgressReporter {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr double kInterval_s = 0.5;  // wall time between reports
+
+  // No reports when `progress` is empty. `start` is the wall time of the loop's start.
+  ProgressReporter(const ProgressCallback& progress, double end_time_s, Clock::time_point start);
+
+  // Reports the state now.
+  void report(Clock::time_point now, double time, std::uint64_t step, std::uint64_t particles,
+              const std::string& settling);
+
+  // Reports when kInterval_s of wall time has passed since the last report.
+  void report_if_due(Clock::time_point now, double time, std::uint64_t step,
+                     std::uint64_t particles, const std::string& settling) {
+    if (std::chrono::duration<double>(now - last_report_).count() >= kInterval_s)
+      report(now, time, step, particles, settling);
+  }
+
+ private:
+  const ProgressCallback& progress_;
+  double end_;
+  Clock::time_point last_report_;
+  double last_report_time_ = 0;
+  double recent_rate_ = 0;  // simulated s per wall s
+};
+
+}  // namespace fourpop

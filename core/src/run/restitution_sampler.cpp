@@ -1,0 +1,70 @@
+#include "restitution_sampler.hpp"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "fourpop/analysis/contact_neck.hpp"
+
+namespace fourpop {
+
+double restitution(const ParticleSet& kept, const ParticleSet& removed, const Vec3& approach,
+                   double v0) {
+  double mass[2] = {0, 0};
+  Vec3 momentum[2] = {{0, 0, 0}, {0, 0, 0}};
+  for (const ParticleSet* set : {&kept, &removed})
+    for (std::size_t i = 0; i < set->size(); ++i) {
+      const int b = set->body[i] == std::uint8_t(BodyId::projectile) ? 1 : 0;
+      mass[b] += set->mass[i];
+      momentum[b][0] += set->mass[i] * set->vx[i];
+      momentum[b][1] += set->mass[i] * set->vy[i];
+      momentum[b][2] += set->mass[i] * set->vz[i];
+    }
+  double relative = 0;
+  for (int a = 0; a < 3; ++a)
+    relative += (momentum[1][a] / mass[1] - momentum[0][a] / mass[0]) * approach[a];
+  return -relative / v0;
+}
+
+RestitutionSampler::RestitutionSampler(const ParticleSet& initial,
+                                       const MaterialParameters& material, double velocity_mps,
+                                       double end_time_s, double support_factor, int threads)
+    : material_(material),
+      v0_(velocity_mps),
+      support_factor_(support_factor),
+      threads_(threads),
+      interval_(end_time_s / 200) {
+  const double e0 = restitution(initial, {}, {1, 0, 0}, 1.0);  // = −(V_p − V_t)·x̂
+  approach_ = {e0 > 0 ? -1.0 : 1.0, 0, 0};                     // docs/model.md §5: axis x
+}
+
+void RestitutionSampler::observe(double time, const ParticleSet& kept, const ParticleSet& removed,
+                                 SimulationDiagnostics& d) {
+  if (time < next_) return;
+  d.restitution_history.emplace_back(time, restitution(kept, removed, approach_, v0_));
+  d.contact_history.push_back(sample_contact(kept, material_, support_factor_, time, threads_));
+  next_ = time + interval_;
+}
+
+void RestitutionSampler::finish(const ParticleSet& kept, const ParticleSet& removed,
+                                SimulationDiagnostics& d) const {
+  d.restitution = restitution(kept, removed, approach_, v0_);
+  // Without any sample that had a neck, both neck extremes stay 0.
+  d.peak_stored_elastic_energy_j = d.stored_elastic_energy_j;
+  bool any_neck = false;
+  for (const ContactSample& c : d.contact_history) {
+    d.peak_stored_elastic_energy_j =
+        std::max(d.peak_stored_elastic_energy_j, c.stored_elastic_energy_j);
+    if (!c.neck_particles) continue;
+    d.neck_min_pressure_over_tensile_strength =
+        any_neck ? std::min(d.neck_min_pressure_over_tensile_strength,
+                            c.min_pressure_over_tensile_strength)
+                 : c.min_pressure_over_tensile_strength;
+    d.neck_max_tension_over_tensile_strength =
+        any_neck ? std::max(d.neck_max_tension_over_tensile_strength,
+                            c.max_tension_over_tensile_strength)
+                 : c.max_tension_over_tensile_strength;
+    any_neck = true;
+  }
+}
+
+}  // namespace fourpop
