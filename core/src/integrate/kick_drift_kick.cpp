@@ -67,89 +67,14 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   proposed_by_ = limit_.limiter;
 }
 
-double KickDriftKick::largest_displacement(const std::vector<double>& x0_,
-                                           const std::vector<double>& y0_,
-                                           const std::vector<double>& z0_) const {
-  // Pair separations change by d_i − d_j (d the displacement since x0), and
-  // |d_i − d_j| ≤ |d_i − c| + |d_j − c| for any common shift c, so 2 max |d_i − c| bounds how
-  // far any pair has moved. c = the centre of the displacements' bounding box, so a body
-  // translating as a whole (the projectile's approach) does not age a list by itself.
-  const std::size_t n = p_.size();
-  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
-  const double *x0 = x0_.data(), *y0 = y0_.data(), *z0 = z0_.data();
-  double lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY,
-         hz = -INFINITY;
-#pragma omp parallel for schedule(static) num_threads(team()) reduction(min           \
-                                                                        : lx, ly, lz) \
-    reduction(max                                                                     \
-              : hx, hy, hz)
-  for (std::size_t i = 0; i < n; ++i) {
-    lx = std::min(lx, x[i] - x0[i]), hx = std::max(hx, x[i] - x0[i]);
-    ly = std::min(ly, y[i] - y0[i]), hy = std::max(hy, y[i] - y0[i]);
-    lz = std::min(lz, z[i] - z0[i]), hz = std::max(hz, z[i] - z0[i]);
-  }
-  const double cx = 0.5 * (lx + hx), cy = 0.5 * (ly + hy), cz = 0.5 * (lz + hz);
-  double max_d2 = 0;
-#pragma omp parallel for schedule(static) num_threads(team()) reduction(max : max_d2)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x[i] - x0[i] - cx, dy = y[i] - y0[i] - cy, dz = z[i] - z0[i] - cz;
-    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
-  }
-  return std::sqrt(max_d2);
-}
-
 void KickDriftKick::evaluate_rates(SphRates& out) {
   auto start = Clock::now();
   const std::size_t n = p_.size();
-  if (n == 0) {
-    list_.offsets.assign(1, 0);
-    list_.neighbours.clear();
-    pruned_ = list_;
-  } else {
-    // docs/numerics.md, "Verlet list". Every pair now within 2h̄ was within 2h̄ + s at a moment
-    // when no pair had moved s since. The Verlet list (skin s) is valid while that holds since
-    // its build; the pruned list (skin s_p < s) while it holds since its prune, which itself
-    // needs the Verlet list valid with s − s_p to spare. Rounding of the shifted differences is
-    // ~1e-16 of the coordinates, far inside the margins the strict tests leave; a non-finite
-    // position fails them and rebuilds.
-    const bool have_list = list_valid_ && list_x_.size() == n;
-    const double since_build =
-        have_list ? 2 * largest_displacement(list_x_, list_y_, list_z_) : INFINITY;
-    const bool have_pruned = have_list && pruned_valid_ && pruned_x_.size() == n;
-    const bool pruned_outlived =
-        !have_pruned || !(2 * largest_displacement(pruned_x_, pruned_y_, pruned_z_) < pruned_skin_);
-    if (have_list && list_uses_ > 0) pair_drift_ = since_build / double(list_uses_);
-    // A new pruned list only where the recent drift lets it serve enough evaluations; else the
-    // pass runs on the Verlet list itself (a fast approach).
-    const bool prune_pays = pair_drift_ == 0 || pruned_skin_ > kPrunedListMinUses * pair_drift_;
-    if (!(since_build < skin_) ||
-        (pruned_outlived && prune_pays && !(since_build < skin_ - pruned_skin_))) {
-      const double support = support_factor_ * largest_smoothing_length(p_);
-      skin_ = kSkinFraction * support;
-      pruned_skin_ = kPrunedSkinFraction * support;
-      cells_.build(p_.x, p_.y, p_.z, support + skin_);
-      cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_,
-                        skin_);
-      list_x_ = p_.x, list_y_ = p_.y, list_z_ = p_.z;
-      list_valid_ = true;
-      list_uses_ = 0;
-      ++list_builds_;
-      pruned_valid_ = false;
-    }
-    ++list_uses_;
-    if ((!pruned_valid_ || pruned_outlived) && prune_pays) {
-      prune(list_, p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, pruned_skin_, team(),
-            pruned_);
-      pruned_x_ = p_.x, pruned_y_ = p_.y, pruned_z_ = p_.z;
-      pruned_valid_ = true;
-    } else if (pruned_outlived) {
-      pruned_valid_ = false;
-    }
-  }
+  const NeighbourList& pairs =
+      lists_.update(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team());
   times_.neighbours_s += seconds_since(start);
 
   start = Clock::now();
-  const NeighbourList& pairs = pruned_valid_ || n == 0 ? pruned_ : list_;
   solid_body_rates(p_, material_.parameters, pairs, support_factor_, sph_, options_.prescribed,
                    team(), work_, out);
   times_.forces_s += seconds_since(start);
@@ -162,14 +87,13 @@ void KickDriftKick::resort() {
   const auto start = Clock::now();
   const double max_h = largest_smoothing_length(p_);
   if (p_.size() == 0 || !(max_h > 0)) return;
-  cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
-  const auto order_span = cells_.spatial_order();
+  const auto order_span = lists_.spatial_order(p_.x, p_.y, p_.z, support_factor_ * max_h);
   reorder(std::vector<std::uint32_t>(order_span.begin(), order_span.end()));
   times_.neighbours_s += seconds_since(start);
 }
 
 void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
-  list_valid_ = pruned_valid_ = false;  // the lists hold indices
+  lists_.invalidate();  // the lists hold indices
   p_.permute(order);
   if (!rates_.ax.empty()) rates_.permute(order);  // none before the first evaluation
   if (!options_.prescribed.empty()) {

@@ -19,7 +19,7 @@
 
 #include "fourpop/integrate/time_step_limits.hpp"
 #include "fourpop/material/material_parameters.hpp"
-#include "fourpop/neighbour/cell_list.hpp"
+#include "fourpop/neighbour/verlet_lists.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
@@ -97,18 +97,6 @@ class KickDriftKick {
   // more than they gain, and on a busy machine (several jobs) OpenMP's spin-waiting at each
   // barrier dominated small runs completely.
   static constexpr std::size_t kSerialBelow = 6000;
-  // The Verlet skin as a fraction of the kernel support 2 max h: the neighbour list holds pairs
-  // within 2h̄ + skin and is rebuilt when some particle has moved skin/2 since the build (or the
-  // set was re-sorted). 0.1 lists ~1.4× the interacting pairs (the extra ones add nothing: r < 2h̄
-  // in the loops) and lets the list live ~25 steps at 1 m/s (docs/numerics.md, "Verlet list").
-  static constexpr double kSkinFraction = 0.1;
-  // The pruned list's skin, as the same fraction: the pair pass runs on the entries of the
-  // Verlet list within 2h̄ + this skin, refiltered when some particle has moved half of it since
-  // (docs/numerics.md, "Pruned list"). Fewer skin pairs per pass, at a filter over the Verlet
-  // list each time the pruned list expires: worth it only when a pruned list serves at least
-  // kPrunedListMinUses evaluations, as the particles' recent displacements predict.
-  static constexpr double kPrunedSkinFraction = 0.015;
-  static constexpr double kPrunedListMinUses = 3;
 
   KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                 const Numerics& numerics, StepperOptions options = {});
@@ -136,8 +124,9 @@ class KickDriftKick {
   int team() const noexcept { return p_.size() < kSerialBelow ? 1 : threads_; }
   // The full Verlet list of the last evaluation: row i holds every j that was within 2h̄ + skin
   // at its last build (test r < 2h̄ for the interacting pairs).
-  const NeighbourList& neighbour_list() const noexcept { return list_; }
-  std::uint64_t neighbour_list_builds() const noexcept { return list_builds_; }
+  // The Verlet list (pairs within 2h̄ + skin) of the last evaluation, and how often it was built.
+  const NeighbourList& neighbour_list() const noexcept { return lists_.verlet_list(); }
+  std::uint64_t neighbour_list_builds() const noexcept { return lists_.builds(); }
   const SphRates& rates() const noexcept { return rates_; }
   const std::vector<std::uint8_t>& prescribed() const noexcept { return options_.prescribed; }
 
@@ -147,8 +136,6 @@ class KickDriftKick {
  private:
   void evaluate_rates(SphRates& out);
   // The largest displacement since (x0, y0, z0), less the common shift of all particles.
-  double largest_displacement(const std::vector<double>& x0, const std::vector<double>& y0,
-                              const std::vector<double>& z0) const;
   void resort();
   // Copies the kSavedFields between the particles and saved_: into saved_ when `save` (the
   // step's start), back from it otherwise (a rejected step), on all threads.
@@ -168,20 +155,7 @@ class KickDriftKick {
   double support_factor_ = 2.0;
   double unit_self_weight_ = 0;  // W(0, 1) of the kernel: the density floor (sph/density_floor.hpp)
 
-  CellList cells_;
-  NeighbourList list_;
-  bool list_valid_ = false;
-  double skin_ = 0;
-  std::vector<double> list_x_, list_y_, list_z_;  // positions at the list's build
-  NeighbourList pruned_;  // the entries of list_ within 2h̄ + pruned_skin_ at the prune
-  bool pruned_valid_ = false;
-  double pruned_skin_ = 0;
-  // Evaluations since the Verlet list's build, and the largest pair displacement per evaluation
-  // over that list's life (m): what predicts a pruned list's life.
-  std::uint64_t list_uses_ = 0;
-  double pair_drift_ = 0;
-  std::vector<double> pruned_x_, pruned_y_, pruned_z_;  // positions at the prune
-  std::uint64_t list_builds_ = 0;
+  VerletLists lists_;  // builds, prunes and keeps the neighbour lists (neighbour/verlet_lists.hpp)
   SphWorkspace work_;
   SphRates rates_;  // at the start of the step
   SphRates trial_;  // at the predicted state
