@@ -1,7 +1,6 @@
 #include "fourpop/integrate/kick_drift_kick.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <thread>
@@ -11,6 +10,7 @@
 #include "fourpop/sph/density_floor.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
+#include "phase_timer.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -18,12 +18,6 @@
 
 namespace fourpop {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 double largest_smoothing_length(const ParticleSet& p) {
   double max_h = 0;
@@ -68,28 +62,28 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
 }
 
 void KickDriftKick::evaluate_rates(SphRates& out) {
-  auto start = Clock::now();
+  PhaseTimer neighbours(times_.neighbours_s);
   const std::size_t n = p_.size();
   const NeighbourList& pairs =
       lists_.update(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team());
-  times_.neighbours_s += seconds_since(start);
+  neighbours.stop();
 
-  start = Clock::now();
+  PhaseTimer forces(times_.forces_s);
   solid_body_rates(p_, material_.parameters, pairs, support_factor_, sph_, options_.prescribed,
                    team(), work_, out);
-  times_.forces_s += seconds_since(start);
+  forces.stop();
   times_.evaluations += 1;
   times_.particle_evaluations += n;
   times_.interactions += pairs.interactions();
 }
 
 void KickDriftKick::resort() {
-  const auto start = Clock::now();
+  PhaseTimer sorting(times_.neighbours_s);  // also on the early return
   const double max_h = largest_smoothing_length(p_);
   if (p_.size() == 0 || !(max_h > 0)) return;
   const auto order_span = lists_.spatial_order(p_.x, p_.y, p_.z, support_factor_ * max_h);
   reorder(std::vector<std::uint32_t>(order_span.begin(), order_span.end()));
-  times_.neighbours_s += seconds_since(start);
+  sorting.stop();
 }
 
 void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
@@ -124,14 +118,14 @@ double KickDriftKick::step(double max_dt) {
     resort();
   const std::size_t n = p_.size();
   const std::span<const std::uint8_t> fixed = options_.prescribed;
-  auto start = Clock::now();
+  PhaseTimer save(times_.integration_s);
   copy_start(true);
-  times_.integration_s += seconds_since(start);
+  save.stop();
   double dt = std::min(proposed_dt_, max_dt);
   TimeStepLimiter set_by = proposed_dt_ <= max_dt ? proposed_by_ : TimeStepLimiter::end;
   for (;;) {
     if (dt < numerics_.min_time_step_s && dt < max_dt) collapse(limit_, dt);
-    start = Clock::now();
+    PhaseTimer predict(times_.integration_s);
     const double half_dt2 = 0.5 * dt * dt;
     const SphRates& r = rates_;
     // One parallel region, one independent loop per field (nowait): a barrier per field cost a
@@ -161,32 +155,32 @@ double KickDriftKick::step(double max_dt) {
       }
       apply_density_floor(p_, unit_self_weight_, fixed);
     }
-    times_.integration_s += seconds_since(start);
-    start = Clock::now();
+    predict.stop();
+    PhaseTimer predicted_material(times_.material_s);
     update_pressure_and_yield(p_, material_, fixed, false, team(), &material_cache_);
-    times_.material_s += seconds_since(start);
+    predicted_material.stop();
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
-    start = Clock::now();
+    PhaseTimer limits(times_.integration_s);
     const TimeStepLimit trial_limit = time_step_limit(
         p_, trial_, material_.parameters, material_.compaction, numerics_, fixed, team());
-    times_.integration_s += seconds_since(start);
+    limits.stop();
     if (!(trial_limit.dt_s > 0)) {
       check_finite("predicted state");
       collapse(trial_limit, trial_limit.dt_s);
     }
     if (dt > kRejectionRatio * trial_limit.dt_s) {
       // The rates at the end of the step demand a smaller step: retry from the saved start.
-      start = Clock::now();
+      PhaseTimer retry(times_.integration_s);
       copy_start(false);
       ++rejected_;
       limit_ = trial_limit;
       dt = trial_limit.dt_s;
       set_by = trial_limit.limiter;
-      times_.integration_s += seconds_since(start);
+      retry.stop();
       continue;
     }
-    start = Clock::now();
+    PhaseTimer kick(times_.integration_s);
     const double half_dt = 0.5 * dt;
     const SphRates& t = trial_;
     // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
@@ -203,15 +197,15 @@ double KickDriftKick::step(double max_dt) {
       }
       apply_density_floor(p_, unit_self_weight_, fixed);
     }
-    times_.integration_s += seconds_since(start);
-    start = Clock::now();
+    kick.stop();
+    PhaseTimer commit(times_.material_s);
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
     const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
     update_pressure_and_yield(p_, material_, fixed, true, team(), &material_cache_, &step_start,
                               &channels_.material);
-    times_.material_s += seconds_since(start);
-    start = Clock::now();
+    commit.stop();
+    PhaseTimer finish(times_.integration_s);
     check_finite("accepted step");
     // The work of each force channel over the step, by the trapezoid rule (one pass, in
     // particle order).
@@ -234,7 +228,7 @@ double KickDriftKick::step(double max_dt) {
     const bool growth_capped = kGrowthFactor * dt < trial_limit.dt_s;
     proposed_dt_ = growth_capped ? kGrowthFactor * dt : trial_limit.dt_s;
     proposed_by_ = growth_capped ? TimeStepLimiter::growth : trial_limit.limiter;
-    times_.integration_s += seconds_since(start);
+    finish.stop();
     return dt;
   }
 }
