@@ -1,7 +1,6 @@
 #include "fourpop/integrate/kick_drift_kick.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <thread>
@@ -11,6 +10,7 @@
 #include "fourpop/sph/density_floor.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
+#include "phase_timer.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -18,12 +18,6 @@
 
 namespace fourpop {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 double largest_smoothing_length(const ParticleSet& p) {
   double max_h = 0;
@@ -67,109 +61,33 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   proposed_by_ = limit_.limiter;
 }
 
-double KickDriftKick::largest_displacement(const std::vector<double>& x0_,
-                                           const std::vector<double>& y0_,
-                                           const std::vector<double>& z0_) const {
-  // Pair separations change by d_i − d_j (d the displacement since x0), and
-  // |d_i − d_j| ≤ |d_i − c| + |d_j − c| for any common shift c, so 2 max |d_i − c| bounds how
-  // far any pair has moved. c = the centre of the displacements' bounding box, so a body
-  // translating as a whole (the projectile's approach) does not age a list by itself.
-  const std::size_t n = p_.size();
-  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
-  const double *x0 = x0_.data(), *y0 = y0_.data(), *z0 = z0_.data();
-  double lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY,
-         hz = -INFINITY;
-#pragma omp parallel for schedule(static) num_threads(team()) reduction(min           \
-                                                                        : lx, ly, lz) \
-    reduction(max                                                                     \
-              : hx, hy, hz)
-  for (std::size_t i = 0; i < n; ++i) {
-    lx = std::min(lx, x[i] - x0[i]), hx = std::max(hx, x[i] - x0[i]);
-    ly = std::min(ly, y[i] - y0[i]), hy = std::max(hy, y[i] - y0[i]);
-    lz = std::min(lz, z[i] - z0[i]), hz = std::max(hz, z[i] - z0[i]);
-  }
-  const double cx = 0.5 * (lx + hx), cy = 0.5 * (ly + hy), cz = 0.5 * (lz + hz);
-  double max_d2 = 0;
-#pragma omp parallel for schedule(static) num_threads(team()) reduction(max : max_d2)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x[i] - x0[i] - cx, dy = y[i] - y0[i] - cy, dz = z[i] - z0[i] - cz;
-    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
-  }
-  return std::sqrt(max_d2);
-}
-
 void KickDriftKick::evaluate_rates(SphRates& out) {
-  auto start = Clock::now();
+  PhaseTimer neighbours(times_.neighbours_s);
   const std::size_t n = p_.size();
-  if (n == 0) {
-    list_.offsets.assign(1, 0);
-    list_.neighbours.clear();
-    pruned_ = list_;
-  } else {
-    // docs/numerics.md, "Verlet list". Every pair now within 2h̄ was within 2h̄ + s at a moment
-    // when no pair had moved s since. The Verlet list (skin s) is valid while that holds since
-    // its build; the pruned list (skin s_p < s) while it holds since its prune, which itself
-    // needs the Verlet list valid with s − s_p to spare. Rounding of the shifted differences is
-    // ~1e-16 of the coordinates, far inside the margins the strict tests leave; a non-finite
-    // position fails them and rebuilds.
-    const bool have_list = list_valid_ && list_x_.size() == n;
-    const double since_build =
-        have_list ? 2 * largest_displacement(list_x_, list_y_, list_z_) : INFINITY;
-    const bool have_pruned = have_list && pruned_valid_ && pruned_x_.size() == n;
-    const bool pruned_outlived =
-        !have_pruned || !(2 * largest_displacement(pruned_x_, pruned_y_, pruned_z_) < pruned_skin_);
-    if (have_list && list_uses_ > 0) pair_drift_ = since_build / double(list_uses_);
-    // A new pruned list only where the recent drift lets it serve enough evaluations; else the
-    // pass runs on the Verlet list itself (a fast approach).
-    const bool prune_pays = pair_drift_ == 0 || pruned_skin_ > kPrunedListMinUses * pair_drift_;
-    if (!(since_build < skin_) ||
-        (pruned_outlived && prune_pays && !(since_build < skin_ - pruned_skin_))) {
-      const double support = support_factor_ * largest_smoothing_length(p_);
-      skin_ = kSkinFraction * support;
-      pruned_skin_ = kPrunedSkinFraction * support;
-      cells_.build(p_.x, p_.y, p_.z, support + skin_);
-      cells_.neighbours(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team(), list_,
-                        skin_);
-      list_x_ = p_.x, list_y_ = p_.y, list_z_ = p_.z;
-      list_valid_ = true;
-      list_uses_ = 0;
-      ++list_builds_;
-      pruned_valid_ = false;
-    }
-    ++list_uses_;
-    if ((!pruned_valid_ || pruned_outlived) && prune_pays) {
-      prune(list_, p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, pruned_skin_, team(),
-            pruned_);
-      pruned_x_ = p_.x, pruned_y_ = p_.y, pruned_z_ = p_.z;
-      pruned_valid_ = true;
-    } else if (pruned_outlived) {
-      pruned_valid_ = false;
-    }
-  }
-  times_.neighbours_s += seconds_since(start);
+  const NeighbourList& pairs =
+      lists_.update(p_.x, p_.y, p_.z, p_.smoothing_length, support_factor_, team());
+  neighbours.stop();
 
-  start = Clock::now();
-  const NeighbourList& pairs = pruned_valid_ || n == 0 ? pruned_ : list_;
+  PhaseTimer forces(times_.forces_s);
   solid_body_rates(p_, material_.parameters, pairs, support_factor_, sph_, options_.prescribed,
                    team(), work_, out);
-  times_.forces_s += seconds_since(start);
+  forces.stop();
   times_.evaluations += 1;
   times_.particle_evaluations += n;
   times_.interactions += pairs.interactions();
 }
 
 void KickDriftKick::resort() {
-  const auto start = Clock::now();
+  PhaseTimer sorting(times_.neighbours_s);  // also on the early return
   const double max_h = largest_smoothing_length(p_);
   if (p_.size() == 0 || !(max_h > 0)) return;
-  cells_.build(p_.x, p_.y, p_.z, support_factor_ * max_h);
-  const auto order_span = cells_.spatial_order();
+  const auto order_span = lists_.spatial_order(p_.x, p_.y, p_.z, support_factor_ * max_h);
   reorder(std::vector<std::uint32_t>(order_span.begin(), order_span.end()));
-  times_.neighbours_s += seconds_since(start);
+  sorting.stop();
 }
 
 void KickDriftKick::reorder(const std::vector<std::uint32_t>& order) {
-  list_valid_ = pruned_valid_ = false;  // the lists hold indices
+  lists_.invalidate();  // the lists hold indices
   p_.permute(order);
   if (!rates_.ax.empty()) rates_.permute(order);  // none before the first evaluation
   if (!options_.prescribed.empty()) {
@@ -200,14 +118,14 @@ double KickDriftKick::step(double max_dt) {
     resort();
   const std::size_t n = p_.size();
   const std::span<const std::uint8_t> fixed = options_.prescribed;
-  auto start = Clock::now();
+  PhaseTimer save(times_.integration_s);
   copy_start(true);
-  times_.integration_s += seconds_since(start);
+  save.stop();
   double dt = std::min(proposed_dt_, max_dt);
   TimeStepLimiter set_by = proposed_dt_ <= max_dt ? proposed_by_ : TimeStepLimiter::end;
   for (;;) {
     if (dt < numerics_.min_time_step_s && dt < max_dt) collapse(limit_, dt);
-    start = Clock::now();
+    PhaseTimer predict(times_.integration_s);
     const double half_dt2 = 0.5 * dt * dt;
     const SphRates& r = rates_;
     // One parallel region, one independent loop per field (nowait): a barrier per field cost a
@@ -237,32 +155,32 @@ double KickDriftKick::step(double max_dt) {
       }
       apply_density_floor(p_, unit_self_weight_, fixed);
     }
-    times_.integration_s += seconds_since(start);
-    start = Clock::now();
+    predict.stop();
+    PhaseTimer predicted_material(times_.material_s);
     update_pressure_and_yield(p_, material_, fixed, false, team(), &material_cache_);
-    times_.material_s += seconds_since(start);
+    predicted_material.stop();
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
-    start = Clock::now();
+    PhaseTimer limits(times_.integration_s);
     const TimeStepLimit trial_limit = time_step_limit(
         p_, trial_, material_.parameters, material_.compaction, numerics_, fixed, team());
-    times_.integration_s += seconds_since(start);
+    limits.stop();
     if (!(trial_limit.dt_s > 0)) {
       check_finite("predicted state");
       collapse(trial_limit, trial_limit.dt_s);
     }
     if (dt > kRejectionRatio * trial_limit.dt_s) {
       // The rates at the end of the step demand a smaller step: retry from the saved start.
-      start = Clock::now();
+      PhaseTimer retry(times_.integration_s);
       copy_start(false);
       ++rejected_;
       limit_ = trial_limit;
       dt = trial_limit.dt_s;
       set_by = trial_limit.limiter;
-      times_.integration_s += seconds_since(start);
+      retry.stop();
       continue;
     }
-    start = Clock::now();
+    PhaseTimer kick(times_.integration_s);
     const double half_dt = 0.5 * dt;
     const SphRates& t = trial_;
     // Second kick: (v, ρ, S)₁ = (v, ρ, S)₀ + dt/2 (rate₀ + rate*).
@@ -279,15 +197,15 @@ double KickDriftKick::step(double max_dt) {
       }
       apply_density_floor(p_, unit_self_weight_, fixed);
     }
-    times_.integration_s += seconds_since(start);
-    start = Clock::now();
+    kick.stop();
+    PhaseTimer commit(times_.material_s);
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
     const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
     update_pressure_and_yield(p_, material_, fixed, true, team(), &material_cache_, &step_start,
                               &channels_.material);
-    times_.material_s += seconds_since(start);
-    start = Clock::now();
+    commit.stop();
+    PhaseTimer finish(times_.integration_s);
     check_finite("accepted step");
     // The work of each force channel over the step, by the trapezoid rule (one pass, in
     // particle order).
@@ -310,7 +228,7 @@ double KickDriftKick::step(double max_dt) {
     const bool growth_capped = kGrowthFactor * dt < trial_limit.dt_s;
     proposed_dt_ = growth_capped ? kGrowthFactor * dt : trial_limit.dt_s;
     proposed_by_ = growth_capped ? TimeStepLimiter::growth : trial_limit.limiter;
-    times_.integration_s += seconds_since(start);
+    finish.stop();
     return dt;
   }
 }
