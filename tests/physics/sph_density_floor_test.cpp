@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "fourpop/integrate/kick_drift_kick.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
@@ -39,6 +40,11 @@ TEST(DensityFloor, ADispersingCloudOfFailedDustThinsNoFurtherThanTheFloor) {
   n.threads = 1;
   KickDriftKick stepper(p, m, n);
   const double w0 = kernel_unit_self_weight(n.kernel);
+  // The cubic spline's W(0, h) = 1/(π h³) (docs/model.md §4, its 3D normalisation), so the floor
+  // of a particle of mass ρ0 Δx³ at h = 1.2 Δx is ρ0 / (1.728 π) = 0.1842 ρ0; to round-off.
+  EXPECT_NEAR(w0, 1.0 / std::numbers::pi, 1e-15);
+  EXPECT_NEAR(density_floor(0.35 * 2000.0 * dx * dx * dx, 1.2 * dx, w0) / (0.35 * 2000.0),
+              1.0 / (1.728 * std::numbers::pi), 1e-12);
   const double end = 0.02;
   double lowest_ratio = 1e300;  // min over steps and particles of ρ / (m W(0, h))
   while (stepper.time() < end) {
