@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "fourpop/integrate/kick_drift_kick.hpp"
+#include "fourpop/sph/kernel_gradient_correction.hpp"
 
 namespace fourpop {
 namespace {
@@ -64,6 +65,12 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
                                        ? "R = 0 for particles failing in tension (p at T(φ))"
                                        : "on every particle in tension")
                             : "off"},
+      {"kernel_gradient_correction",
+       n.kernel_gradient_correction
+           ? "∇v_i · B_i⁻¹, B_i = Σ_j (m_j/ρ_j)(x_j − x_i) ⊗ ∇_i W_ij (identity where det B_i < " +
+                 number(kMinMomentDeterminant) +
+                 "), in continuity, the stress rate and the Balsara factor; momentum uncorrected"
+           : "off"},
       {"stress_rate", "Hooke + Jaumann, dS/dt = 2μ(ε̇ − tr ε̇/3) + ΩS − SΩ, Ω = ½(∇v − ∇vᵀ)"},
       {"moduli", "K(φ) and μ(φ) at the particle's current φ = ρ/ρ_s for stress rate and c_l"},
       {"von_mises",

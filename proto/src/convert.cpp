@@ -50,6 +50,8 @@ Numerics from_proto(const v1::Numerics& n) {
     out.tensile_correction_scope = tensile_correction_scope_from_name(n.tensile_correction_scope());
   if (n.has_tensile_epsilon()) out.tensile_epsilon = n.tensile_epsilon();
   if (n.has_tensile_exponent()) out.tensile_exponent = n.tensile_exponent();
+  if (n.has_kernel_gradient_correction())
+    out.kernel_gradient_correction = n.kernel_gradient_correction();
   if (n.has_courant_factor()) out.courant_factor = n.courant_factor();
   if (n.has_removal_radius_m()) out.removal_radius_m = n.removal_radius_m();
   if (n.has_linking_length_factor()) out.linking_length_factor = n.linking_length_factor();
@@ -87,6 +89,7 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_tensile_correction_scope(tensile_correction_scope_name(n.tensile_correction_scope));
   out->set_tensile_epsilon(n.tensile_epsilon);
   out->set_tensile_exponent(n.tensile_exponent);
+  out->set_kernel_gradient_correction(n.kernel_gradient_correction);
   out->set_courant_factor(n.courant_factor);
   out->set_removal_radius_m(n.removal_radius_m);
   out->set_linking_length_factor(n.linking_length_factor);

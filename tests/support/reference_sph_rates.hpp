@@ -18,6 +18,7 @@
 #include "fourpop/neighbour/neighbour_list.hpp"
 #include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
+#include "fourpop/sph/kernel_gradient_correction.hpp"
 #include "fourpop/sph/pair_terms.hpp"
 #include "fourpop/sph/particle_terms.hpp"
 #include "fourpop/sph/particles.hpp"
@@ -80,10 +81,12 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
     w.spacing[i] = std::cbrt(p.mass[i] / rho);
   }
 
-  // Loop 1: the velocity gradient and continuity, and f_ij^n per entry.
+  // Loop 1: the velocity gradient (times L_i = B_i⁻¹ with the kernel-gradient correction) and
+  // continuity, and f_ij^n per entry.
   for (std::size_t i = 0; i < n; ++i) {
     if (is_prescribed(i)) continue;
     Tensor3 g;
+    SymmetricTensor3 moment;
     for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
       const std::uint32_t j = list.neighbours[k];
       const PairVector d{p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
@@ -91,6 +94,9 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
       const PairKernel kernel = pair_kernel<K>(pair_dot(d, d), p.smoothing_length[i],
                                                p.smoothing_length[j], half_support);
       add(g, velocity_gradient_term(p.mass[j] / p.density[j], kernel.gradient, dv, d));
+      const SymmetricTensor3 b = kernel_moment_term(p.mass[j] / p.density[j], kernel.gradient, d);
+      moment.xx += b.xx, moment.yy += b.yy, moment.zz += b.zz;
+      moment.xy += b.xy, moment.xz += b.xz, moment.yz += b.yz;
       if (tensile) {
         const double ratio = artificial_stress_ratio<K>(
             kernel.q, pair_mean(w.spacing[i], w.spacing[j]), kernel.inv_h);
@@ -99,6 +105,8 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
                                   : artificial_stress_power<false>(ratio, options.tensile_exponent);
       }
     }
+    if (options.kernel_gradient_correction)
+      g = corrected_velocity_gradient(g, kernel_gradient_correction(moment));
     w.velocity_gradient[i] = g;
     out.density_rate[i] = continuity_rate(p.density[i], g);
   }

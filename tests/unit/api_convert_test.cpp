@@ -50,7 +50,7 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
           "velocity_mps": 5, "impact_parameter_m": 0.02, "end_time_s": 0.1,
           "material": {"overrides": {"bulk_modulus_rbd_pa": 5000}},
           "numerics": {"smoothing_length_factor": 1.3, "tensile_correction": false,
-                       "tensile_correction_scope": "all"}})");
+                       "tensile_correction_scope": "all", "kernel_gradient_correction": true}})");
   const CollisionSpec spec = api::from_proto(message);
   EXPECT_DOUBLE_EQ(spec.target.angular_velocity_radps[2], 2.5);
   EXPECT_DOUBLE_EQ(spec.lattice_spacing_m, 0.0026);  // absent -> docs/model.md §5 default
@@ -71,9 +71,12 @@ TEST(ApiContract, DomainMappingKeepsEveryValueAndResolvesDefaults) {
     EXPECT_NE(std::string(e.what()).find("elastic, all"), std::string::npos) << e.what();
   }
   EXPECT_DOUBLE_EQ(spec.numerics.courant_factor, Numerics{}.courant_factor);
+  EXPECT_TRUE(spec.numerics.kernel_gradient_correction);
+  EXPECT_FALSE(api::from_proto(v1::CollisionSpec{}).numerics.kernel_gradient_correction);
 
   const v1::CollisionSpec resolved = api::to_proto(spec);
   EXPECT_TRUE(resolved.numerics().has_courant_factor());
+  EXPECT_TRUE(resolved.numerics().kernel_gradient_correction());
   EXPECT_EQ(api::from_proto(resolved).numerics.smoothing_length_factor, 1.3);
   EXPECT_EQ(api::canonical_spec_json(api::from_proto(resolved)), api::canonical_spec_json(spec));
 }

@@ -58,7 +58,8 @@ void expect_close(const std::vector<double>& fast, const std::vector<double>& re
   EXPECT_GT(scale, 0) << name << " is identically zero: the comparison would not test it";
 }
 
-SphRates compare(bool balsara, ViscositySignalSpeed speed = ViscositySignalSpeed::longitudinal) {
+SphRates compare(bool balsara, ViscositySignalSpeed speed = ViscositySignalSpeed::longitudinal,
+                 bool kernel_gradient_correction = false) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
   const ParticleSet p = perturbed_sphere(m);
   std::vector<std::uint8_t> prescribed(p.size(), 0);
@@ -66,6 +67,7 @@ SphRates compare(bool balsara, ViscositySignalSpeed speed = ViscositySignalSpeed
   SphOptions options;
   options.balsara_switch = balsara;
   options.viscosity_signal_speed = speed;
+  options.kernel_gradient_correction = kernel_gradient_correction;
   double max_h = 0;
   for (double h : p.smoothing_length) max_h = std::max(max_h, h);
 
@@ -124,6 +126,19 @@ TEST(SolidBodyRates, VerletListWithASkinMatchesTheReference) {
 
 TEST(SolidBodyRates, VerletListWithASkinMatchesTheReferenceWithBalsara) {
   compare(true);
+}
+
+// The kernel-gradient correction (fourpop/sph/kernel_gradient_correction.hpp) reaches both
+// paths alike; it changes ∇v (continuity, dS/dt) and, through the Balsara factor, the viscosity,
+// not the stress part of the momentum equation.
+TEST(SolidBodyRates, TheKernelGradientCorrectionMatchesTheReference) {
+  const SphRates plain = compare(true);
+  const SphRates corrected = compare(true, ViscositySignalSpeed::longitudinal, true);
+  double changed = 0;
+  for (std::size_t i = 0; i < plain.density_rate.size(); ++i)
+    changed = std::max(changed, std::abs(corrected.density_rate[i] - plain.density_rate[i]) /
+                                    (std::abs(plain.density_rate[i]) + 1e-30));
+  EXPECT_GT(changed, 0.05) << "the correction did not change continuity at the surface";
 }
 
 // The viscosity's signal speed (docs/model.md §4) reaches both paths alike, and changes only

@@ -18,6 +18,7 @@
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
+#include "fourpop/sph/kernel_gradient_correction.hpp"
 #include "fourpop/sph/pair_terms.hpp"
 #include "fourpop/sph/particle_terms.hpp"
 
@@ -338,11 +339,19 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
       run_pass<K, Pass::gradient_and_momentum>(input, threads);
   });
 
-  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4).
+  // The kernel-gradient correction L_i, one more pass over the pairs (positions, h, m/ρ only).
+  const bool corrected = options.kernel_gradient_correction;
+  if (corrected)
+    kernel_gradient_corrections(p, list, options.kernel, support_factor, threads, w.correction);
+
+  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4), from
+  // ∇v, or ∇v · L_i with the correction.
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const bool fixed = is_prescribed(i);
-    const Tensor3 g = fixed ? Tensor3{} : w.sums[i].g;
+    const Tensor3 g = fixed       ? Tensor3{}
+                      : corrected ? corrected_velocity_gradient(w.sums[i].g, w.correction[i])
+                                  : w.sums[i].g;
     if (fixed) {
       rates.density_rate[i] = 0;
       rates.sxx_rate[i] = rates.syy_rate[i] = rates.sxy_rate[i] = rates.sxz_rate[i] =

@@ -13,6 +13,7 @@ SphOptions SphOptions::from(const Numerics& n) {
   o.tensile_epsilon = n.tensile_epsilon;
   o.tensile_exponent = n.tensile_exponent;
   o.tensile_scope = n.tensile_correction_scope;
+  o.kernel_gradient_correction = n.kernel_gradient_correction;
   return o;
 }
 

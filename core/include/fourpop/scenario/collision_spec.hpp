@@ -76,6 +76,9 @@ struct Numerics {
   double tensile_epsilon = 0.25;   // 1
   double tensile_exponent = 4.0;   // 1
   TensileCorrectionScope tensile_correction_scope = TensileCorrectionScope::elastic;
+  // Kernel-gradient correction of ∇v and continuity (fourpop/sph/kernel_gradient_correction.hpp,
+  // docs/model.md §4): ∇v_i · B_i⁻¹, exact for linear velocity fields at surfaces and contacts.
+  bool kernel_gradient_correction = false;
   double courant_factor = 0.3;         // 1
   double removal_radius_m = 20.0;      // m
   double linking_length_factor = 2.0;  // friends-of-friends linking length / h, 1

@@ -73,6 +73,18 @@ template <class K>
            {s * dv.z * d.x, s * dv.z * d.y, s * dv.z * d.z}}};
 }
 
+// The kernel-gradient correction's moment of a pair, docs/model.md §4 (Randles & Libersky 1996;
+// Bonet & Lok 1999):
+//   B_i = Σ_j (m_j/ρ_j) (x_j − x_i) ⊗ ∇_i W_ij = Σ_j −(m_j/ρ_j) F r_ij ⊗ r_ij,
+// symmetric, about I inside a body. With L_i = B_i⁻¹ (kernel_gradient_correction.hpp) the
+// corrected ∇v_i = (Σ_j velocity_gradient_term) · L_i is exact for a linear velocity field, at
+// a free surface or a contact too, where the uncorrected sum misses the absent neighbours.
+[[gnu::always_inline]] inline SymmetricTensor3 kernel_moment_term(double volume_j, double gradient,
+                                                                  PairVector d) noexcept {
+  const double s = -volume_j * gradient;
+  return {s * d.x * d.x, s * d.y * d.y, s * d.z * d.z, s * d.x * d.y, s * d.x * d.z, s * d.y * d.z};
+}
+
 // Continuity, docs/model.md §4: dρ_i/dt = ρ_i Σ_j (m_j/ρ_j) v_ij·∇_i W_ij = −ρ_i tr(∇v)_i, the
 // trace of the summed velocity-gradient terms (never a kernel sum).
 [[gnu::always_inline]] constexpr double continuity_rate(double density,

@@ -33,12 +33,14 @@ struct alignas(32) PairSums {
 
 // The intermediates of solid_body_rates, kept between calls to avoid reallocation: the gathered
 // records (n particles, then a sentinel), the Balsara factors f_i (only with the switch on), the
-// row sums, and the shear modulus at the current φ.
+// row sums, the shear modulus at the current φ, and the kernel-gradient corrections L_i (only
+// with numerics.kernel_gradient_correction on).
 struct SphWorkspace {
   std::vector<PairInput> gathered;
   std::vector<double> balsara;
   std::vector<PairSums> sums;
   std::vector<double> shear_modulus;
+  std::vector<SymmetricTensor3> correction;
 };
 
 // The integrator's path: all of SphRates from the state, on a FULL list (row i holds every

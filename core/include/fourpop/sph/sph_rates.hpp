@@ -22,6 +22,7 @@ struct SphOptions {
   double tensile_epsilon = 0.25;
   double tensile_exponent = 4.0;
   TensileCorrectionScope tensile_scope = TensileCorrectionScope::elastic;
+  bool kernel_gradient_correction = false;  // fourpop/sph/kernel_gradient_correction.hpp
   static SphOptions from(const Numerics& numerics);
 };
 

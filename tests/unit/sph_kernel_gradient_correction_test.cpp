@@ -1,0 +1,79 @@
+// The kernel-gradient correction (fourpop/sph/kernel_gradient_correction.hpp, docs/model.md §4):
+// L = B⁻¹ inverts the moment, falls back to I where the moment is near singular, and makes the
+// velocity gradient of a linear field exact at every particle of a lattice sphere, its surface
+// included, where the uncorrected sum is tens of per cent off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/scenario/collision_bodies.hpp"
+#include "fourpop/sph/kernel_gradient_correction.hpp"
+#include "fourpop/sph/solid_body_rates.hpp"
+#include "support/brute_force_neighbours.hpp"
+
+namespace fourpop {
+namespace {
+
+TEST(KernelGradientCorrection, InvertsTheMomentAndFallsBackToIdentityWhenNearlySingular) {
+  const SymmetricTensor3 b{0.7, 0.9, 0.5, 0.1, -0.05, 0.08};
+  const SymmetricTensor3 l = kernel_gradient_correction(b);
+  const double bm[3][3] = {{b.xx, b.xy, b.xz}, {b.xy, b.yy, b.yz}, {b.xz, b.yz, b.zz}};
+  const double lm[3][3] = {{l.xx, l.xy, l.xz}, {l.xy, l.yy, l.yz}, {l.xz, l.yz, l.zz}};
+  for (int a = 0; a < 3; ++a)
+    for (int c = 0; c < 3; ++c) {
+      double product = 0;
+      for (int k = 0; k < 3; ++k) product += bm[a][k] * lm[k][c];
+      EXPECT_NEAR(product, a == c ? 1.0 : 0.0, 1e-14);
+    }
+  // A moment of neighbours on one line (rank 1, det 0) is not inverted.
+  const SymmetricTensor3 line = kernel_gradient_correction({0.144, 0, 0, 0, 0, 0});
+  EXPECT_EQ(line.xx, 1.0);
+  EXPECT_EQ(line.yy, 1.0);
+  EXPECT_EQ(line.xy, 0.0);
+}
+
+// v = A x on a lattice sphere with jittered positions: with the correction ∇v_i = A to
+// round-off at every particle (a lattice sphere's corners have det B ≈ 0.025, above the
+// threshold); without it the surface particles miss the absent half of their kernel.
+TEST(KernelGradientCorrection, MakesTheGradientOfALinearFieldExactAtTheSurface) {
+  const MaterialParameters m = material_preset(kDefaultMaterialPreset);
+  ParticleSet p;
+  const double dx = 0.002;
+  append_body(p, lattice_sphere(0.012, dx, {0, 0, 0}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.35, dx,
+              1.2 * dx, BodyId::target, m);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double a[3][3] = {{-30, 50, 4}, {7, -30, 11}, {-3, 9, 20}};  // 1/s
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] += 0.1 * dx * u(rng), p.y[i] += 0.1 * dx * u(rng), p.z[i] += 0.1 * dx * u(rng);
+    p.vx[i] = a[0][0] * p.x[i] + a[0][1] * p.y[i] + a[0][2] * p.z[i];
+    p.vy[i] = a[1][0] * p.x[i] + a[1][1] * p.y[i] + a[1][2] * p.z[i];
+    p.vz[i] = a[2][0] * p.x[i] + a[2][1] * p.y[i] + a[2][2] * p.z[i];
+  }
+  const NeighbourList list =
+      testing::brute_force_neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0);
+  const double trace = a[0][0] + a[1][1] + a[2][2];
+  double worst_corrected = 0, worst_plain = 0;
+  for (bool corrected : {false, true}) {
+    SphOptions options;
+    options.kernel_gradient_correction = corrected;
+    SphWorkspace work;
+    SphRates rates;
+    solid_body_rates(p, m, list, 2.0, options, {}, 1, work, rates);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      // Continuity is −ρ tr ∇v: its error is the trace's.
+      const double error = std::abs(rates.density_rate[i] / (-p.density[i]) - trace);
+      double& worst = corrected ? worst_corrected : worst_plain;
+      worst = std::max(worst, error / std::abs(trace));
+    }
+  }
+  // Exact for a linear field at every particle (one left uncorrected would be a surface
+  // particle tens of per cent off): what remains is the round-off of ~60 summed terms.
+  EXPECT_LT(worst_corrected, 1e-10);
+  EXPECT_GT(worst_plain, 0.2);
+}
+
+}  // namespace
+}  // namespace fourpop
