@@ -38,11 +38,6 @@ struct ReferenceSphScratch {
 
 namespace reference_detail {
 
-inline void add(Tensor3& sum, const Tensor3& term) {
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) sum.t[a][b] += term.t[a][b];
-}
-
 inline void add(PairVector& sum, const PairVector& term) {
   sum.x += term.x, sum.y += term.y, sum.z += term.z;
 }
@@ -93,10 +88,8 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
       const PairVector dv{p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]};
       const PairKernel kernel = pair_kernel<K>(pair_dot(d, d), p.smoothing_length[i],
                                                p.smoothing_length[j], half_support);
-      add(g, velocity_gradient_term(p.mass[j] / p.density[j], kernel.gradient, dv, d));
-      const SymmetricTensor3 b = kernel_moment_term(p.mass[j] / p.density[j], kernel.gradient, d);
-      moment.xx += b.xx, moment.yy += b.yy, moment.zz += b.zz;
-      moment.xy += b.xy, moment.xz += b.xz, moment.yz += b.yz;
+      g += velocity_gradient_term(p.mass[j] / p.density[j], kernel.gradient, dv, d);
+      moment += kernel_moment_term(p.mass[j] / p.density[j], kernel.gradient, d);
       if (tensile) {
         const double ratio = artificial_stress_ratio<K>(
             kernel.q, pair_mean(w.spacing[i], w.spacing[j]), kernel.inv_h);
@@ -121,10 +114,8 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
     out.sxz_rate[i] = ds.xz, out.syz_rate[i] = ds.yz;
     if (is_prescribed(i)) out.density_rate[i] = 0;
     if (options.balsara_switch) {
-      const double cx = g.t[2][1] - g.t[1][2], cy = g.t[0][2] - g.t[2][0];
-      const double cz = g.t[1][0] - g.t[0][1];
-      w.balsara[i] = balsara_factor(g.trace(), std::sqrt(cx * cx + cy * cy + cz * cz),
-                                    out.sound_speed[i], p.smoothing_length[i]);
+      w.balsara[i] = balsara_factor(g.trace(), std::sqrt(g.curl_squared()), out.sound_speed[i],
+                                    p.smoothing_length[i]);
     }
   }
 

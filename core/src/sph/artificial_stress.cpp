@@ -10,13 +10,7 @@ namespace {
 
 // (σ − a I)(σ − b I) = σ² − (a + b) σ + a b I: a polynomial in σ, so symmetric.
 SymmetricTensor3 product_of_shifts(const SymmetricTensor3& s, double a, double b) {
-  const double sum = a + b, prod = a * b;
-  return {s.xx * s.xx + s.xy * s.xy + s.xz * s.xz - sum * s.xx + prod,
-          s.xy * s.xy + s.yy * s.yy + s.yz * s.yz - sum * s.yy + prod,
-          s.xz * s.xz + s.yz * s.yz + s.zz * s.zz - sum * s.zz + prod,
-          s.xx * s.xy + s.xy * s.yy + s.xz * s.yz - sum * s.xy,
-          s.xx * s.xz + s.xy * s.yz + s.xz * s.zz - sum * s.xz,
-          s.xy * s.xz + s.yy * s.yz + s.yz * s.zz - sum * s.yz};
+  return (s.squared() - s * (a + b)).shifted(-a * b);
 }
 
 // The roots of the Chebyshev cubic 4c³ − 3c = r, |r| <= 1, largest first. The principal
@@ -61,25 +55,19 @@ SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, do
   const double m = std::max({std::abs(s.xx), std::abs(s.yy), std::abs(s.zz), std::abs(s.xy),
                              std::abs(s.xz), std::abs(s.yz)});
   const double minor2 = s.xx * s.yy - s.xy * s.xy;
-  const double det = s.xx * (s.yy * s.zz - s.yz * s.yz) - s.xy * (s.xy * s.zz - s.yz * s.xz) +
-                     s.xz * (s.xy * s.yz - s.yy * s.xz);
+  const double det = s.determinant();
   const double margin2 = 1e-10 * m * m, margin3 = margin2 * m;
   if (minor2 > margin2) {
     if (s.xx < 0 && det < -margin3) return {};
     if (s.xx > 0 && det > margin3) return s * scale;
   }
   const double mean = s.trace() / 3;
-  const double dxx = s.xx - mean, dyy = s.yy - mean, dzz = s.zz - mean;
-  const double off = s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
-  const double p2 = (dxx * dxx + dyy * dyy + dzz * dzz + 2 * off) / 6;
-  if (!(p2 > 0))
-    return mean > 0 ? SymmetricTensor3{scale * mean, scale * mean, scale * mean, 0, 0, 0}
-                    : SymmetricTensor3{};
+  const SymmetricTensor3 deviator = s.shifted(mean);
+  const double p2 = deviator.contract(deviator) / 6;
+  if (!(p2 > 0)) return mean > 0 ? SymmetricTensor3::identity(scale * mean) : SymmetricTensor3{};
   const double p = std::sqrt(p2);
   // det(σ − mean I) / (2 p³), in [−1, 1] up to round-off.
-  const double det_deviator = dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) +
-                              s.xz * (s.xy * s.yz - dyy * s.xz);
-  const double r = std::clamp(det_deviator / (2 * p2 * p), -1.0, 1.0);
+  const double r = std::clamp(deviator.determinant() / (2 * p2 * p), -1.0, 1.0);
   const std::array<double, 3> c = chebyshev_roots(r);
   const double s1 = mean + 2 * p * c[0];  // σ_1 ≥ σ_2 ≥ σ_3
   const double s3 = mean + 2 * p * c[2];
@@ -91,10 +79,7 @@ SymmetricTensor3 artificial_stress(const SymmetricTensor3& s, double density, do
     return product_of_shifts(s, s2, s3) * weight;
   }
   const double weight = s3 / ((s3 - s1) * (s3 - s2));
-  const SymmetricTensor3 p3 = product_of_shifts(s, s1, s2);
-  return SymmetricTensor3{s.xx - weight * p3.xx, s.yy - weight * p3.yy, s.zz - weight * p3.zz,
-                          s.xy - weight * p3.xy, s.xz - weight * p3.xz, s.yz - weight * p3.yz} *
-         scale;
+  return (s - product_of_shifts(s, s1, s2) * weight) * scale;
 }
 
 }  // namespace fourpop

@@ -344,8 +344,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
   if (corrected)
     kernel_gradient_corrections(p, list, options.kernel, support_factor, threads, w.correction);
 
-  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4), from
-  // ∇v, or ∇v · L_i with the correction.
+    // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4), from
+    // ∇v, or ∇v · L_i with the correction.
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const bool fixed = is_prescribed(i);
@@ -365,10 +365,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     }
     if (f.balsara) {
       // ∇·v = tr g, |∇×v| from the antisymmetric part of g[a][b] = ∂v_a/∂x_b.
-      const double cx = g.t[2][1] - g.t[1][2], cy = g.t[0][2] - g.t[2][0];
-      const double cz = g.t[1][0] - g.t[0][1];
-      w.balsara[i] = balsara_factor(g.trace(), std::sqrt(cx * cx + cy * cy + cz * cz),
-                                    rates.sound_speed[i], p.smoothing_length[i]);
+      w.balsara[i] = balsara_factor(g.trace(), std::sqrt(g.curl_squared()), rates.sound_speed[i],
+                                    p.smoothing_length[i]);
     }
   }
 

@@ -12,30 +12,19 @@ namespace fourpop {
 // (Equal to the index form S_αγ R_βγ + S_βγ R_αγ with R = Ω.) The rotation term makes a stress
 // carried by a rigid rotation v = ω × r co-rotate: S(t) = Q S0 Qᵀ with dQ/dt = Ω Q.
 // `velocity_gradient` holds ∂v_a/∂x_b as t[a][b]; the result is trace-free up to round-off.
+// ΩS − SΩ = ΩS + (ΩS)ᵀ, since (ΩS)ᵀ = SΩᵀ = −SΩ: the rotation term is symmetric.
 constexpr SymmetricTensor3 jaumann_stress_rate(const Tensor3& velocity_gradient,
                                                const SymmetricTensor3& s,
                                                double shear_modulus) noexcept {
-  const auto& g = velocity_gradient.t;
-  const double S[3][3] = {{s.xx, s.xy, s.xz}, {s.xy, s.yy, s.yz}, {s.xz, s.yz, s.zz}};
-  double W[3][3] = {};
-  double E[3][3] = {};
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) {
-      E[a][b] = 0.5 * (g[a][b] + g[b][a]);
-      W[a][b] = 0.5 * (g[a][b] - g[b][a]);
-    }
-  const double third_trace = (E[0][0] + E[1][1] + E[2][2]) / 3.0;
-  auto rate = [&](int a, int b) {
-    double rotation = 0;
-    for (int c = 0; c < 3; ++c) rotation += W[a][c] * S[c][b] - S[a][c] * W[c][b];
-    return 2.0 * shear_modulus * (E[a][b] - (a == b ? third_trace : 0.0)) + rotation;
-  };
-  return {rate(0, 0), rate(1, 1), rate(2, 2), rate(0, 1), rate(0, 2), rate(1, 2)};
+  const SymmetricTensor3 strain_rate = velocity_gradient.symmetric_part();
+  const SymmetricTensor3 deviatoric = strain_rate.shifted(strain_rate.trace() / 3.0);
+  return deviatoric * (2.0 * shear_modulus) +
+         symmetrised(velocity_gradient.antisymmetric_part() * s);
 }
 
 // J2 = ½ S_αβ S_αβ (Benz & Asphaug 1994; the paper writes S_αβ S_αβ, docs/model.md §3 fixes ½).
 constexpr double second_invariant(const SymmetricTensor3& s) noexcept {
-  return 0.5 * (s.xx * s.xx + s.yy * s.yy + s.zz * s.zz) + s.xy * s.xy + s.xz * s.xz + s.yz * s.yz;
+  return 0.5 * s.contract(s);
 }
 
 // The largest eigenvalue of a traceless symmetric S (Pa), by the trigonometric form of its
@@ -44,8 +33,7 @@ constexpr double second_invariant(const SymmetricTensor3& s) noexcept {
 inline double largest_deviator_eigenvalue(const SymmetricTensor3& s) noexcept {
   const double j2 = second_invariant(s);
   if (!(j2 > 0)) return 0.0;
-  const double j3 = s.xx * (s.yy * s.zz - s.yz * s.yz) - s.xy * (s.xy * s.zz - s.yz * s.xz) +
-                    s.xz * (s.xy * s.yz - s.yy * s.xz);
+  const double j3 = s.determinant();
   const double c = std::clamp(1.5 * std::sqrt(3.0) * j3 / (j2 * std::sqrt(j2)), -1.0, 1.0);
   return 2.0 * std::sqrt(j2 / 3.0) * std::cos(std::acos(c) / 3.0);
 }

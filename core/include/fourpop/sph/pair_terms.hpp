@@ -96,11 +96,10 @@ template <class K>
 [[gnu::always_inline]] inline PairVector symmetric_pair_product(double weight, SymmetricTensor3 a_i,
                                                                 SymmetricTensor3 a_j,
                                                                 PairVector d) noexcept {
-  const double txx = a_i.xx + a_j.xx, tyy = a_i.yy + a_j.yy, tzz = a_i.zz + a_j.zz;
-  const double txy = a_i.xy + a_j.xy, txz = a_i.xz + a_j.xz, tyz = a_i.yz + a_j.yz;
-  return {weight * (txx * d.x + txy * d.y + txz * d.z),
-          weight * (txy * d.x + tyy * d.y + tyz * d.z),
-          weight * (txz * d.x + tyz * d.y + tzz * d.z)};
+  const SymmetricTensor3 t = a_i + a_j;
+  return {weight * (t.xx * d.x + t.xy * d.y + t.xz * d.z),
+          weight * (t.xy * d.x + t.yy * d.y + t.yz * d.z),
+          weight * (t.xz * d.x + t.yz * d.y + t.zz * d.z)};
 }
 
 // The stress part of the momentum equation, docs/model.md §4:
