@@ -43,7 +43,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       ->check(decimal_number())
       ->check(timeout_seconds());
   app.add_option("--format", context.format_name, "output format")
-      ->check(CLI::IsMember({"table", "json", "jsonl", "csv"}));
+      ->check(CLI::IsMember({"table", "json", "jsonl", "csv", kCoagFormat}));
 
   std::vector<Command> commands{add_submit_command(app, context), add_sweep_command(app, context),
                                 add_status_command(app, context), add_watch_command(app, context),

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <variant>
 
+#include "fourpop/api/coag_columns.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/api/outcome_columns.hpp"
 
@@ -160,6 +161,19 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
   }
 }
 
+namespace {
+
+// A cell as CSV text: numbers as the shortest exact decimal, flags true/false, empty as empty.
+std::string csv_cell(const api::CellValue& value) {
+  if (const auto* number = std::get_if<double>(&value)) return exact(*number);
+  if (const auto* n = std::get_if<std::int64_t>(&value)) return std::to_string(*n);
+  if (const auto* flag = std::get_if<bool>(&value)) return *flag ? "true" : "false";
+  if (const auto* text = std::get_if<std::string>(&value)) return *text;
+  return "";  // empty: e.g. end_time_s when the cap is automatic
+}
+
+}  // namespace
+
 std::vector<std::string> outcome_csv_header() {
   std::vector<std::string> header;
   for (const api::OutcomeColumn& column : api::outcome_columns())
@@ -170,19 +184,20 @@ std::vector<std::string> outcome_csv_header() {
 std::vector<std::string> outcome_csv_row(const v1::Outcome& o) {
   std::vector<std::string> row;
   for (const api::OutcomeColumn& column : api::outcome_columns()) {
-    if (column.csv_name.empty()) continue;
-    const api::CellValue value = column.get(o);
-    if (const auto* number = std::get_if<double>(&value))
-      row.push_back(exact(*number));
-    else if (const auto* n = std::get_if<std::int64_t>(&value))
-      row.push_back(std::to_string(*n));
-    else if (const auto* flag = std::get_if<bool>(&value))
-      row.push_back(*flag ? "true" : "false");
-    else if (const auto* text = std::get_if<std::string>(&value))
-      row.push_back(*text);
-    else
-      row.emplace_back();  // empty: e.g. end_time_s when the cap is automatic
+    if (!column.csv_name.empty()) row.push_back(csv_cell(column.get(o)));
   }
+  return row;
+}
+
+std::vector<std::string> coag_csv_header() {
+  std::vector<std::string> header;
+  for (const api::CoagColumn& column : api::coag_columns()) header.push_back(column.name);
+  return header;
+}
+
+std::vector<std::string> coag_csv_row(const v1::Outcome& o) {
+  std::vector<std::string> row;
+  for (const api::CoagColumn& column : api::coag_columns()) row.push_back(csv_cell(column.get(o)));
   return row;
 }
 

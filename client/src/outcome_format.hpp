@@ -24,6 +24,11 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& outcome);
 std::vector<std::string> outcome_csv_header();
 std::vector<std::string> outcome_csv_row(const v1::Outcome& outcome);
 
+// The coagulation table (fourpop/api/coag_columns.hpp, docs/analysis.md): its header and one
+// outcome's row, cells formatted as in outcome_csv_row.
+std::vector<std::string> coag_csv_header();
+std::vector<std::string> coag_csv_row(const v1::Outcome& outcome);
+
 // Protobuf JSON (snake_case names) without a trailing newline; pretty = indented.
 std::string json_text(const google::protobuf::Message& message, bool pretty);
 

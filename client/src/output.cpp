@@ -14,6 +14,10 @@ Format parse_format(const std::string& name) {
   if (name == "json") return Format::json;
   if (name == "jsonl") return Format::jsonl;
   if (name == "csv") return Format::csv;
+  if (name == kCoagFormat)
+    throw CommandError(ExitCode::usage,
+                       "--format coag is written only by `fourpop export` (the coagulation "
+                       "table, docs/analysis.md)");
   throw CommandError(ExitCode::usage,
                      "unknown format '" + name + "' (allowed: table, json, jsonl, csv)");
 }

@@ -8,7 +8,12 @@ namespace fourpop::client {
 
 enum class Format { table, json, jsonl, csv };
 
-// "table", "json", "jsonl", "csv"; throws CommandError(usage) otherwise.
+// The coagulation table's --format name: only `fourpop export` writes it, so it is not a Format
+// every command prints (commands/export.cpp reads it from Context::format_name).
+inline constexpr const char* kCoagFormat = "coag";
+
+// "table", "json", "jsonl", "csv"; throws CommandError(usage) otherwise ("coag" included,
+// naming the command that writes it).
 Format parse_format(const std::string& name);
 const char* format_name(Format format);
 

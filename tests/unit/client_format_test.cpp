@@ -2,10 +2,12 @@
 // read back exactly, JSON field names, progress bars.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "fourpop/api/coag_columns.hpp"
 #include "job_format.hpp"
 #include "outcome_format.hpp"
 #include "output.hpp"
@@ -211,6 +213,82 @@ TEST(ClientFormat, TextTableAlignsUtf8Headers) {
   std::ostringstream out;
   table.print(out);
   EXPECT_EQ(out.str(), "name       φ\na       0.35\nlonger     1\n");
+}
+
+}  // namespace
+}  // namespace fourpop::client
+
+namespace fourpop::client {
+namespace {
+
+// The coagulation table (fourpop/api/coag_columns.hpp): fractions of the total initial mass, the
+// populations' φ, the fit, the growth m1/m_t, each reading back exactly; an absent population
+// has an empty φ and an invalid fit empty κ and μ_pw; only settled outcomes belong in it.
+TEST(ClientFormat, CoagulationRowHoldsFractionsAndReadsBackExactly) {
+  v1::Outcome o = synthetic_outcome();
+  o.mutable_initial()->set_target_mass_kg(2.938);
+  o.mutable_initial()->set_projectile_mass_kg(0.637);
+  o.mutable_provenance()->set_code_version("0.1.0+abc1234");
+  o.set_settled(true);
+  const auto header = coag_csv_header();
+  const auto row = coag_csv_row(o);
+  ASSERT_EQ(header.size(), row.size());
+  auto cell = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return row[i];
+    ADD_FAILURE() << "no column " << name;
+    return std::string();
+  };
+  const double total = 2.938 + 0.637;
+  EXPECT_EQ(cell("catalogue_id"), "job-7");
+  EXPECT_EQ(cell("code_version"), "0.1.0+abc1234");
+  EXPECT_EQ(std::stod(cell("target_mass_kg")), 2.938);
+  EXPECT_EQ(std::stod(cell("projectile_radius_m")), 0.06);
+  EXPECT_EQ(std::stod(cell("velocity_mps")), 17.5);
+  EXPECT_EQ(std::stod(cell("largest_mass_fraction")), 2.93 / total);
+  EXPECT_EQ(std::stod(cell("second_mass_fraction")), (0.1 + 0.2) / total);
+  EXPECT_EQ(std::stod(cell("power_law_mass_fraction")), 0.21 / total);
+  EXPECT_EQ(std::stod(cell("sub_resolution_mass_fraction")), 0.012 / total);
+  EXPECT_EQ(std::stod(cell("largest_filling_factor")), 0.41);
+  EXPECT_EQ(std::stod(cell("power_law_kappa")), 1.0 / 3.0);
+  EXPECT_EQ(std::stod(cell("power_law_mu")), 0.2);
+  EXPECT_EQ(std::stod(cell("largest_growth")), 2.93 / 2.938);
+  EXPECT_EQ(cell("broad_class"), "FRAGMENTATION");
+  EXPECT_TRUE(api::in_coag_table(o));
+
+  o.mutable_second()->Clear();
+  o.mutable_power_law_fit()->set_valid(false);
+  const auto sparse = coag_csv_row(o);
+  auto sparse_cell = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return sparse[i];
+    return std::string("missing");
+  };
+  EXPECT_EQ(sparse_cell("second_mass_fraction"), "0");
+  EXPECT_EQ(sparse_cell("second_filling_factor"), "");
+  EXPECT_EQ(sparse_cell("power_law_kappa"), "");
+  EXPECT_EQ(sparse_cell("power_law_mu"), "");
+  o.set_settled(false);
+  EXPECT_FALSE(api::in_coag_table(o));
+}
+
+// Every column of the coagulation table is documented, by name, in docs/analysis.md's table, and
+// that table names no column the code does not write.
+TEST(ClientFormat, EveryCoagulationColumnIsDocumented) {
+  std::ifstream file(std::string(FOURPOP_SOURCE_DIR) + "/docs/analysis.md");
+  ASSERT_TRUE(file) << "docs/analysis.md not found";
+  std::string line;
+  bool in_section = false;
+  std::vector<std::string> documented;
+  while (std::getline(file, line)) {
+    if (line.rfind("## ", 0) == 0) in_section = line.find("The coagulation table") != line.npos;
+    // Rows of the section's column table: "| `name` | unit | meaning |".
+    if (in_section && line.rfind("| `", 0) == 0) {
+      const std::size_t end = line.find('`', 3);
+      documented.push_back(line.substr(3, end - 3));
+    }
+  }
+  EXPECT_EQ(documented, coag_csv_header());
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
-// fourpop export: every matching outcome record, all pages, as CSV rows or JSON lines.
+// fourpop export: every matching outcome record, all pages, as CSV rows or JSON lines, or the
+// settled ones as the coagulation table (fourpop/api/coag_columns.hpp).
 #include <memory>
 #include <mutex>
 
 #include "commands/commands.hpp"
 #include "export_file.hpp"
+#include "fourpop/api/coag_columns.hpp"
 #include "interrupts.hpp"
 #include "numbers.hpp"
 #include "outcome_format.hpp"
@@ -21,8 +23,9 @@ Command add_export_command(CLI::App& parent, Context& context) {
   CLI::App* command = parent.add_subcommand(
       "export",
       "Write every matching outcome record (all pages): --format csv (default; one "
-      "flat row per outcome) or jsonl (the whole protobuf JSON record per line, "
-      "fragments included)");
+      "flat row per outcome), jsonl (the whole protobuf JSON record per line, "
+      "fragments included) or coag (one row per settled outcome: inputs, mass fractions, "
+      "filling factors, power law and growth, for coagulation codes; docs/analysis.md)");
   add_query_flags(*command, options->query);
   command->add_option(
       "--output,-o", options->output,
@@ -34,9 +37,10 @@ Command add_export_command(CLI::App& parent, Context& context) {
       ->check(CLI::Range(1, 1000));
 
   return {command, [options, &context]() -> int {
-            const Format format = context.format(Format::csv);
+            const bool coag = context.format_name == kCoagFormat;
+            const Format format = coag ? Format::csv : context.format(Format::csv);
             if (format != Format::csv && format != Format::jsonl)
-              throw CommandError(ExitCode::usage, "export writes --format csv or jsonl");
+              throw CommandError(ExitCode::usage, "export writes --format csv, jsonl or coag");
             v1::QueryCatalogueRequest request = build_query(options->query);
             request.set_page_size(options->page_size);
             request.set_include_fragments(format == Format::jsonl);
@@ -59,8 +63,11 @@ Command add_export_command(CLI::App& parent, Context& context) {
               in_flight->interrupted = true;
               if (in_flight->call) in_flight->call->TryCancel();
             });
-            std::size_t written = 0;
-            if (format == Format::csv) write_csv_row(out, outcome_csv_header());
+            std::size_t written = 0, unsettled = 0;
+            if (coag)
+              write_csv_row(out, coag_csv_header());
+            else if (format == Format::csv)
+              write_csv_row(out, outcome_csv_header());
             do {
               auto call = connection.context();
               {
@@ -81,7 +88,13 @@ Command add_export_command(CLI::App& parent, Context& context) {
               connection.check(status, "querying the catalogue");
               for (const auto& entry : response.entries()) {
                 if (!entry.has_outcome()) continue;
-                if (format == Format::csv)
+                if (coag && !api::in_coag_table(entry.outcome())) {
+                  ++unsettled;
+                  continue;
+                }
+                if (coag)
+                  write_csv_row(out, coag_csv_row(entry.outcome()));
+                else if (format == Format::csv)
                   write_csv_row(out, outcome_csv_row(entry.outcome()));
                 else
                   out << json_text(entry.outcome(), false) << '\n';
@@ -90,8 +103,11 @@ Command add_export_command(CLI::App& parent, Context& context) {
               request.set_page_token(response.next_page_token());
             } while (!request.page_token().empty());
             file.commit();
-            context.streams.err << "fourpop: exported " << written << " outcome records"
-                                << file.destination() << '\n';
+            context.streams.err << "fourpop: exported " << written << " outcome records";
+            if (coag)
+              context.streams.err << " (" << unsettled
+                                  << " unsettled left out of the coagulation table)";
+            context.streams.err << file.destination() << '\n';
             return 0;
           }};
 }
