@@ -49,8 +49,9 @@ CollisionSpec paper_geometry(std::uint32_t threads) {
   return s;
 }
 
-void BM_PaperGeometryStep(benchmark::State& state) {
-  const CollisionSpec spec = paper_geometry(std::uint32_t(state.range(0)));
+void paper_geometry_step(benchmark::State& state, bool kernel_gradient_correction) {
+  CollisionSpec spec = paper_geometry(std::uint32_t(state.range(0)));
+  spec.numerics.kernel_gradient_correction = kernel_gradient_correction;
   const MaterialParameters material = material_preset(spec.material.preset);
   CollisionBodies bodies = make_collision_bodies(spec, material);
   KickDriftKick stepper(bodies.particles, material, spec.numerics);
@@ -111,6 +112,15 @@ void BM_PaperGeometrySimulate(benchmark::State& state) {
   state.counters["s_integration"] = d.integration_time_s;
 }
 
+void BM_PaperGeometryStep(benchmark::State& state) {
+  paper_geometry_step(state, false);
+}
+
+// The same with the kernel-gradient correction (numerics.kernel_gradient_correction): its cost.
+void BM_PaperGeometryStepCorrected(benchmark::State& state) {
+  paper_geometry_step(state, true);
+}
+
 // The paper's resolution (Δx = 2.6 mm, ≈ 290,000 particles, 2 threads) from the set-up (the
 // closest pairs already interact), a few steps: memory per particle and peak resident memory
 // (docs/deploy.md sizing), and the step time at full size. Run alone with
@@ -145,6 +155,11 @@ BENCHMARK(BM_PaperGeometrySimulate)->Arg(2)->Unit(benchmark::kSecond)->Iteration
 BENCHMARK(BM_PaperGeometryStep)
     ->Arg(1)
     ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20)
+    ->UseRealTime();
+BENCHMARK(BM_PaperGeometryStepCorrected)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20)
     ->UseRealTime();
