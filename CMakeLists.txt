@@ -28,6 +28,10 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# Cairo draws the report's figures (client/src/report/figure.cpp), its text through fontconfig
+# and FreeType. Debian ships a pkg-config file for it, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 if(FOURPOP_WITH_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()

@@ -8,7 +8,7 @@ add_library(fourpop::client ALIAS fourpop_client)
 target_include_directories(fourpop_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fourpop_client
   PUBLIC fourpop::api fourpop::core gRPC::grpc++ CLI11::CLI11 spdlog::spdlog
-  PRIVATE fourpop_warnings)
+  PRIVATE fourpop_warnings PkgConfig::CAIRO)
 
 add_executable(fourpop src/main.cpp)
 target_link_libraries(fourpop PRIVATE fourpop::client fourpop_warnings)

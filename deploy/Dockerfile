@@ -22,7 +22,9 @@ FROM debian:12-slim AS runtime
 # NEEDED); apt brings their own dependencies.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
+      fonts-dejavu-core \
       libabsl20220623 \
+      libcairo2 \
       libfmt9 \
       libgcc-s1 \
       libgomp1 \

@@ -8,7 +8,7 @@ packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libsqlite3-dev sqlite3 libspdlog-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libhdf5-dev libpng-dev
+  libhdf5-dev libpng-dev libcairo2-dev fonts-dejavu-core
   yamllint python3-yaml shellcheck openssl systemd clang-format jq
 )
 # Optional: clang-14 with libFuzzer for scripts/fuzz.sh (the test suite does not need it).

@@ -6,7 +6,7 @@ include(GoogleTest)
 # The CLI's tests link fourpop::client (and so fourpop::api), not the server: only a test that
 # runs daemon code in-process links fourpop::server (the fuzz properties query a real
 # catalogue; the outcome column test checks the catalogue and the CSV export against one table).
-set(fourpop_test_links_api unit/api_convert_test unit/api_bearer_token_test
+set(fourpop_test_links_api unit/api_convert_test unit/api_bearer_token_test unit/api_predict_test
   integration/server_deploy_test)
 set(fourpop_test_links_server
   integration/server_api_test integration/server_daemon_process_test
@@ -18,8 +18,10 @@ set(fourpop_test_links_server
 set(fourpop_test_links_client
   integration/client_cli_test integration/client_daemon_test integration/client_tls_test
   unit/client_format_test unit/client_fuzz_properties_test unit/client_input_hardening_test
-  unit/client_options_test unit/server_outcome_columns_test)
+  unit/client_options_test unit/client_report_test unit/server_outcome_columns_test)
 set(fourpop_test_links_eigen unit/sph_jaumann_rotation_test)
+# The report's test reads its PNG figures back with Cairo.
+set(fourpop_test_links_cairo unit/client_report_test)
 
 # fourpop::test_support: what the tests share, included as "support/...": temporary directories,
 # processes (free ports, commands run through the shell or exec'd, a background daemon always
@@ -54,6 +56,9 @@ function(fourpop_add_test_dir label)
     endif()
     if("${label}/${name}" IN_LIST fourpop_test_links_eigen)
       target_link_libraries(${target} PRIVATE Eigen3::Eigen)
+    endif()
+    if("${label}/${name}" IN_LIST fourpop_test_links_cairo)
+      target_link_libraries(${target} PRIVATE PkgConfig::CAIRO)
     endif()
     target_link_libraries(${target} PRIVATE fourpop::test_support GTest::gtest GTest::gtest_main
                           GTest::gmock fourpop_warnings)

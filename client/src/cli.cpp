@@ -45,13 +45,15 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--format", context.format_name, "output format")
       ->check(CLI::IsMember({"table", "json", "jsonl", "csv", kCoagFormat}));
 
-  std::vector<Command> commands{add_submit_command(app, context), add_sweep_command(app, context),
-                                add_status_command(app, context), add_watch_command(app, context),
-                                add_cancel_command(app, context), add_list_command(app, context),
-                                add_show_command(app, context),   add_query_command(app, context),
-                                add_export_command(app, context), add_health_command(app, context),
-                                add_run_command(app, context),    add_render_command(app, context),
-                                add_analyse_command(app, context)};
+  std::vector<Command> commands{
+      add_submit_command(app, context),  add_sweep_command(app, context),
+      add_status_command(app, context),  add_watch_command(app, context),
+      add_cancel_command(app, context),  add_list_command(app, context),
+      add_show_command(app, context),    add_query_command(app, context),
+      add_export_command(app, context),  add_health_command(app, context),
+      add_run_command(app, context),     add_render_command(app, context),
+      add_analyse_command(app, context), add_predict_command(app, context),
+      add_report_command(app, context)};
 
   try {
     app.parse(argc, argv);

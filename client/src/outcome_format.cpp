@@ -164,7 +164,7 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
 namespace {
 
 // A cell as CSV text: numbers as the shortest exact decimal, flags true/false, empty as empty.
-std::string csv_cell(const api::CellValue& value) {
+std::string cell_text(const api::CellValue& value) {
   if (const auto* number = std::get_if<double>(&value)) return exact(*number);
   if (const auto* n = std::get_if<std::int64_t>(&value)) return std::to_string(*n);
   if (const auto* flag = std::get_if<bool>(&value)) return *flag ? "true" : "false";
@@ -184,7 +184,7 @@ std::vector<std::string> outcome_csv_header() {
 std::vector<std::string> outcome_csv_row(const v1::Outcome& o) {
   std::vector<std::string> row;
   for (const api::OutcomeColumn& column : api::outcome_columns()) {
-    if (!column.csv_name.empty()) row.push_back(csv_cell(column.get(o)));
+    if (!column.csv_name.empty()) row.push_back(cell_text(column.get(o)));
   }
   return row;
 }
@@ -197,7 +197,7 @@ std::vector<std::string> coag_csv_header() {
 
 std::vector<std::string> coag_csv_row(const v1::Outcome& o) {
   std::vector<std::string> row;
-  for (const api::CoagColumn& column : api::coag_columns()) row.push_back(csv_cell(column.get(o)));
+  for (const api::CoagColumn& column : api::coag_columns()) row.push_back(cell_text(column.get(o)));
   return row;
 }
 

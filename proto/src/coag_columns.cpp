@@ -57,7 +57,8 @@ std::vector<CoagColumn> make_columns() {
                [](const v1::Outcome& o) -> CellValue { return o.spec().impact_parameter_m(); }});
   c.push_back({"lattice_spacing_m", "m",
                [](const v1::Outcome& o) -> CellValue { return o.spec().lattice_spacing_m(); }});
-  // The four populations.
+  // The four populations, the fit and the growth: the outcome quantities.
+  const std::size_t first_result = c.size();
   add_population(c, "largest", &v1::Outcome::largest);
   add_population(c, "second", &v1::Outcome::second);
   add_population(c, "power_law", &v1::Outcome::power_law);
@@ -78,6 +79,7 @@ std::vector<CoagColumn> make_columns() {
                  if (!(target > 0)) return std::monostate{};
                  return o.largest().mass_kg() / target;
                }});
+  for (std::size_t k = first_result; k < c.size(); ++k) c[k].result = true;
   c.push_back({"broad_class", "", [](const v1::Outcome& o) -> CellValue {
                  return v1::BroadClass_Name(o.classification().broad());
                }});

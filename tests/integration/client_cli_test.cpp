@@ -42,7 +42,7 @@ TEST(ClientCli, HelpForEveryCommandExitsZero) {
   const auto top = fourpop("--help");
   EXPECT_EQ(top.code, 0) << top.err;
   for (const char* command : {"submit", "sweep", "status", "watch", "cancel", "list", "show",
-                              "query", "export", "health", "run", "render"}) {
+                              "query", "export", "health", "run", "render", "predict"}) {
     EXPECT_NE(top.out.find(command), std::string::npos) << command;
     const auto help = fourpop(std::string(command) + " --help");
     EXPECT_EQ(help.code, 0) << command << ": " << help.err;

@@ -132,6 +132,38 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
   ASSERT_TRUE(
       google::protobuf::util::JsonStringToMessage(lines_of(jsonl.out)[0], &exported_outcome).ok());
   EXPECT_EQ(exported_outcome.job_id(), job);
+  // The coagulation table: the job's row when it settled, none (and the count said) when not;
+  // only export writes it.
+  const auto coag = fourpop("export --format coag");
+  ASSERT_EQ(coag.code, 0) << coag.err;
+  const auto coag_lines = lines_of(coag.out);
+  EXPECT_EQ(coag_lines[0].rfind("catalogue_id,code_version,target_mass_kg,", 0), 0u);
+  if (exported_outcome.settled()) {
+    ASSERT_EQ(coag_lines.size(), 2u) << coag.out;
+    EXPECT_EQ(coag_lines[1].rfind(job + ",", 0), 0u) << coag_lines[1];
+  } else {
+    EXPECT_EQ(coag_lines.size(), 1u) << coag.out;
+    EXPECT_NE(coag.err.find("1 unsettled left out"), std::string::npos) << coag.err;
+  }
+  // predict: the daemon and an exported JSONL answer alike. This run ended at its 2 ms cap, not
+  // settled, so nothing answers for its spec (exit 3, the reason said); a reach outside [0, 1]
+  // is refused naming the field (exit 2). Exact answers and interpolation: api_predict_test.
+  ASSERT_FALSE(exported_outcome.settled());
+  const fs::path records = dir_->path() / "export.jsonl";
+  ASSERT_EQ(fourpop("export --format jsonl --output " + records.string()).code, 0);
+  for (const std::string& from : {std::string(), " --from " + records.string()}) {
+    const auto predicted = fourpop("predict " + kTiny + from);
+    EXPECT_EQ(predicted.code, 3) << predicted.out << predicted.err;
+    EXPECT_NE(predicted.err.find("no prediction: no settled outcome"), std::string::npos)
+        << predicted.err;
+    const auto bad_reach = fourpop("predict --reach 5 " + kTiny + from);
+    EXPECT_EQ(bad_reach.code, 2) << bad_reach.err;
+    EXPECT_NE(bad_reach.err.find("max_log_velocity_distance"), std::string::npos) << bad_reach.err;
+  }
+  const auto coag_elsewhere = fourpop("query --format coag");
+  EXPECT_EQ(coag_elsewhere.code, 2);
+  EXPECT_NE(coag_elsewhere.err.find("only by `fourpop export`"), std::string::npos)
+      << coag_elsewhere.err;
 
   EXPECT_EQ(fourpop("show no-such-job").code, 3);
   EXPECT_EQ(fourpop("status no-such-job").code, 3);

@@ -26,5 +26,7 @@ Command add_health_command(CLI::App& parent, Context& context);
 Command add_run_command(CLI::App& parent, Context& context);
 Command add_render_command(CLI::App& parent, Context& context);
 Command add_analyse_command(CLI::App& parent, Context& context);
+Command add_predict_command(CLI::App& parent, Context& context);
+Command add_report_command(CLI::App& parent, Context& context);
 
 }  // namespace fourpop::client

@@ -11,6 +11,7 @@
 
 #include "fourpop/api/bearer_token.hpp"
 #include "fourpop/api/convert.hpp"
+#include "fourpop/api/predict.hpp"
 #include "fourpop/error.hpp"
 #include "grpc/reflection_service.hpp"
 
@@ -319,6 +320,44 @@ grpc::Status CollisionServiceImpl::GetOutcome(grpc::ServerContext* context,
                                (job.state == JobState::failed ? ": " + job.error : std::string()) +
                                "; only a SUCCEEDED job has an outcome");
     *response = outcome_from_json(jobs_.catalogue().outcome_json(job.id));
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status CollisionServiceImpl::PredictOutcome(grpc::ServerContext* context,
+                                                  const v1::PredictOutcomeRequest* request,
+                                                  v1::PredictOutcomeResponse* response) {
+  if (auto status = auth_.check(*context, "PredictOutcome"); !status.ok()) return status;
+  return guarded("PredictOutcome", [&] {
+    if (!request->has_spec()) throw SpecError("spec", "a collision spec is required");
+    const CollisionSpec spec = api::from_proto(request->spec());
+    validate_spec(spec, kMaxParticlesPerRun);
+    // The candidates: succeeded jobs whose spec columns equal this spec's (api::predict_outcome
+    // compares the rest, the material and numerics included, and skips the unsettled).
+    catalogue::CatalogueQuery query;
+    const std::pair<const char*, double> equal[] = {
+        {"target_radius_m", spec.target.radius_m},
+        {"projectile_radius_m", spec.projectile.radius_m},
+        {"target_filling_factor", spec.target.filling_factor},
+        {"projectile_filling_factor", spec.projectile.filling_factor},
+        {"impact_parameter_m", spec.impact_parameter_m},
+        {"lattice_spacing_m", spec.lattice_spacing_m}};
+    for (const auto& [field, value] : equal) query.ranges.push_back({field, value, value});
+    query.page_size = 1000;
+    std::vector<v1::Outcome> candidates;
+    do {
+      const auto result = jobs_.catalogue().query(query);
+      for (const auto& entry : result.entries)
+        if (!entry.outcome_json.empty()) {
+          candidates.push_back(outcome_from_json(entry.outcome_json));
+          candidates.back().clear_fragments();
+        }
+      query.page_token = result.next_page_token;
+    } while (!query.page_token.empty());
+    *response = api::predict_outcome(spec, candidates,
+                                     request->has_max_log_velocity_distance()
+                                         ? request->max_log_velocity_distance()
+                                         : api::kDefaultMaxLogVelocityDistance);
     return grpc::Status::OK;
   });
 }

@@ -50,6 +50,9 @@ class CollisionServiceImpl final : public v1::CollisionService::Service {
   grpc::Status QueryCatalogue(grpc::ServerContext* context,
                               const v1::QueryCatalogueRequest* request,
                               v1::QueryCatalogueResponse* response) override;
+  grpc::Status PredictOutcome(grpc::ServerContext* context,
+                              const v1::PredictOutcomeRequest* request,
+                              v1::PredictOutcomeResponse* response) override;
   grpc::Status GetOutcome(grpc::ServerContext* context, const v1::GetOutcomeRequest* request,
                           v1::Outcome* response) override;
 

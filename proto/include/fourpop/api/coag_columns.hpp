@@ -18,6 +18,7 @@ struct CoagColumn {
   std::string name;  // the CSV header
   std::string unit;  // SI unit, "1" for a dimensionless number, "" for text
   std::function<CellValue(const v1::Outcome&)> get;
+  bool result = false;  // an outcome quantity (true) or an input or label (false)
 };
 
 // Every column, in the order of the table.
