@@ -4,10 +4,10 @@ configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(fourpop::core ALIAS fourpop_core)
 target_include_directories(fourpop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# No public header of the core includes Eigen, PNG or HDF5: they are the implementation's.
+# No public header of the core includes Eigen, PNG, HDF5 or Cairo: they are the implementation's.
 target_link_libraries(fourpop_core
   PUBLIC Threads::Threads fourpop_sanitizers
-  PRIVATE fourpop_warnings Eigen3::Eigen PNG::PNG HDF5::HDF5)
+  PRIVATE fourpop_warnings Eigen3::Eigen PNG::PNG HDF5::HDF5 PkgConfig::CAIRO)
 if(FOURPOP_WITH_OPENMP)
   target_link_libraries(fourpop_core PUBLIC OpenMP::OpenMP_CXX)
 endif()

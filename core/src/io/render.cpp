@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "bitmap_font.hpp"
 #include "canvas.hpp"
+#include "figure_text.hpp"
 #include "fourpop/error.hpp"
 
 namespace fourpop {
