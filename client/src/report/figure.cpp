@@ -127,6 +127,17 @@ std::vector<std::string> wrapped(cairo_t* cr, const std::string& text, double ro
   return lines;
 }
 
+// One legend entry's text at (x, y), wrapped to `room`; returns the next entry's y.
+double legend_text(cairo_t* cr, const std::string& text, double x, double y, double room) {
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  for (const std::string& line : wrapped(cr, text, room)) {
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, line.c_str());
+    y += 18;
+  }
+  return y + 4;
+}
+
 }  // namespace
 
 bool spans_a_decade(double lowest, double highest) {
@@ -182,24 +193,21 @@ void write_png(const Figure& f, const std::string& path, int width, int height) 
       values = linear_ticks(r);
     return values;
   };
-  for (double t : ticks(f.x, xr)) {
-    const double x = px(t);
+  // A grid line from (x0, y0) to (x1, y1) and the tick's label at (lx, ly), right-aligned when
+  // `right_aligned`, else centred.
+  auto grid = [&](double x0, double y0, double x1, double y1, const std::string& label, double lx,
+                  double ly, bool right_aligned) {
     cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, x, top), cairo_line_to(cr, x, bottom), cairo_stroke(cr);
+    cairo_move_to(cr, x0, y0), cairo_line_to(cr, x1, y1), cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    const std::string label = tick_label(t, f.x.log);
-    cairo_move_to(cr, x - text_width(cr, label) / 2, bottom + 18);
+    const double w = text_width(cr, label);
+    cairo_move_to(cr, right_aligned ? lx - w : lx - w / 2, ly);
     cairo_show_text(cr, label.c_str());
-  }
-  for (double t : ticks(f.y, yr)) {
-    const double y = py(t);
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, left, y), cairo_line_to(cr, right, y), cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    const std::string label = tick_label(t, f.y.log);
-    cairo_move_to(cr, left - 8 - text_width(cr, label), y + 4);
-    cairo_show_text(cr, label.c_str());
-  }
+  };
+  for (double t : ticks(f.x, xr))
+    grid(px(t), top, px(t), bottom, tick_label(t, f.x.log), px(t), bottom + 18, false);
+  for (double t : ticks(f.y, yr))
+    grid(left, py(t), right, py(t), tick_label(t, f.y.log), left - 8, py(t) + 4, true);
   cairo_set_font_size(cr, 14);
   cairo_move_to(cr, (left + right) / 2 - text_width(cr, f.x.label) / 2, height - 22.0);
   cairo_show_text(cr, f.x.label.c_str());
@@ -255,25 +263,13 @@ void write_png(const Figure& f, const std::string& path, int width, int height) 
     cairo_set_source_rgb(cr, s.rgb[0], s.rgb[1], s.rgb[2]);
     cairo_set_line_width(cr, 2);
     cairo_move_to(cr, lx, y - 4), cairo_line_to(cr, lx + 24, y - 4), cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    for (const std::string& line : wrapped(cr, s.name, room)) {
-      cairo_move_to(cr, lx + 32, y);
-      cairo_show_text(cr, line.c_str());
-      y += 18;
-    }
-    y += 4;
+    y = legend_text(cr, s.name, lx + 32, y, room);
   }
   y += 8;
   for (const MarkerKey& k : f.markers) {
     cairo_set_source_rgba(cr, 0.2, 0.2, 0.2, k.hollow ? 0.5 : 1.0);
     draw_marker(cr, lx + 12, y - 4, k.marker, k.hollow, 5);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    for (const std::string& line : wrapped(cr, k.label, room)) {
-      cairo_move_to(cr, lx + 32, y);
-      cairo_show_text(cr, line.c_str());
-      y += 18;
-    }
-    y += 4;
+    y = legend_text(cr, k.label, lx + 32, y, room);
   }
 
   cairo_surface_flush(surface.get());
