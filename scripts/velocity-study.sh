@@ -4,7 +4,9 @@
 # Table 4 (shared/docs/seed-results.tex), run locally with `fourpop run`. Resumable: each
 # finished collision is one line of OUT/outcomes.jsonl (the protobuf JSON of fourpop.v1.Outcome
 # without its contact-neck time series, which OUT/run_vV.json keeps), and a rerun skips every
-# velocity already there. OUT/table.md is rewritten from the JSONL after each collision.
+# velocity already there. OUT/table.md is rewritten from the JSONL after each collision, and
+# OUT/figures (fourpop report: the populations, filling factors, energies and power laws against
+# velocity, PNG and CSV) once the study ends.
 #
 # Usage: scripts/velocity-study.sh --spacing DX --out DIR [options]
 #   --spacing DX        lattice spacing Δx, m (7.8 mm: 0.0078, 10,762 particles)
@@ -123,4 +125,10 @@ if [ ${#todo[@]} -gt 0 ]; then
   printf '%s\n' "${todo[@]}" | xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {}
 fi
 write_table
-echo "velocity-study: $(wc -l <"$jsonl") outcomes in $jsonl; table in $out/table.md" >&2
+# The paper's figures of its study, from the outcomes (docs/cli.md, "report").
+if [ -s "$jsonl" ] && "$fourpop" report --from "$jsonl" --output-dir "$out/figures" >/dev/null; then
+  figures=", figures in $out/figures"
+else
+  figures=" (no figures: fourpop report failed)"
+fi
+echo "velocity-study: $(wc -l <"$jsonl") outcomes in $jsonl; table in $out/table.md${figures:-}" >&2
