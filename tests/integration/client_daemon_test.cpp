@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -167,6 +168,28 @@ TEST_F(ClientDaemon, SubmitWaitThenReadTheCatalogueBack) {
 
   EXPECT_EQ(fourpop("show no-such-job").code, 3);
   EXPECT_EQ(fourpop("status no-such-job").code, 3);
+}
+
+// fourpop report --sweep: the figures of a sweep's succeeded jobs, fetched from the daemon, with
+// the CSV behind them holding one row per job (the drawing itself: client_report_test).
+TEST_F(ClientDaemon, AReportOfASweepDrawsItsFigures) {
+  const auto swept = fourpop("sweep --format json " + kTiny + " --velocities 1,2");
+  ASSERT_EQ(swept.code, 0) << swept.err;
+  const auto at = swept.out.find("\"sweep_id\": \"");
+  ASSERT_NE(at, std::string::npos) << swept.out;
+  const std::string sweep = swept.out.substr(at + 13, swept.out.find('"', at + 13) - at - 13);
+  ASSERT_TRUE(fourpop::testing::eventually(
+      [&] { return lines_of(fourpop("list --state succeeded --format csv").out).size() == 3; },
+      std::chrono::seconds(60)));
+  const fs::path figures = dir_->path() / "figures";
+  const auto report = fourpop("report --sweep " + sweep + " --output-dir " + figures.string());
+  ASSERT_EQ(report.code, 0) << report.err;
+  EXPECT_NE(report.err.find("report of 2 outcomes"), std::string::npos) << report.err;
+  EXPECT_TRUE(fs::exists(figures / "populations.png"));
+  EXPECT_EQ(lines_of(slurp(figures / "populations.csv")).size(), 3u);  // header + 2 jobs
+  const auto unknown = fourpop("report --sweep no-such-sweep --output-dir " + figures.string());
+  EXPECT_EQ(unknown.code, 3) << unknown.err;
+  EXPECT_NE(unknown.err.find("no succeeded job"), std::string::npos) << unknown.err;
 }
 
 TEST_F(ClientDaemon, CancelAQueuedOrRunningJob) {

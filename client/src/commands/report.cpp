@@ -36,6 +36,9 @@ std::vector<v1::Outcome> sweep_outcomes(Connection& connection, const std::strin
     }
     list.set_page_token(page.next_page_token());
   } while (!list.page_token().empty());
+  if (outcomes.empty())
+    throw CommandError(ExitCode::not_found,
+                       "sweep " + sweep + " has no succeeded job (fourpop list shows its jobs)");
   return outcomes;
 }
 
