@@ -187,6 +187,12 @@ TEST_F(ClientDaemon, AReportOfASweepDrawsItsFigures) {
   EXPECT_NE(report.err.find("report of 2 outcomes"), std::string::npos) << report.err;
   EXPECT_TRUE(fs::exists(figures / "populations.png"));
   EXPECT_EQ(lines_of(slurp(figures / "populations.csv")).size(), 3u);  // header + 2 jobs
+  // The same outcomes by a catalogue query instead of the sweep id.
+  const fs::path queried = dir_->path() / "queried";
+  const auto by_query =
+      fourpop("report --filter velocity_mps=1:2 --output-dir " + queried.string());
+  ASSERT_EQ(by_query.code, 0) << by_query.err;
+  EXPECT_EQ(lines_of(slurp(queried / "populations.csv")).size(), 3u);
   const auto unknown = fourpop("report --sweep no-such-sweep --output-dir " + figures.string());
   EXPECT_EQ(unknown.code, 3) << unknown.err;
   EXPECT_NE(unknown.err.find("no succeeded job"), std::string::npos) << unknown.err;
