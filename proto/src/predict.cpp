@@ -18,6 +18,12 @@ std::string velocity_text(double v) {
   return s.str();
 }
 
+// "10.5 m/s (job J)", or "10.5 m/s" for a record of a local run, which has no job id.
+std::string point_text(const v1::Outcome& o) {
+  return velocity_text(o.spec().velocity_mps()) +
+         (o.job_id().empty() ? std::string() : " (job " + o.job_id() + ")");
+}
+
 // The coagulation table's outcome quantities of one outcome, or of the interpolation between
 // two at weight w (0 = lo, 1 = hi); a quantity absent at either point is left out.
 void add_quantities(v1::PredictOutcomeResponse& out, const v1::Outcome& lo, const v1::Outcome* hi,
@@ -89,7 +95,7 @@ v1::PredictOutcomeResponse predict_outcome(const CollisionSpec& spec,
     const double vo = o->spec().velocity_mps();
     if (vo == v) {
       out.set_reach(v1::PREDICTION_EXACT);
-      out.set_reason("simulated: the stored outcome of job " + o->job_id());
+      out.set_reason("simulated: the stored outcome at " + point_text(*o));
       *out.add_nearest() = *o;
       add_quantities(out, *o, nullptr, 0);
       return out;
@@ -104,9 +110,8 @@ v1::PredictOutcomeResponse predict_outcome(const CollisionSpec& spec,
     const double vlo = lo->spec().velocity_mps(), vhi = hi->spec().velocity_mps();
     out.set_reach(v1::PREDICTION_BRACKETED);
     out.set_log_velocity_distance(std::min(log_distance(lo), log_distance(hi)));
-    std::string reason = "interpolated in ln v between " + velocity_text(vlo) + " (job " +
-                         lo->job_id() + ") and " + velocity_text(vhi) + " (job " + hi->job_id() +
-                         ")";
+    std::string reason =
+        "interpolated in ln v between " + point_text(*lo) + " and " + point_text(*hi);
     if (lo->classification().broad() != hi->classification().broad())
       reason += "; they differ in class (" + v1::BroadClass_Name(lo->classification().broad()) +
                 ", " + v1::BroadClass_Name(hi->classification().broad()) +
@@ -121,9 +126,8 @@ v1::PredictOutcomeResponse predict_outcome(const CollisionSpec& spec,
   const double distance = log_distance(nearest);
   out.set_log_velocity_distance(distance);
   *out.add_nearest() = *nearest;
-  const std::string where =
-      std::string(lo ? "above the fastest" : "below the slowest") + " simulated velocity, " +
-      velocity_text(nearest->spec().velocity_mps()) + " (job " + nearest->job_id() + ")";
+  const std::string where = std::string(lo ? "above the fastest" : "below the slowest") +
+                            " simulated velocity, " + point_text(*nearest);
   if (distance > max_log_velocity_distance) {
     out.set_reach(v1::PREDICTION_OUT_OF_REACH);
     std::ostringstream reason;

@@ -36,8 +36,9 @@ void print_prediction(std::ostream& out, const v1::PredictOutcomeResponse& p, Fo
       << "how       " << p.reason() << "\n"
       << "distance  |ln(v/v_nearest)| = " << readable(p.log_velocity_distance()) << "\n";
   for (const auto& o : p.nearest())
-    out << "from      job " << o.job_id() << ": v " << readable(o.spec().velocity_mps()) << " m/s, "
-        << v1::BroadClass_Name(o.classification().broad()) << ", code "
+    out << "from      v " << readable(o.spec().velocity_mps()) << " m/s, "
+        << v1::BroadClass_Name(o.classification().broad())
+        << (o.job_id().empty() ? "" : ", job " + o.job_id()) << ", code "
         << o.provenance().code_version() << "\n";
   if (p.predicted_size() == 0) return;
   TextTable table({"quantity", "value"}, {false, true});
