@@ -1,33 +1,22 @@
 #include "fourpop/numerics_choices.hpp"
 
-#include <sstream>
-
 #include "fourpop/integrate/kick_drift_kick.hpp"
+#include "fourpop/number_text.hpp"
 #include "fourpop/sph/kernel_gradient_correction.hpp"
 
 namespace fourpop {
-namespace {
-
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 std::map<std::string, std::string> numerics_choices(const Numerics& n) {
   return {
       {"kernel", kernel_name(n.kernel)},
-      {"smoothing_length", "h = " + number(n.smoothing_length_factor) +
+      {"smoothing_length", "h = " + number_text(n.smoothing_length_factor, 17) +
                                " dx, fixed per run; h is HALF the kernel support (support 2h)"},
       {"pair_smoothing_length", "arithmetic mean (h_i + h_j)/2"},
       {"continuity", "integrated dρ/dt = ρ_i Σ_j (m_j/ρ_j)(v_i − v_j)·∇W_ij (no kernel sum)"},
       {"momentum", "antisymmetric σ_i/ρ_i² + σ_j/ρ_j² form"},
       {"artificial_viscosity",
-       "Monaghan 1992, approaching pairs, α = " + number(n.viscosity_alpha) +
-           ", β = " + number(n.viscosity_beta) + ", η² = 0.01 h², pair-mean c, ρ, h" +
+       "Monaghan 1992, approaching pairs, α = " + number_text(n.viscosity_alpha, 17) +
+           ", β = " + number_text(n.viscosity_beta, 17) + ", η² = 0.01 h², pair-mean c, ρ, h" +
            (n.viscosity_switch == ViscositySwitch::balsara
                 ? "; Balsara (1995) switch, pair mean of |∇·v|/(|∇·v| + "
                   "|∇×v| + 1e-4 c/h)"
@@ -46,8 +35,8 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
            : std::string(tensile_failure_criterion_name(n.tensile_failure)) +
                  ": dust whose plastic expansion on T(φ) since its last compaction exceeds " +
                  (n.tensile_failure_strain
-                      ? "ε_f = " + number(*n.tensile_failure_strain) + " (fixed)"
-                      : "ε_f = δ_f/h, δ_f = " + number(n.tensile_failure_opening_m) +
+                      ? "ε_f = " + number_text(*n.tensile_failure_strain, 17) + " (fixed)"
+                      : "ε_f = δ_f/h, δ_f = " + number_text(n.tensile_failure_opening_m, 17) +
                             " m (crack band)") +
                  (n.tensile_failure == TensileFailureCriterion::principal_stress
                       ? ", or whose largest principal stress −p + λ₁(S) reaches |T(φ)| (Rankine),"
@@ -58,17 +47,18 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
                       ? "any compaction on Σ heals it"
                       : "it heals once compaction on Σ has undone its expansion past ε_f")},
       {"tensile_correction",
-       n.tensile_correction ? "Monaghan 2000 artificial stress, ε = " + number(n.tensile_epsilon) +
-                                  ", n = " + number(n.tensile_exponent) +
-                                  ", W(Δp) at the pair-mean current spacing Δp = (m/ρ)^(1/3), " +
-                                  (n.tensile_correction_scope == TensileCorrectionScope::elastic
-                                       ? "R = 0 for particles failing in tension (p at T(φ))"
-                                       : "on every particle in tension")
-                            : "off"},
+       n.tensile_correction
+           ? "Monaghan 2000 artificial stress, ε = " + number_text(n.tensile_epsilon, 17) +
+                 ", n = " + number_text(n.tensile_exponent, 17) +
+                 ", W(Δp) at the pair-mean current spacing Δp = (m/ρ)^(1/3), " +
+                 (n.tensile_correction_scope == TensileCorrectionScope::elastic
+                      ? "R = 0 for particles failing in tension (p at T(φ))"
+                      : "on every particle in tension")
+           : "off"},
       {"kernel_gradient_correction",
        n.kernel_gradient_correction
            ? "∇v_i · B_i⁻¹, B_i = Σ_j (m_j/ρ_j)(x_j − x_i) ⊗ ∇_i W_ij (identity where det B_i < " +
-                 number(kMinMomentDeterminant) +
+                 number_text(kMinMomentDeterminant, 17) +
                  "), in continuity, the stress rate and the Balsara factor; momentum uncorrected"
            : "off"},
       {"stress_rate", "Hooke + Jaumann, dS/dt = 2μ(ε̇ − tr ε̇/3) + ΩS − SΩ, Ω = ½(∇v − ∇vᵀ)"},
@@ -94,17 +84,18 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
        "compaction branch, C sqrt(h/|a|), δ ρ/|dρ/dt|" +
            std::string(n.max_stress_change > 0
                            ? ", δ_S (sqrt(3 J2(S)) + Y)/sqrt(3 J2(dS/dt)), δ_S = " +
-                                 number(n.max_stress_change)
+                                 number_text(n.max_stress_change, 17)
                            : "; no stress-change limit (δ_S = 0)") +
-           "; C = " + number(n.courant_factor) + ", δ = " + number(n.max_relative_change)},
+           "; C = " + number_text(n.courant_factor, 17) +
+           ", δ = " + number_text(n.max_relative_change, 17)},
       {"step_rejection", "reject and retry when the end-of-step limit < dt/" +
-                             number(KickDriftKick::kRejectionRatio) +
-                             "; growth <= " + number(KickDriftKick::kGrowthFactor) + " per step"},
-      {"min_time_step_s", number(n.min_time_step_s)},
+                             number_text(KickDriftKick::kRejectionRatio, 17) + "; growth <= " +
+                             number_text(KickDriftKick::kGrowthFactor, 17) + " per step"},
+      {"min_time_step_s", number_text(n.min_time_step_s, 17)},
       {"neighbour_search",
        "sparse Morton-sorted cell list, cell = support; full CSR list rebuilt every evaluation "
        "and shared by both loops; particle set re-sorted every 25 steps"},
-      {"removal", "particles beyond " + number(n.removal_radius_m) +
+      {"removal", "particles beyond " + number_text(n.removal_radius_m, 17) +
                       " m from the initial centre of mass are removed after each step"},
       {"setup",
        "cubic lattices; target lattice offset (dx/2, 0, 0), projectile (dx/2, dx/2, "
@@ -112,14 +103,14 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
       {"threads", std::to_string(resolve_threads(n.threads))},
       {"settling",
        "friends-of-friends check every window/" + std::to_string(n.settling_checks_per_window) +
-           " of simulated time; window = " + number(n.settling_window_crossings) +
+           " of simulated time; window = " + number_text(n.settling_window_crossings, 17) +
            " longitudinal sound crossings of the larger body's diameter at its initial phi; "
            "settled when every check over the window is calm (body-wise speed across each "
            "contact and closing speed of separate fragments on a meeting course <= " +
-           number(n.settling_speed_tolerance) +
+           number_text(n.settling_speed_tolerance, 17) +
            " v0, among fragments and body parts of >= max(4, 1% of the smaller body) "
            "particles) and each population's mass stays within " +
-           number(n.settling_mass_tolerance) +
+           number_text(n.settling_mass_tolerance, 17) +
            " of the total mass of the last check (largest/second present alike; power-law and "
            "sub-resolution counts within max(2, 5%)); no verdict before one window"},
       {"end_time",

@@ -34,8 +34,8 @@ const Population kPopulations[] = {
     {"sub_resolution", "sub-resolution", &v1::Outcome::sub_resolution, {0.84, 0.15, 0.16}},
 };
 
-Marker class_marker(const v1::Outcome& o) {
-  switch (o.classification().broad()) {
+Marker class_marker(v1::BroadClass broad) {
+  switch (broad) {
     case v1::STICKING:
       return Marker::circle;
     case v1::BOUNCING:
@@ -89,11 +89,7 @@ std::vector<MarkerKey> marker_keys(const std::vector<Row>& rows, const std::stri
                                                           {v1::FRAGMENTATION, "fragmentation"},
                                                           {v1::UNRESOLVED, "unresolved"}};
   for (const auto& [broad, name] : names)
-    if (present.contains(broad)) {
-      v1::Outcome probe;
-      probe.mutable_classification()->set_broad(broad);
-      keys.push_back({class_marker(probe), false, name});
-    }
+    if (present.contains(broad)) keys.push_back({class_marker(broad), false, name});
   if (!unsettled.empty())
     keys.push_back({Marker::circle, true, "open: not settled, " + parameter + " " + unsettled});
   return keys;
@@ -112,6 +108,11 @@ Figure sweep_figure(std::string title, const Axis& x, std::string y_label,
   f.y.max = y_max;
   f.markers = keys;
   return f;
+}
+
+// The point of a sweep's row at height y: its marker is the row's broad class, open if unsettled.
+Point sweep_point(const Row& r, double y) {
+  return {r.x, y, class_marker(r.outcome->classification().broad()), !r.outcome->settled()};
 }
 
 class Writer {
@@ -150,8 +151,8 @@ void populations(Writer& w, const std::vector<Row>& rows, const Axis& x,
   for (const Population& p : kPopulations) {
     Series s{p.label, p.rgb, true, true, {}};
     for (const Row& r : rows)
-      s.points.push_back({r.x, ((*r.outcome).*p.get)().mass_kg() / total_mass(*r.outcome),
-                          class_marker(*r.outcome), !r.outcome->settled()});
+      s.points.push_back(
+          sweep_point(r, ((*r.outcome).*p.get)().mass_kg() / total_mass(*r.outcome)));
     f.series.push_back(std::move(s));
   }
   for (const Row& r : rows) {
@@ -181,9 +182,7 @@ void filling_factors(Writer& w, const std::vector<Row>& rows, const Axis& x,
   for (std::size_t k = 0; k < 3; ++k) {
     const Population& p = kPopulations[k];
     Series s{std::string("φ ") + p.label, p.rgb, true, true, {}};
-    for (const Row& r : rows)
-      s.points.push_back(
-          {r.x, phi(((*r.outcome).*p.get)()), class_marker(*r.outcome), !r.outcome->settled()});
+    for (const Row& r : rows) s.points.push_back(sweep_point(r, phi(((*r.outcome).*p.get)())));
     f.series.push_back(std::move(s));
   }
   for (const Row& r : rows)
@@ -216,8 +215,7 @@ void energies(Writer& w, const std::vector<Row>& rows, const Axis& x,
       sweep_figure("Dissipated energy", x, "dissipated / initial energy", 0.0, 1.0, keys);
   Series d{"dissipated", {0, 0, 0}, true, true, {}};
   for (const Row& r : rows)
-    d.points.push_back({r.x, fraction(*r.outcome, r.outcome->energy().dissipated_j()),
-                        class_marker(*r.outcome), !r.outcome->settled()});
+    d.points.push_back(sweep_point(r, fraction(*r.outcome, r.outcome->energy().dissipated_j())));
   dissipated.series.push_back(std::move(d));
   w.png("energy_dissipated.png", dissipated);
 
@@ -249,7 +247,7 @@ void energies(Writer& w, const std::vector<Row>& rows, const Axis& x,
       for (const Row& r : rows) {
         const double v = fraction(*r.outcome, (((*r.outcome).*p.get)().*k.get)());
         if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
-        s.points.push_back({r.x, v, class_marker(*r.outcome), !r.outcome->settled()});
+        s.points.push_back(sweep_point(r, v));
       }
       f.series.push_back(std::move(s));
     }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "fourpop/analysis/compensated_sum.hpp"
 #include "fourpop/analysis/energy_budget.hpp"
@@ -11,16 +10,10 @@
 #include "fourpop/analysis/mass_transfer.hpp"
 #include "fourpop/analysis/outcome_invariants.hpp"
 #include "fourpop/error.hpp"
+#include "fourpop/number_text.hpp"
 
 namespace fourpop {
 namespace {
-
-std::string number(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
 
 struct BodyTotals {
   double mass[2] = {0, 0};
@@ -56,7 +49,8 @@ double linking_length(const ParticleSet& particles, const Numerics& numerics) {
   if (!(std::isfinite(length) && length > 0)) {
     throw SpecError("numerics.linking_length_factor",
                     "linking length factor · h must be in (0, inf) m; got factor " +
-                        number(numerics.linking_length_factor) + " and h " + number(h_max) + " m");
+                        number_text(numerics.linking_length_factor, 6) + " and h " +
+                        number_text(h_max, 6) + " m");
   }
   return length;
 }
@@ -67,7 +61,7 @@ std::map<std::string, std::string> analysis_choices(const AnalysisOptions& o) {
       {"analysis.fragments",
        "friends-of-friends, linked when |r_i - r_j| <= linking length = "
        "linking_length_factor * max h (h = half the kernel support); linking length " +
-           number(o.linking_length_m) + " m"},
+           number_text(o.linking_length_m, 6) + " m"},
       {"analysis.frame",
        "velocities and energies of populations and fragments in the centre-of-mass frame of the "
        "initial state (sum m v / sum m at t = 0)"},
@@ -85,17 +79,17 @@ std::map<std::string, std::string> analysis_choices(const AnalysisOptions& o) {
        "m_cum(m_f) = sum_{m<m_f} m / m_pw at distinct fragment masses; ln m_cum = kappa ln(m_f / "
        "m_max) by least squares through (ln mu_pw, 0) (mu_pw fixed = most massive member / m_pw); "
        "range: m_f >= m_max * 10^-" +
-           number(o.power_law_fit.fit_decades) +
+           number_text(o.power_law_fit.fit_decades, 6) +
            ", m_cum > 0; valid when >= " + std::to_string(o.power_law_fit.min_points) + " points"},
-      {"analysis.filling_factor_histogram",
-       "power-law mass binned per particle phi, bin width " + number(o.filling_factor_bin_width)},
+      {"analysis.filling_factor_histogram", "power-law mass binned per particle phi, bin width " +
+                                                number_text(o.filling_factor_bin_width, 6)},
       {"analysis.mass_transfer", "body ids as the spec names them (not the m_t >= m_p renaming)"},
       {"classification.tolerances",
-       "mass_tolerance " + number(t.mass_tolerance) + ", max_ejected_particles " +
+       "mass_tolerance " + number_text(t.mass_tolerance, 6) + ", max_ejected_particles " +
            std::to_string(t.max_ejected_particles) + ", debris_mass_tolerance " +
-           number(t.debris_mass_tolerance) + ", erosion_mass_fraction " +
-           number(t.erosion_mass_fraction) + ", accretion_fraction " +
-           number(t.accretion_fraction)},
+           number_text(t.debris_mass_tolerance, 6) + ", erosion_mass_fraction " +
+           number_text(t.erosion_mass_fraction, 6) + ", accretion_fraction " +
+           number_text(t.accretion_fraction, 6)},
       {"classification.removed_particles", "removed particles count as debris"},
       {"classification.unresolved",
        "a run stopped by its cap before it settled has broad class UNRESOLVED, Guttler type "

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "fourpop/analysis/compensated_sum.hpp"
 #include "fourpop/error.hpp"
+#include "fourpop/number_text.hpp"
 
 namespace fourpop {
 namespace {
@@ -14,17 +14,11 @@ namespace {
   throw InvariantViolation("outcome invariant violated: " + what);
 }
 
-std::string number(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
 void require_close(double a, double b, double scale, double tolerance, const std::string& what) {
   if (!(std::abs(a - b) <= tolerance * scale)) {
-    violated(what + " (" + number(a) + " vs " + number(b) + ", relative difference " +
-             number(std::abs(a - b) / scale) + " > " + number(tolerance) + ")");
+    violated(what + " (" + number_text(a, 17) + " vs " + number_text(b, 17) +
+             ", relative difference " + number_text(std::abs(a - b) / scale, 17) + " > " +
+             number_text(tolerance, 17) + ")");
   }
 }
 
