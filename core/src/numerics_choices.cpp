@@ -59,7 +59,9 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
        n.kernel_gradient_correction
            ? "∇v_i · B_i⁻¹, B_i = Σ_j (m_j/ρ_j)(x_j − x_i) ⊗ ∇_i W_ij (identity where det B_i < " +
                  number_text(kMinMomentDeterminant, 17) +
-                 "), in continuity, the stress rate and the Balsara factor; momentum uncorrected"
+                 "), in continuity, the stress rate and the Balsara factor; momentum with σ_i/ρ_i² "
+                 "L_i + "
+                 "σ_j/ρ_j² L_j"
            : "off"},
       {"stress_rate", "Hooke + Jaumann, dS/dt = 2μ(ε̇ − tr ε̇/3) + ΩS − SΩ, Ω = ½(∇v − ∇vᵀ)"},
       {"moduli", "K(φ) and μ(φ) at the particle's current φ = ρ/ρ_s for stress rate and c_l"},

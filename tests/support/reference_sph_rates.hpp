@@ -28,8 +28,9 @@ namespace fourpop::testing {
 
 // The reference's own intermediates, readable by the tests after a call.
 struct ReferenceSphScratch {
-  // Per particle: σ/ρ², R, the current spacing Δp = (m/ρ)^(1/3), μ(φ), ∇v and f_i (Balsara).
-  std::vector<SymmetricTensor3> stress_over_rho2, artificial_stress;
+  // Per particle: σ/ρ², R, the kernel-gradient correction L_i (I with it off), the current
+  // spacing Δp = (m/ρ)^(1/3), μ(φ), ∇v and f_i (Balsara).
+  std::vector<SymmetricTensor3> stress_over_rho2, artificial_stress, correction;
   std::vector<double> spacing, shear_modulus, balsara;
   std::vector<Tensor3> velocity_gradient;
   // Per list entry: the artificial-stress weight f_ij^n (zero with the correction off).
@@ -53,6 +54,7 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
   out.resize(n);
   w.stress_over_rho2.assign(n, {});
   w.artificial_stress.assign(n, {});
+  w.correction.assign(n, SymmetricTensor3::identity());
   w.spacing.assign(n, 0.0);
   w.shear_modulus.assign(n, 0.0);
   w.balsara.assign(n, 1.0);
@@ -77,9 +79,9 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
   }
 
   // Loop 1: the velocity gradient (times L_i = B_i⁻¹ with the kernel-gradient correction) and
-  // continuity, and f_ij^n per entry.
+  // continuity, and f_ij^n per entry. A prescribed particle's rates are zero, but its L_j (a
+  // matter of geometry) enters its neighbours' momentum terms.
   for (std::size_t i = 0; i < n; ++i) {
-    if (is_prescribed(i)) continue;
     Tensor3 g;
     SymmetricTensor3 moment;
     for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
@@ -98,8 +100,11 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
                                   : artificial_stress_power<false>(ratio, options.tensile_exponent);
       }
     }
-    if (options.kernel_gradient_correction)
-      g = corrected_velocity_gradient(g, kernel_gradient_correction(moment));
+    if (options.kernel_gradient_correction) {
+      w.correction[i] = kernel_gradient_correction(moment);
+      g = corrected_velocity_gradient(g, w.correction[i]);
+    }
+    if (is_prescribed(i)) continue;
     w.velocity_gradient[i] = g;
     out.density_rate[i] = continuity_rate(p.density[i], g);
   }
@@ -120,7 +125,8 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
   }
 
   // Loop 2: the momentum equation, dv_i/dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + f^n(R_i + R_j)
-  // − Π_ij I)·∇_i W_ij, and the power m_i v_i·a_i of each part (docs/physics.md, energy channels).
+  // − Π_ij I)·∇_i W_ij (with the correction σ_i/ρ_i² L_i + σ_j/ρ_j² L_j for the stress part),
+  // and the power m_i v_i·a_i of each part (docs/physics.md, energy channels).
   for (std::size_t i = 0; i < n; ++i) {
     PairVector stress{0, 0, 0}, artificial{0, 0, 0}, viscous{0, 0, 0};
     double max_mu = 0;
@@ -141,8 +147,13 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
             (options.balsara_switch ? pair_mean(w.balsara[i], w.balsara[j]) : 1.0);
         if (kernel.inside) max_mu = std::max(max_mu, -mu);
         const double mass_gradient = p.mass[j] * kernel.gradient;
-        add(stress,
-            momentum_stress_term(mass_gradient, w.stress_over_rho2[i], w.stress_over_rho2[j], d));
+        if (options.kernel_gradient_correction)
+          add(stress,
+              corrected_momentum_stress_term(mass_gradient, w.stress_over_rho2[i] * w.correction[i],
+                                             w.stress_over_rho2[j] * w.correction[j], d));
+        else
+          add(stress,
+              momentum_stress_term(mass_gradient, w.stress_over_rho2[i], w.stress_over_rho2[j], d));
         add(artificial, artificial_stress_term(mass_gradient * w.tensile_weight[k],
                                                w.artificial_stress[i], w.artificial_stress[j], d));
         add(viscous, viscosity_term(mass_gradient, viscosity, d));

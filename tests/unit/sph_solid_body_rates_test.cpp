@@ -129,16 +129,21 @@ TEST(SolidBodyRates, VerletListWithASkinMatchesTheReferenceWithBalsara) {
 }
 
 // The kernel-gradient correction (fourpop/sph/kernel_gradient_correction.hpp) reaches both
-// paths alike; it changes ∇v (continuity, dS/dt) and, through the Balsara factor, the viscosity,
-// not the stress part of the momentum equation.
+// paths alike, with and without the Balsara switch (whose second pass reads the corrected
+// records too); it changes ∇v (continuity, dS/dt) and the stress part of the momentum equation.
 TEST(SolidBodyRates, TheKernelGradientCorrectionMatchesTheReference) {
   const SphRates plain = compare(true);
   const SphRates corrected = compare(true, ViscositySignalSpeed::longitudinal, true);
-  double changed = 0;
-  for (std::size_t i = 0; i < plain.density_rate.size(); ++i)
-    changed = std::max(changed, std::abs(corrected.density_rate[i] - plain.density_rate[i]) /
-                                    (std::abs(plain.density_rate[i]) + 1e-30));
-  EXPECT_GT(changed, 0.05) << "the correction did not change continuity at the surface";
+  compare(false, ViscositySignalSpeed::longitudinal, true);
+  double continuity = 0, stress = 0;
+  for (std::size_t i = 0; i < plain.density_rate.size(); ++i) {
+    continuity = std::max(continuity, std::abs(corrected.density_rate[i] - plain.density_rate[i]) /
+                                          (std::abs(plain.density_rate[i]) + 1e-30));
+    stress = std::max(stress, std::abs(corrected.stress_power[i] - plain.stress_power[i]) /
+                                  (std::abs(plain.stress_power[i]) + 1e-30));
+  }
+  EXPECT_GT(continuity, 0.05) << "the correction did not change continuity at the surface";
+  EXPECT_GT(stress, 0.05) << "the correction did not change the stress term at the surface";
 }
 
 // The viscosity's signal speed (docs/model.md §4) reaches both paths alike, and changes only

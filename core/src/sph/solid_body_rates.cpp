@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <type_traits>
 
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
@@ -51,9 +52,10 @@ enum class Pass { gradient_and_momentum, gradient, momentum_with_switch };
 
 struct PassInput {
   const NeighbourList* list;
-  const PairInput* gathered;       // n particles, then the sentinel at index n
-  const double* balsara;           // f_i, only for Pass::momentum_with_switch
-  const std::uint8_t* prescribed;  // may be null
+  const PairInput* gathered;            // n particles, then the sentinel at index n
+  const CorrectedPairInput* corrected;  // instead, with the kernel-gradient correction
+  const double* balsara;                // f_i, only for Pass::momentum_with_switch
+  const std::uint8_t* prescribed;       // may be null
   Flags flags;
   PairSums* sums;
 };
@@ -65,9 +67,17 @@ struct PassInput {
 // each lane sums the same entries for every vector width. 8 lanes (one AVX-512 vector): on the
 // pruned list (~52 entries a row) 16 measured no faster, having more padding to evaluate.
 constexpr std::size_t kBlock = 8;
-constexpr std::size_t kFields = sizeof(PairInput) / sizeof(double);
+template <class Record>
+constexpr std::size_t kFields = sizeof(Record) / sizeof(double);
+// The doubles of a record the pass reads, in whole fours (load_block transposes four at a time).
+template <class Record>
+constexpr std::size_t kLoadedFields = kFields<Record>;
+template <>
+constexpr std::size_t kLoadedFields<CorrectedPairInput> =
+    (offsetof(CorrectedPairInput, m) / sizeof(double) + 9 + 3) / 4 * 4;
+template <class Record>
 struct alignas(64) PairBlock {
-  double f[kFields][kBlock];
+  double f[kLoadedFields<Record>][kBlock];
 };
 
 // Field indices of PairInput in a PairBlock.
@@ -86,8 +96,10 @@ enum Field : std::size_t {
   kSpacing = offsetof(PairInput, spacing) / 8,
   kS = offsetof(PairInput, s) / 8,  // then yy, zz, xy, xz, yz
   kR = offsetof(PairInput, r) / 8,
+  kM = offsetof(CorrectedPairInput, m) / 8,  // then t[0][1] … t[2][2], row by row
 };
-static_assert(kFields % 4 == 0);
+static_assert(offsetof(CorrectedPairInput, base) == 0, "PairInput's fields keep their indices");
+static_assert(kFields<PairInput> % 4 == 0 && kLoadedFields<CorrectedPairInput> == 36);
 
 // Four and eight doubles as one value; GCC lowers their shuffles to whatever each clone's
 // vector unit has.
@@ -119,11 +131,12 @@ static_assert(kBlock == 8, "load_block writes one Oct per field");
 // Each field's eight lanes are stored as ONE value, so that the SIMD loop's load of a field
 // is forwarded from a single store (a wide load spanning two narrower stores waits until both
 // have reached the cache: it cost a sixth of the forces phase).
-[[gnu::always_inline]] inline void load_block(const PairInput* in, const std::uint32_t* idx,
-                                              PairBlock& block) {
+template <class Record>
+[[gnu::always_inline]] inline void load_block(const Record* in, const std::uint32_t* idx,
+                                              PairBlock<Record>& block) {
   const double* r[kBlock];
   for (std::size_t l = 0; l < kBlock; ++l) r[l] = reinterpret_cast<const double*>(in + idx[l]);
-  for (std::size_t k = 0; k < kFields; k += 4) {
+  for (std::size_t k = 0; k < kLoadedFields<Record>; k += 4) {
     Quad low[4], high[4];
     transpose_quads(r[0], r[1], r[2], r[3], k, low);
     transpose_quads(r[4], r[5], r[6], r[7], k, high);
@@ -140,9 +153,27 @@ struct alignas(64) LaneSums {
 };
 
 // The symmetric tensor whose six components start at field k of a block, in lane l.
-[[gnu::always_inline]] inline SymmetricTensor3 lane_tensor(const double (&f)[kFields][kBlock],
+template <std::size_t kN>
+[[gnu::always_inline]] inline SymmetricTensor3 lane_tensor(const double (&f)[kN][kBlock],
                                                            std::size_t k, std::size_t l) {
   return {f[k][l], f[k + 1][l], f[k + 2][l], f[k + 3][l], f[k + 4][l], f[k + 5][l]};
+}
+
+// The general tensor whose nine components start at field k of a block (row by row), in lane l.
+template <std::size_t kN>
+[[gnu::always_inline]] inline Tensor3 lane_general_tensor(const double (&f)[kN][kBlock],
+                                                          std::size_t k, std::size_t l) {
+  return {{{f[k][l], f[k + 1][l], f[k + 2][l]},
+           {f[k + 3][l], f[k + 4][l], f[k + 5][l]},
+           {f[k + 6][l], f[k + 7][l], f[k + 8][l]}}};
+}
+
+// A record's PairInput part.
+[[gnu::always_inline]] inline const PairInput& base_record(const PairInput& r) {
+  return r;
+}
+[[gnu::always_inline]] inline const PairInput& base_record(const CorrectedPairInput& r) {
+  return r.base;
 }
 
 inline double lane_total(const double (&lanes)[kBlock]) {
@@ -154,9 +185,11 @@ inline double lane_total(const double (&lanes)[kBlock]) {
 // Rows [begin, end) of the full list. Row i's sums are reduced over its neighbours j in SIMD
 // lanes: every pair term (fourpop/sph/pair_terms.hpp) is formed from i's side only, with
 // branch-free selects for the support test, the kernel's pieces and the viscosity's
-// approaching test.
-template <class K, Pass kPass, Tensile kTensile>
+// approaching test. With kCorrected the records carry M = σ/ρ² L and the stress term is the
+// corrected one.
+template <class K, Pass kPass, Tensile kTensile, bool kCorrected>
 FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, std::size_t end) {
+  using Record = std::conditional_t<kCorrected, CorrectedPairInput, PairInput>;
   constexpr bool kGradient = kPass != Pass::momentum_with_switch;
   constexpr bool kMomentum = kPass != Pass::gradient;
   constexpr bool kBalsara = kPass == Pass::momentum_with_switch;
@@ -166,13 +199,17 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
   const std::uint64_t* offsets = input.list->offsets.data();
   const std::uint32_t* neighbours = input.list->neighbours.data();
   const std::uint32_t sentinel = std::uint32_t(input.list->particles());
-  const PairInput* in = input.gathered;
+  const Record* in;
+  if constexpr (kCorrected)
+    in = input.corrected;
+  else
+    in = input.gathered;
   const double* vf = input.balsara;
-  PairBlock block;
+  PairBlock<Record> block;
   LaneSums acc;
   for (std::size_t i = begin; i < end; ++i) {
     if (input.prescribed && input.prescribed[i]) continue;  // its rates are zero
-    const PairInput& a = in[i];
+    const PairInput& a = base_record(in[i]);
     const std::uint32_t* first = neighbours + offsets[i];
     const std::size_t length = offsets[i + 1] - offsets[i];
     acc = LaneSums{};
@@ -211,8 +248,12 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
           if constexpr (kBalsara) viscosity *= pair_mean(vf[i], vf[row[l]]);
           acc.mu[l] = std::max(acc.mu[l], kernel.inside ? -mu : 0.0);
           const double mass_gradient = b[kMass][l] * kernel.gradient;
-          const PairVector stress =
-              momentum_stress_term(mass_gradient, a.s, lane_tensor(b, kS, l), {dx, dy, dz});
+          PairVector stress;
+          if constexpr (kCorrected)
+            stress = corrected_momentum_stress_term(mass_gradient, in[i].m,
+                                                    lane_general_tensor(b, kM, l), {dx, dy, dz});
+          else
+            stress = momentum_stress_term(mass_gradient, a.s, lane_tensor(b, kS, l), {dx, dy, dz});
           acc.s[0][l] += stress.x, acc.s[1][l] += stress.y, acc.s[2][l] += stress.z;
           if constexpr (kTensile != Tensile::off) {
             const double ratio = artificial_stress_ratio<K>(
@@ -245,8 +286,8 @@ FOURPOP_PAIR_CLONES void pass_rows(const PassInput& input, std::size_t begin, st
 
 // One pass over all rows on `threads` threads. Rows are independent (each writes only its own
 // sums), so the result does not depend on the thread count or the schedule.
-template <class K, Pass kPass>
-void run_pass(const PassInput& input, int threads) {
+template <class K, Pass kPass, bool kCorrected>
+void run_pass_rows(const PassInput& input, int threads) {
   const std::size_t n = input.list->particles();
   constexpr std::size_t kChunk = 256;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -254,12 +295,20 @@ void run_pass(const PassInput& input, int threads) {
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
     if (!input.flags.tensile)
-      pass_rows<K, kPass, Tensile::off>(input, begin, end);
+      pass_rows<K, kPass, Tensile::off, kCorrected>(input, begin, end);
     else if (input.flags.exponent_four)
-      pass_rows<K, kPass, Tensile::exponent_four>(input, begin, end);
+      pass_rows<K, kPass, Tensile::exponent_four, kCorrected>(input, begin, end);
     else
-      pass_rows<K, kPass, Tensile::general>(input, begin, end);
+      pass_rows<K, kPass, Tensile::general, kCorrected>(input, begin, end);
   }
+}
+
+template <class K, Pass kPass>
+void run_pass(const PassInput& input, int threads) {
+  if (input.corrected)
+    run_pass_rows<K, kPass, true>(input, threads);
+  else
+    run_pass_rows<K, kPass, false>(input, threads);
 }
 
 }  // namespace
@@ -270,7 +319,15 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
                       SphRates& rates) {
   const std::size_t n = p.size();
   rates.resize(n);
-  w.gathered.resize(n + 1);
+  // The kernel-gradient correction L_i first (one more pass over the pairs, from positions, h and
+  // m/ρ only): the records carry σ/ρ² L for the corrected momentum term.
+  const bool corrected = options.kernel_gradient_correction;
+  if (corrected) {
+    kernel_gradient_corrections(p, list, options.kernel, support_factor, threads, w.correction);
+    w.corrected.resize(n + 1);
+  } else {
+    w.gathered.resize(n + 1);
+  }
   if (options.balsara_switch) w.balsara.assign(n + 1, 0.0);
   w.shear_modulus.resize(n);
   const Flags f{options.tensile_correction && options.tensile_epsilon > 0,
@@ -298,7 +355,7 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     const double c_visc =
         viscosity_signal_speed(rho, p.critical_compression[i], bulk, c, options, material);
     rates.viscosity_speed[i] = c_visc;
-    PairInput& g = w.gathered[i];
+    PairInput& g = corrected ? w.corrected[i].base : w.gathered[i];
     g.x = p.x[i], g.y = p.y[i], g.z = p.z[i], g.h = p.smoothing_length[i];
     g.vx = p.vx[i], g.vy = p.vy[i], g.vz = p.vz[i];
     g.mass = p.mass[i], g.rho = rho, g.volume = p.mass[i] / rho, g.c = c_visc;
@@ -308,29 +365,38 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
     g.r = particle_artificial_stress(sigma, p.pressure[i], rho, options, material);
     // docs/model.md §4: the artificial stress weight at the current spacing Δp = (m/ρ)^(1/3).
     g.spacing = f.tensile ? std::cbrt(p.mass[i] / rho) : 0.0;
+    if (corrected) w.corrected[i].m = g.s * w.correction[i];
   }
 
   // The rows' padding: a massless record 10⁵⁰ m away, outside every support, with zero stress.
-  w.gathered[n] = PairInput{.x = 1e50,
-                            .y = 1e50,
-                            .z = 1e50,
-                            .h = 0,
-                            .vx = 0,
-                            .vy = 0,
-                            .vz = 0,
-                            .mass = 0,
-                            .volume = 0,
-                            .rho = 1,
-                            .c = 0,
-                            .spacing = 0,
-                            .s = {},
-                            .r = {}};
+  const PairInput sentinel{.x = 1e50,
+                           .y = 1e50,
+                           .z = 1e50,
+                           .h = 0,
+                           .vx = 0,
+                           .vy = 0,
+                           .vz = 0,
+                           .mass = 0,
+                           .volume = 0,
+                           .rho = 1,
+                           .c = 0,
+                           .spacing = 0,
+                           .s = {},
+                           .r = {}};
+  if (corrected)
+    w.corrected[n] = CorrectedPairInput{.base = sentinel, .m = {}};
+  else
+    w.gathered[n] = sentinel;
 
   // ∇v (and in the same pass the momentum equation, unless the Balsara factor needs ∇v first).
   w.sums.resize(n);
-  PassInput input{
-      &list, w.gathered.data(), w.balsara.data(), prescribed.empty() ? nullptr : prescribed.data(),
-      f,     w.sums.data()};
+  PassInput input{&list,
+                  corrected ? nullptr : w.gathered.data(),
+                  corrected ? w.corrected.data() : nullptr,
+                  w.balsara.data(),
+                  prescribed.empty() ? nullptr : prescribed.data(),
+                  f,
+                  w.sums.data()};
   with_kernel(options.kernel, [&](auto kernel) {
     using K = decltype(kernel);
     if (f.balsara)
@@ -339,13 +405,8 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
       run_pass<K, Pass::gradient_and_momentum>(input, threads);
   });
 
-  // The kernel-gradient correction L_i, one more pass over the pairs (positions, h, m/ρ only).
-  const bool corrected = options.kernel_gradient_correction;
-  if (corrected)
-    kernel_gradient_corrections(p, list, options.kernel, support_factor, threads, w.correction);
-
-    // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4), from
-    // ∇v, or ∇v · L_i with the correction.
+  // Per particle: continuity, Balsara factor, Hooke + Jaumann dS/dt (docs/model.md §2, §4), from
+  // ∇v, or ∇v · L_i with the correction.
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const bool fixed = is_prescribed(i);

@@ -5,8 +5,9 @@
 // (kernel_moment_term in fourpop/sph/pair_terms.hpp), so that it is exact for a linear velocity
 // field wherever B_i can be inverted, at a free surface and at the contact between the bodies
 // too. It corrects ∇v and with it continuity (its trace), the stress rate and the Balsara
-// factor; the momentum equation keeps the uncorrected gradient, whose antisymmetric pair form
-// conserves momentum exactly (correcting it would need each neighbour's L_j in the pair pass).
+// factor, and the stress part of the momentum equation, each side of a pair with its own L
+// (corrected_momentum_stress_term in fourpop/sph/pair_terms.hpp), so that the kinetic power of
+// the stress forces is the stress work of the corrected ∇v.
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -112,6 +112,23 @@ template <class K>
   return symmetric_pair_product(mass_gradient, stress_i, stress_j, d);
 }
 
+// The stress part of the momentum equation with the kernel-gradient correction, docs/model.md §4
+// (Bonet & Lok 1999): each particle's side of the pair uses its own corrected gradient,
+// L_i ∇_i W_ij = F L_i r_ij and L_j ∇_j W_ji = −F L_j r_ij, so
+//   (dv_i/dt)_σ = Σ_j m_j (σ_i/ρ_i² L_i ∇_i W_ij − σ_j/ρ_j² L_j ∇_j W_ji)
+//               = Σ_j m_j F (M_i + M_j)·r_ij,   M = σ/ρ² L (a general tensor),
+// still antisymmetric in the pair (momentum exact), and its power Σ_i m_i v_i·a_i is the
+// corrected ∇v's stress power −Σ_i V_i σ_i:∇v_i wherever neighbours share ρ (docs/physics.md,
+// energy channels). `mass_gradient` = m_j F.
+[[gnu::always_inline]] inline PairVector corrected_momentum_stress_term(double mass_gradient,
+                                                                        Tensor3 m_i, Tensor3 m_j,
+                                                                        PairVector d) noexcept {
+  const Tensor3 t = m_i + m_j;
+  return {mass_gradient * (t.t[0][0] * d.x + t.t[0][1] * d.y + t.t[0][2] * d.z),
+          mass_gradient * (t.t[1][0] * d.x + t.t[1][1] * d.y + t.t[1][2] * d.z),
+          mass_gradient * (t.t[2][0] * d.x + t.t[2][1] * d.y + t.t[2][2] * d.z)};
+}
+
 // Monaghan (1992) artificial viscosity, docs/model.md §4, only for approaching pairs:
 //   μ_ij = h̄ v_ij·r_ij / (r_ij² + 0.01 h̄²)  (v_ij·r_ij < 0, else μ_ij = 0),
 //   Π_ij = (−α c̄_ij μ_ij + β μ_ij²) / ρ̄_ij,

@@ -23,6 +23,17 @@ struct alignas(64) PairInput {
 };
 static_assert(sizeof(PairInput) == 192);
 
+// The record with the kernel-gradient correction on: PairInput, then M = σ/ρ² L for the
+// corrected momentum term (corrected_momentum_stress_term in fourpop/sph/pair_terms.hpp), padded
+// to whole cache lines (the pass transposes only the first 36 doubles, up to M and three of the
+// padding). The pass without the correction keeps the smaller record.
+struct alignas(64) CorrectedPairInput {
+  PairInput base;
+  Tensor3 m;
+  double padding[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+static_assert(sizeof(CorrectedPairInput) == 320);
+
 // What a pair loop accumulates per particle: ∇v (g.t[a][b] = ∂v_a/∂x_b), the stress,
 // artificial-stress and viscous parts of dv/dt, and max |μ|.
 struct alignas(32) PairSums {
@@ -33,10 +44,12 @@ struct alignas(32) PairSums {
 
 // The intermediates of solid_body_rates, kept between calls to avoid reallocation: the gathered
 // records (n particles, then a sentinel), the Balsara factors f_i (only with the switch on), the
-// row sums, the shear modulus at the current φ, and the kernel-gradient corrections L_i (only
-// with numerics.kernel_gradient_correction on).
+// row sums, the shear modulus at the current φ, and the kernel-gradient corrections L_i with the
+// corrected records (only with numerics.kernel_gradient_correction on, and then instead of
+// `gathered`).
 struct SphWorkspace {
   std::vector<PairInput> gathered;
+  std::vector<CorrectedPairInput> corrected;
   std::vector<double> balsara;
   std::vector<PairSums> sums;
   std::vector<double> shear_modulus;

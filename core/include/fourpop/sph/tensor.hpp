@@ -20,6 +20,10 @@ struct Tensor3 {
       for (int b = 0; b < 3; ++b) t[a][b] += o.t[a][b];
     return *this;
   }
+  constexpr Tensor3 operator+(const Tensor3& o) const noexcept {
+    Tensor3 sum = *this;
+    return sum += o;
+  }
   // ½(t + tᵀ), the strain rate ε̇ of a velocity gradient.
   constexpr SymmetricTensor3 symmetric_part() const noexcept;
   // ½(t − tᵀ), the spin Ω of a velocity gradient.
@@ -108,6 +112,15 @@ constexpr Tensor3 operator*(const Tensor3& g, const SymmetricTensor3& s) noexcep
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
       out.t[a][b] = g.t[a][0] * s(0, b) + g.t[a][1] * s(1, b) + g.t[a][2] * s(2, b);
+  return out;
+}
+
+// s o, (s o)[a][b] = Σ_c s[a][c] o[c][b]: general, unless s and o commute.
+constexpr Tensor3 operator*(const SymmetricTensor3& s, const SymmetricTensor3& o) noexcept {
+  Tensor3 out;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      out.t[a][b] = s(a, 0) * o(0, b) + s(a, 1) * o(1, b) + s(a, 2) * o(2, b);
   return out;
 }
 
