@@ -36,15 +36,8 @@ if(FOURPOP_WITH_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
 
-# The code version goes into every outcome's provenance, so a catalogue row names the code that made it.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE FOURPOP_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT FOURPOP_GIT_DESCRIBE)
-  set(FOURPOP_GIT_DESCRIBE "unknown")
-endif()
-set(FOURPOP_CODE_VERSION "${PROJECT_VERSION}+${FOURPOP_GIT_DESCRIBE}")
+# The code version goes into every outcome's provenance, so a catalogue row names the code that
+# made it: written at build time by cmake/code_version.cmake (core/CMakeLists.txt).
 
 # Warnings for project code only (generated protobuf code gets none of these).
 add_library(fourpop_warnings INTERFACE)

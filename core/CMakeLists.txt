@@ -1,7 +1,15 @@
 # fourpop::core: physics and analysis. No gRPC, protobuf or SQLite dependency (docs/design.md §2).
 file(GLOB_RECURSE FOURPOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
-add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+# version.cpp names the code (git describe --dirty) at every build, not at configure time.
+set(FOURPOP_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_custom_target(fourpop_code_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp.in -DOUT=${FOURPOP_VERSION_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/code_version.cmake
+  BYPRODUCTS ${FOURPOP_VERSION_CPP}
+  COMMENT "Code version (git describe --dirty)")
+add_library(fourpop_core STATIC ${FOURPOP_CORE_SOURCES} ${FOURPOP_VERSION_CPP})
+add_dependencies(fourpop_core fourpop_code_version)
 add_library(fourpop::core ALIAS fourpop_core)
 target_include_directories(fourpop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # No public header of the core includes Eigen, PNG, HDF5 or Cairo: they are the implementation's.
