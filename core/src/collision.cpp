@@ -31,9 +31,9 @@ std::string utc_now_rfc3339() {
 }  // namespace
 
 Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progress,
-                      std::stop_token stop) {
+                      std::stop_token stop, const CheckpointOptions& checkpoints) {
   // simulate() validates the spec before it allocates anything (throws SpecError).
-  const SimulationResult result = simulate(spec, progress, stop);
+  const SimulationResult result = simulate(spec, progress, stop, checkpoints);
 
   AnalysisOptions options;
   options.linking_length_m = linking_length(

@@ -3,15 +3,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <utility>
 
 #include "fourpop/analysis/collision_analysis.hpp"
 #include "fourpop/analysis/settling.hpp"
 #include "fourpop/error.hpp"
 #include "fourpop/integrate/kick_drift_kick.hpp"
+#include "fourpop/io/checkpoint.hpp"
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/kernel/smoothing_kernel.hpp"
 #include "fourpop/scenario/collision_bodies.hpp"
 #include "fourpop/sph/conserved_quantities.hpp"
+#include "run/checkpoint_schedule.hpp"
 #include "run/energy_budget_closure.hpp"
 #include "run/momentum_closure.hpp"
 #include "run/progress_reporter.hpp"
@@ -47,14 +52,29 @@ void append(ParticleSet& to, const ParticleSet& from) {
   for (std::size_t i = 0; i < from.size(); ++i) to.push_back_from(from, i);
 }
 
-}  // namespace
+// The initial state's checksum: a resumed run's set-up must have made the same bodies.
+std::uint64_t initial_checksum(const ParticleSet& initial) {
+  StateWriter w;
+  write_particles(w, initial);
+  return checkpoint_checksum(w.bytes());
+}
+
+// A checkpoint that passed its checks but whose state does not fit this run: it starts over.
+struct RestoreRefused {
+  std::string why;
+};
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 // The run loop (docs/design.md §3): set up, then step and hand the state to each owner at its
-// cadence (core/src/run/): snapshots, restitution and contact samples, settling checks, progress;
-// at the end the owners fill the diagnostics.
-SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
-                          std::stop_token stop) {
-  validate_spec(spec);
+// cadence (core/src/run/): snapshots, restitution and contact samples, settling checks, progress,
+// checkpoints; at the end the owners fill the diagnostics. With `resume`, the state after set-up
+// is replaced by the checkpoint's before the loop starts (throws RestoreRefused when it does not
+// fit).
+SimulationResult run(const CollisionSpec& spec, const ProgressCallback& progress,
+                     std::stop_token stop, CheckpointSchedule& checkpoints, Checkpoint* resume) {
   const auto wall_start = Clock::now();
   SimulationResult result = set_up(spec);
   const MaterialParameters material = result.material;
@@ -76,11 +96,37 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   SettlingWatch settling_watch(settling.criteria);
   SnapshotSchedule snapshots(spec.snapshots, end);
   StepStatistics statistics;
+  const std::uint64_t initial_sum = checkpoints.enabled() ? initial_checksum(result.initial) : 0;
+  double wall_before = 0, loop_wall_before = 0;  // of the calls before the checkpoint's
+  if (resume) {
+    // The sections in the order the loop below writes them.
+    try {
+      StateReader r(resume->payload());
+      r.expect_tag("RUN0");
+      if (r.u64() != initial_sum)
+        throw CheckpointError("its initial state is not the one this run's set-up makes");
+      wall_before = r.f64();
+      loop_wall_before = r.f64();
+      r.expect_tag("GONE");
+      read_particles(r, result.removed);
+      stepper.restore_state(r);
+      statistics.restore_state(r);
+      snapshots.restore_state(r);
+      restitution.restore_state(r, result.diagnostics);
+      settling_watch.restore_state(r);
+      r.expect_end();
+    } catch (const CheckpointError& e) {
+      throw RestoreRefused{e.what()};
+    }
+    checkpoints.resumed(resume->info);
+    std::string().swap(resume->file);
+  }
   snapshots.write_due(stepper.time(), result.particles, material, false);
   const auto loop_start = Clock::now();
-  ProgressReporter reporter(progress, end, loop_start);
+  ProgressReporter reporter(progress, end, loop_start, stepper.time());
   reporter.report(loop_start, stepper.time(), stepper.steps(), result.particles.size(),
                   settling_watch.text());
+  checkpoints.start(loop_start);
 
   while (stepper.time() < end * (1 - 1e-12)) {
     if (stop.stop_requested()) throw Cancelled();
@@ -95,16 +141,39 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
     if (settling_watch.observe(result.particles, stepper.time())) break;
     reporter.report_if_due(Clock::now(), stepper.time(), stepper.steps(), result.particles.size(),
                            settling_watch.text());
+    if (checkpoints.due(Clock::now(), stepper.steps())) {
+      const auto now = Clock::now();
+      const bool stopping = checkpoints.stopping(stepper.steps());
+      StateWriter w;
+      w.tag("RUN0");
+      w.u64(initial_sum);
+      w.f64(wall_before + seconds(now - wall_start));
+      w.f64(loop_wall_before + seconds(now - loop_start));
+      w.tag("GONE");
+      write_particles(w, result.removed);
+      stepper.save_state(w);
+      statistics.save_state(w);
+      snapshots.save_state(w);
+      restitution.save_state(w, result.diagnostics);
+      settling_watch.save_state(w);
+      const bool written = checkpoints.write(result.particles.size(), stepper.steps(),
+                                             stepper.time(), w.bytes(), now);
+      if (stopping && written)
+        throw Checkpointed(checkpoints.path(), stepper.steps(), stepper.time(),
+                           "stopped at step " + std::to_string(stepper.steps()) +
+                               " with a checkpoint in " + checkpoints.path());
+      if (stopping) throw Cancelled();  // asked to stop, and no checkpoint could be written
+    }
   }
   settling_watch.finish(result.particles, stepper.time(), settling);
   snapshots.write_due(stepper.time(), result.particles, material, true);
-  const double loop_wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
+  const double loop_wall = loop_wall_before + seconds(Clock::now() - loop_start);
   reporter.report(Clock::now(), stepper.time(), stepper.steps(), result.particles.size(),
                   settling_watch.text());
 
   SimulationDiagnostics& d = result.diagnostics;
   statistics.record(stepper, loop_wall, d);
-  d.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  d.wall_time_s = wall_before + seconds(Clock::now() - wall_start);
   d.removed_particles = result.removed.size();
   momentum.record(result.particles, result.removed, spec.velocity_mps,
                   spec.target.radius_m + spec.projectile.radius_m, d);
@@ -112,6 +181,24 @@ SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& pro
   restitution.finish(result.particles, result.removed, d);  // after energy: the peak needs d's
   settling_watch.record(d);
   return result;
+}
+
+}  // namespace
+
+// Resumes from the checkpoint when it is valid and fits, else starts from step 0 (the events say
+// which and why).
+SimulationResult simulate(const CollisionSpec& spec, const ProgressCallback& progress,
+                          std::stop_token stop, const CheckpointOptions& options) {
+  validate_spec(spec);
+  CheckpointSchedule checkpoints(options, spec);
+  if (std::optional<Checkpoint> saved = checkpoints.load()) {
+    try {
+      return run(spec, progress, stop, checkpoints, &*saved);
+    } catch (const RestoreRefused& refused) {
+      checkpoints.refused(refused.why);
+    }
+  }
+  return run(spec, progress, stop, checkpoints, nullptr);
 }
 
 }  // namespace fourpop

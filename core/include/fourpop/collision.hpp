@@ -11,9 +11,10 @@
 namespace fourpop {
 
 // Throws SpecError (invalid spec, before anything is allocated), Cancelled, SimulationError, or
-// InvariantViolation (a bug in the analysis: the outcome is never returned).
+// InvariantViolation (a bug in the analysis: the outcome is never returned); with checkpoints
+// (simulate()) also Checkpointed. The checkpoint file is left for the caller to remove.
 Outcome run_collision(const CollisionSpec& spec, const ProgressCallback& progress,
-                      std::stop_token stop);
+                      std::stop_token stop, const CheckpointOptions& checkpoints = {});
 
 // The four populations of a snapshot a run wrote (`fourpop run --snapshots`), analysed again with
 // other analysis choices (numerics.linking_length_factor). `initial` is the same run's snapshot at

@@ -2,6 +2,7 @@
 // Errors raised by the core. The daemon maps them to gRPC codes at its edge (docs/design.md §7):
 // SpecError -> INVALID_ARGUMENT, SimulationError -> the job FAILS with its message,
 // Cancelled -> the job is CANCELLED.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -34,6 +35,22 @@ class SimulationError : public std::runtime_error {
 class Cancelled : public std::runtime_error {
  public:
   Cancelled() : std::runtime_error("cancelled") {}
+};
+
+// The run was asked to stop with a checkpoint (CheckpointOptions, fourpop/simulation.hpp), wrote
+// it and stopped: no outcome, but the same call resumes it from `path`.
+class Checkpointed : public std::runtime_error {
+ public:
+  Checkpointed(std::string path, std::uint64_t step, double time_s, const std::string& message)
+      : std::runtime_error(message), path_(std::move(path)), step_(step), time_s_(time_s) {}
+  const std::string& path() const noexcept { return path_; }
+  std::uint64_t step() const noexcept { return step_; }
+  double time_s() const noexcept { return time_s_; }
+
+ private:
+  std::string path_;
+  std::uint64_t step_;
+  double time_s_;
 };
 
 // A broken invariant of the analysis (mass not conserved, populations out of order): a bug.

@@ -25,6 +25,30 @@ double largest_smoothing_length(const ParticleSet& p) {
   return max_h;
 }
 
+void write_limit(StateWriter& w, const TimeStepLimit& limit) {
+  w.f64(limit.dt_s);
+  w.u64(limit.particle);
+  w.u32(std::uint32_t(limit.limiter));
+  w.f64(limit.courant_dt_s);
+}
+
+TimeStepLimiter read_limiter(StateReader& r) {
+  const std::uint32_t limiter = r.u32();
+  if (limiter >= kTimeStepLimiters)
+    throw CheckpointError("time-step limiter " + std::to_string(limiter) +
+                          " is not one this code has");
+  return TimeStepLimiter(limiter);
+}
+
+TimeStepLimit read_limit(StateReader& r) {
+  TimeStepLimit limit;
+  limit.dt_s = r.f64();
+  limit.particle = r.u64();
+  limit.limiter = read_limiter(r);
+  limit.courant_dt_s = r.f64();
+  return limit;
+}
+
 }  // namespace
 
 int resolve_threads(std::uint32_t requested) {
@@ -304,6 +328,73 @@ ParticleSet KickDriftKick::remove_beyond(const Vec3& centre, double radius) {
   for (std::uint32_t i : gone) removed.push_back_from(p_, i);
   reorder(keep);
   return removed;
+}
+
+void KickDriftKick::save_state(StateWriter& w) const {
+  w.tag("KDKS");
+  w.f64(time_);
+  w.f64(proposed_dt_);
+  w.f64(min_dt_);
+  w.u64(steps_);
+  w.u64(rejected_);
+  write_limit(w, limit_);
+  w.u32(std::uint32_t(proposed_by_));
+  for (std::uint64_t count : steps_by_limiter_) w.u64(count);
+  w.f64(courant_sum_);
+  for (double work :
+       {channels_.stress_work_j, channels_.artificial_stress_work_j, channels_.viscous_work_j,
+        channels_.material.compaction_j, channels_.material.expansion_j,
+        channels_.material.elastic_residual_j, channels_.material.von_mises_j})
+    w.f64(work);
+  for (double t : {times_.neighbours_s, times_.forces_s, times_.material_s, times_.integration_s})
+    w.f64(t);
+  for (std::uint64_t count : {times_.evaluations, times_.particle_evaluations, times_.interactions})
+    w.u64(count);
+  w.tag("PART");
+  write_particles(w, p_);
+  w.values(options_.prescribed);
+  w.tag("RATE");
+  write_rates(w, rates_);
+  write_material_cache(w, material_cache_);
+  lists_.save_state(w);
+}
+
+void KickDriftKick::restore_state(StateReader& r) {
+  r.expect_tag("KDKS");
+  time_ = r.f64();
+  proposed_dt_ = r.f64();
+  min_dt_ = r.f64();
+  steps_ = r.u64();
+  rejected_ = r.u64();
+  limit_ = read_limit(r);
+  proposed_by_ = read_limiter(r);
+  for (std::uint64_t& count : steps_by_limiter_) count = r.u64();
+  courant_sum_ = r.f64();
+  for (double* work :
+       {&channels_.stress_work_j, &channels_.artificial_stress_work_j, &channels_.viscous_work_j,
+        &channels_.material.compaction_j, &channels_.material.expansion_j,
+        &channels_.material.elastic_residual_j, &channels_.material.von_mises_j})
+    *work = r.f64();
+  for (double* t :
+       {&times_.neighbours_s, &times_.forces_s, &times_.material_s, &times_.integration_s})
+    *t = r.f64();
+  for (std::uint64_t* count :
+       {&times_.evaluations, &times_.particle_evaluations, &times_.interactions})
+    *count = r.u64();
+  r.expect_tag("PART");
+  read_particles(r, p_);
+  const std::size_t n = p_.size();
+  std::vector<std::uint8_t> prescribed;
+  r.values(prescribed, "the prescribed flags");
+  if (!prescribed.empty() && prescribed.size() != n)
+    throw CheckpointError("the prescribed flags do not match the particle count");
+  if (prescribed.empty() != options_.prescribed.empty())
+    throw CheckpointError("the checkpoint's prescribed particles do not match this stepper's");
+  options_.prescribed.swap(prescribed);
+  r.expect_tag("RATE");
+  read_rates(r, rates_, n);
+  read_material_cache(r, material_cache_);
+  lists_.restore_state(r, p_.smoothing_length, support_factor_, team());
 }
 
 }  // namespace fourpop

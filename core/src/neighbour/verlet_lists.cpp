@@ -107,4 +107,58 @@ std::span<const std::uint32_t> VerletLists::spatial_order(const std::vector<doub
   return cells_.spatial_order();
 }
 
+void VerletLists::save_state(StateWriter& w) const {
+  w.tag("VLST");
+  w.flag(list_valid_);
+  w.flag(pruned_valid_);
+  w.f64(skin_);
+  w.f64(pruned_skin_);
+  w.u64(list_uses_);
+  w.f64(pair_drift_);
+  w.u64(builds_);
+  for (const std::vector<double>* v : {&list_x_, &list_y_, &list_z_}) w.values(*v);
+  for (const std::vector<double>* v : {&pruned_x_, &pruned_y_, &pruned_z_}) w.values(*v);
+  if (!list_valid_) {
+    w.values(list_.offsets);
+    w.values(list_.neighbours);
+  }
+}
+
+void VerletLists::restore_state(StateReader& r, const std::vector<double>& h, double support_factor,
+                                int team) {
+  r.expect_tag("VLST");
+  list_valid_ = r.flag();
+  pruned_valid_ = r.flag();
+  skin_ = r.f64();
+  pruned_skin_ = r.f64();
+  list_uses_ = r.u64();
+  pair_drift_ = r.f64();
+  builds_ = r.u64();
+  for (std::vector<double>* v : {&list_x_, &list_y_, &list_z_})
+    r.values(*v, "the positions at the Verlet list's build");
+  for (std::vector<double>* v : {&pruned_x_, &pruned_y_, &pruned_z_})
+    r.values(*v, "the positions at the list's prune");
+  if (pruned_valid_ && !list_valid_)
+    throw CheckpointError("a pruned list is valid while its Verlet list is not");
+  if (!list_valid_) {
+    r.values(list_.offsets, "the Verlet list's row offsets");
+    r.values(list_.neighbours, "the Verlet list's entries");
+    return;
+  }
+  const std::size_t n = h.size();
+  if (n == 0 || list_x_.size() != n || list_y_.size() != n || list_z_.size() != n)
+    throw CheckpointError("the positions at the Verlet list's build do not match the particles");
+  // The build of update(), on the positions it was made from.
+  const double support = support_factor * largest(h);
+  if (!(kSkinFraction * support == skin_ && kPrunedSkinFraction * support == pruned_skin_))
+    throw CheckpointError("the Verlet list's skins do not match the particles' smoothing lengths");
+  cells_.build(list_x_, list_y_, list_z_, support + skin_);
+  cells_.neighbours(list_x_, list_y_, list_z_, h, support_factor, team, list_, skin_);
+  if (pruned_valid_) {
+    if (pruned_x_.size() != n || pruned_y_.size() != n || pruned_z_.size() != n)
+      throw CheckpointError("the positions at the list's prune do not match the particles");
+    prune(list_, pruned_x_, pruned_y_, pruned_z_, h, support_factor, pruned_skin_, team, pruned_);
+  }
+}
+
 }  // namespace fourpop

@@ -3,8 +3,8 @@
 namespace fourpop {
 
 ProgressReporter::ProgressReporter(const ProgressCallback& progress, double end_time_s,
-                                   Clock::time_point start)
-    : progress_(progress), end_(end_time_s), last_report_(start) {}
+                                   Clock::time_point start, double start_time_s)
+    : progress_(progress), end_(end_time_s), last_report_(start), last_report_time_(start_time_s) {}
 
 void ProgressReporter::report(Clock::time_point now, double time, std::uint64_t step,
                               std::uint64_t particles, const std::string& settling) {

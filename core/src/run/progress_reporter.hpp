@@ -15,8 +15,10 @@ class ProgressReporter {
   using Clock = std::chrono::steady_clock;
   static constexpr double kInterval_s = 0.5;  // wall time between reports
 
-  // No reports when `progress` is empty. `start` is the wall time of the loop's start.
-  ProgressReporter(const ProgressCallback& progress, double end_time_s, Clock::time_point start);
+  // No reports when `progress` is empty. `start` is the wall time of the loop's start and
+  // `start_time_s` the simulated time there (a resumed run's: the rate starts from it).
+  ProgressReporter(const ProgressCallback& progress, double end_time_s, Clock::time_point start,
+                   double start_time_s = 0);
 
   // Reports the state now.
   void report(Clock::time_point now, double time, std::uint64_t step, std::uint64_t particles,

@@ -67,4 +67,46 @@ void RestitutionSampler::finish(const ParticleSet& kept, const ParticleSet& remo
   }
 }
 
+void RestitutionSampler::save_state(StateWriter& w, const SimulationDiagnostics& d) const {
+  w.tag("RSTS");
+  w.f64(next_);
+  w.u64(d.restitution_history.size());
+  for (const auto& [time, e] : d.restitution_history) {
+    w.f64(time);
+    w.f64(e);
+  }
+  w.u64(d.contact_history.size());
+  for (const ContactSample& c : d.contact_history) {
+    w.f64(c.time_s);
+    w.u64(c.neck_particles);
+    w.f64(c.min_pressure_over_tensile_strength);
+    w.f64(c.max_tension_over_tensile_strength);
+    w.f64(c.stored_elastic_energy_j);
+  }
+}
+
+void RestitutionSampler::restore_state(StateReader& r, SimulationDiagnostics& d) {
+  r.expect_tag("RSTS");
+  next_ = r.f64();
+  const std::uint64_t samples = r.u64();
+  if (samples > r.remaining() / 16) throw CheckpointError("the restitution history is cut short");
+  d.restitution_history.clear();
+  for (std::uint64_t k = 0; k < samples; ++k) {
+    const double time = r.f64();
+    d.restitution_history.emplace_back(time, r.f64());
+  }
+  const std::uint64_t contacts = r.u64();
+  if (contacts > r.remaining() / 40) throw CheckpointError("the contact history is cut short");
+  d.contact_history.clear();
+  for (std::uint64_t k = 0; k < contacts; ++k) {
+    ContactSample c;
+    c.time_s = r.f64();
+    c.neck_particles = r.u64();
+    c.min_pressure_over_tensile_strength = r.f64();
+    c.max_tension_over_tensile_strength = r.f64();
+    c.stored_elastic_energy_j = r.f64();
+    d.contact_history.push_back(c);
+  }
+}
+
 }  // namespace fourpop

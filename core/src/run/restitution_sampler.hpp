@@ -3,6 +3,7 @@
 // contact neck"): about 200 samples of e = −(V_p − V_t)·u₀/v0 and of the contact
 // (analysis/contact_neck.hpp) over the cap, the end value, and the extremes of the samples.
 #include "fourpop/geometry/vec3.hpp"
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/run_result.hpp"
 #include "fourpop/sph/particles.hpp"
@@ -28,6 +29,10 @@ class RestitutionSampler {
   // At the end: d.restitution and the extremes of the contact samples, the end state included
   // (d.stored_elastic_energy_j must already hold its stored energy).
   void finish(const ParticleSet& kept, const ParticleSet& removed, SimulationDiagnostics& d) const;
+
+  // For a checkpoint: the next sample's time and the histories it wrote into d so far.
+  void save_state(StateWriter& w, const SimulationDiagnostics& d) const;
+  void restore_state(StateReader& r, SimulationDiagnostics& d);
 
  private:
   const MaterialParameters& material_;

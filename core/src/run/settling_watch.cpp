@@ -68,4 +68,52 @@ void SettlingWatch::record(SimulationDiagnostics& d) const {
   d.settling_window_s = detector_.criteria().window_s;
 }
 
+void SettlingWatch::save_state(StateWriter& w) const {
+  w.tag("STLW");
+  w.f64(next_check_);
+  w.text(text_);
+  w.f64(wall_s_);
+  w.flag(settled_);
+  w.f64(settled_time_s_);
+  w.u64(detector_.history().size());
+  for (const SettlingCheck& c : detector_.history()) {
+    w.f64(c.time_s);
+    for (double m : c.population_mass_kg) w.f64(m);
+    for (std::uint64_t f : c.population_fragments) w.u64(f);
+    w.u32(c.fragments);
+    w.u32(c.large_fragments);
+    w.f64(c.max_receding_mps);
+    w.f64(c.max_approaching_mps);
+    w.f64(c.max_closing_mps);
+  }
+}
+
+void SettlingWatch::restore_state(StateReader& r) {
+  r.expect_tag("STLW");
+  next_check_ = r.f64();
+  text_ = r.text();
+  wall_s_ = r.f64();
+  settled_ = r.flag();
+  settled_time_s_ = r.f64();
+  const std::uint64_t checks = r.u64();
+  constexpr std::size_t kCheckBytes = 8 + 4 * 8 + 4 * 8 + 4 + 4 + 3 * 8;
+  if (checks > r.remaining() / kCheckBytes)
+    throw CheckpointError("the settling checks are cut short");
+  detector_ = SettlingDetector(detector_.criteria());
+  for (std::uint64_t k = 0; k < checks; ++k) {
+    SettlingCheck c;
+    c.time_s = r.f64();
+    for (double& m : c.population_mass_kg) m = r.f64();
+    for (std::uint64_t& f : c.population_fragments) f = r.u64();
+    c.fragments = r.u32();
+    c.large_fragments = r.u32();
+    c.max_receding_mps = r.f64();
+    c.max_approaching_mps = r.f64();
+    c.max_closing_mps = r.f64();
+    if (!detector_.history().empty() && !(c.time_s > detector_.history().back().time_s))
+      throw CheckpointError("the settling checks are not in time order");
+    detector_.add(c);
+  }
+}
+
 }  // namespace fourpop

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fourpop/analysis/settling.hpp"
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/run_result.hpp"
 #include "fourpop/sph/particles.hpp"
 
@@ -28,6 +29,12 @@ class SettlingWatch {
 
   // "contact", "settling 12/20 ms", ...: the state of the last check, for the progress reports.
   const std::string& text() const noexcept { return text_; }
+
+  // For a checkpoint: the checks so far (restore_state gives them to a new detector in order, so
+  // its verdict is judged again from the same history), the next check's time, the text, the
+  // wall time spent and the settled state.
+  void save_state(StateWriter& w) const;
+  void restore_state(StateReader& r);
 
  private:
   const SettlingVerdict& check(const ParticleSet& particles, double time);

@@ -26,4 +26,17 @@ void SnapshotSchedule::write_due(double time, const ParticleSet& particles,
   }
 }
 
+void SnapshotSchedule::save_state(StateWriter& w) const {
+  w.tag("SNAP");
+  w.u32(next_);
+}
+
+void SnapshotSchedule::restore_state(StateReader& r) {
+  r.expect_tag("SNAP");
+  next_ = r.u32();
+  if (next_ > options_.count)
+    throw CheckpointError("snapshot " + std::to_string(next_) + " is next, of " +
+                          std::to_string(options_.count));
+}
+
 }  // namespace fourpop

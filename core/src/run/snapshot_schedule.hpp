@@ -4,6 +4,7 @@
 // shortens the step that would pass it.
 #include <cstdint>
 
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
@@ -21,6 +22,10 @@ class SnapshotSchedule {
   // Writes every snapshot due at `time`; with final_state, every one still left.
   void write_due(double time, const ParticleSet& particles, const MaterialParameters& material,
                  bool final_state);
+
+  // For a checkpoint: the next snapshot's index (the files written so far stay where they are).
+  void save_state(StateWriter& w) const;
+  void restore_state(StateReader& r);
 
  private:
   double snapshot_time(std::uint32_t k) const;

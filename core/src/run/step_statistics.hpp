@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "fourpop/integrate/kick_drift_kick.hpp"
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/run_result.hpp"
 
 namespace fourpop {
@@ -19,6 +20,18 @@ class StepStatistics {
 
   // The step part of d; `loop_wall_s` is the wall time of the step loop.
   void record(const KickDriftKick& stepper, double loop_wall_s, SimulationDiagnostics& d) const;
+
+  // For a checkpoint: the two tallies.
+  void save_state(StateWriter& w) const {
+    w.tag("STAT");
+    w.u64(particle_steps_);
+    w.f64(neighbour_sum_);
+  }
+  void restore_state(StateReader& r) {
+    r.expect_tag("STAT");
+    particle_steps_ = r.u64();
+    neighbour_sum_ = r.f64();
+  }
 
  private:
   std::uint64_t particle_steps_ = 0;

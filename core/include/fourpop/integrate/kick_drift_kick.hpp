@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fourpop/integrate/time_step_limits.hpp"
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/material/material_parameters.hpp"
 #include "fourpop/neighbour/verlet_lists.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
@@ -127,11 +128,26 @@ class KickDriftKick {
   // The Verlet list (pairs within 2h̄ + skin) of the last evaluation, and how often it was built.
   const NeighbourList& neighbour_list() const noexcept { return lists_.verlet_list(); }
   std::uint64_t neighbour_list_builds() const noexcept { return lists_.builds(); }
+  // Rate evaluations the current Verlet list has served since its build (1 right after one).
+  std::uint64_t neighbour_list_uses() const noexcept { return lists_.uses_since_build(); }
   const SphRates& rates() const noexcept { return rates_; }
   const std::vector<std::uint8_t>& prescribed() const noexcept { return options_.prescribed; }
 
   // Moves the particles farther than `radius` from `centre` out of the set and returns them.
   ParticleSet remove_beyond(const Vec3& centre, double radius);
+
+  // The stepper's whole state between two accepted steps, for a checkpoint (fourpop/io/
+  // checkpoint.hpp): the particles, the scalars (time, counts, proposed step, last limit,
+  // limiter counts, Courant sum), the energy channels, the phase times, the rates at the step
+  // start (those of the last step's PREDICTED state: they cannot be recomputed from the saved
+  // state), the material cache and the neighbour lists' state (VerletLists::save_state). The
+  // scratch of one step (saved start, trial rates, pair-pass workspace) is not part of it.
+  void save_state(StateWriter& w) const;
+  // Replaces the state with a saved one, on a stepper built for the same spec (its material
+  // update and options come from the spec, not the file); the next step() then takes the same
+  // step, bit for bit, as the saved stepper's would have. Throws CheckpointError when the
+  // saved state does not fit (counts, sizes); the stepper is then unusable.
+  void restore_state(StateReader& r);
 
  private:
   void evaluate_rates(SphRates& out);

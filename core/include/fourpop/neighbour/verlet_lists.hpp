@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "fourpop/io/state_stream.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/neighbour/neighbour_list.hpp"
 
@@ -46,6 +47,21 @@ class VerletLists {
 
   const NeighbourList& verlet_list() const noexcept { return list_; }
   std::uint64_t builds() const noexcept { return builds_; }
+  // Evaluations served by the Verlet list since its build (1 right after a build).
+  std::uint64_t uses_since_build() const noexcept { return list_uses_; }
+
+  // The owner's state for a checkpoint: what its decisions read (validity, skins, counters, the
+  // positions at the build and at the prune), not the lists themselves: restore_state rebuilds
+  // them from those positions, and a build and a prune are functions of the positions, h and
+  // the skins alone (rows by cell then index, any thread count), so the lists come back the same
+  // bit for bit at 48 bytes per particle instead of ~530. Only a list left invalid (the particles
+  // were removed after its last use) is stored as it is: verlet_list() shows it until the next
+  // update, and the run's statistics read its size.
+  void save_state(StateWriter& w) const;
+  // `h`: the smoothing lengths of the restored particles (a valid list was built on them: h never
+  // changes and a re-sort or removal invalidates the list); `support_factor` and `team` as
+  // update() gets them. Throws CheckpointError when the state does not fit the particles.
+  void restore_state(StateReader& r, const std::vector<double>& h, double support_factor, int team);
 
  private:
   // max |d_i − c| over the displacements d since (x0, y0, z0), c the centre of their bounding
