@@ -16,6 +16,7 @@ enum class ExitCode : int {
   unauthenticated = 4,  // missing or wrong token, or permission denied
   unavailable = 5,      // the server cannot be reached or did not answer in time
   cancelled = 6,        // the job was cancelled, or the user interrupted the command
+  checkpointed = 7,     // `run --checkpoint` was interrupted and wrote its checkpoint: resumable
 };
 
 inline int as_int(ExitCode code) {

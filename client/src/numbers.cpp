@@ -93,6 +93,18 @@ CLI::Validator timeout_seconds() {
       "SECONDS");
 }
 
+CLI::Validator checkpoint_interval_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto value = parse_decimal(text);
+        if (value && *value >= kMinCheckpointIntervalS && *value <= kMaxCheckpointIntervalS)
+          return {};
+        return "'" + shorten_for_message(text) +
+               "' is out of range: a checkpoint interval is in [1, 604800] s (a second to a week)";
+      },
+      "SECONDS");
+}
+
 CLI::Validator decimal_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

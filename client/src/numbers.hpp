@@ -36,6 +36,13 @@ inline constexpr double kMaxTimeoutS = 86400.0;
 // A CLI11 check (after decimal_number) that a timeout is in [kMinTimeoutS, kMaxTimeoutS].
 CLI::Validator timeout_seconds();
 
+// The range of `run --checkpoint-interval`, s: a second to a week.
+inline constexpr double kMinCheckpointIntervalS = 1.0;
+inline constexpr double kMaxCheckpointIntervalS = 604800.0;
+// A CLI11 check (after decimal_number) that an interval is in [kMinCheckpointIntervalS,
+// kMaxCheckpointIntervalS].
+CLI::Validator checkpoint_interval_seconds();
+
 // `text` cut to at most `limit` bytes (on a UTF-8 boundary) with "…" and the full size appended
 // when cut: for echoing user input in messages without echoing megabytes.
 std::string shorten_for_message(std::string_view text, std::size_t limit = 64);

@@ -1,16 +1,21 @@
 // The `fourpop` binary as a process: help for every command, the exit code and message when
-// the server is down, an invalid spec for `run`, and a real tiny local run in both formats.
+// the server is down, an invalid spec for `run`, a real tiny local run in both formats, and a run
+// stopped by SIGTERM with a checkpoint (exit 7) and resumed to the same outcome.
 #include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "fourpop/v1/collision.pb.h"
 #include "support/outcome_json.hpp"
@@ -20,8 +25,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using fourpop::testing::DaemonProcess;
 using fourpop::testing::Process;
 using fourpop::testing::run_in;
+using fourpop::testing::run_process;
 using fourpop::testing::slurp;
 using fourpop::testing::TempDir;
 using fourpop::testing::unused_port;
@@ -135,6 +142,91 @@ TEST(ClientCli, TinyLocalRunPrintsTheOutcomeInBothFormats) {
       fourpop("render " + last.string() + " --output " + png.string() + " --phi-range 0.6:0.1")
           .code,
       2);
+}
+
+TEST(ClientCli, RunCheckpointFlagsAreCheckedNamingTheFlag) {
+  const auto zero = fourpop(kTinyRun + " --checkpoint run.ckpt --checkpoint-interval 0");
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_NE(zero.err.find("--checkpoint-interval: '0' is out of range: a checkpoint interval is "
+                          "in [1, 604800] s (a second to a week)"),
+            std::string::npos)
+      << zero.err;
+  const auto alone = fourpop(kTinyRun + " --checkpoint-interval 60");
+  EXPECT_EQ(alone.code, 2);
+  EXPECT_NE(alone.err.find("--checkpoint-interval requires --checkpoint"), std::string::npos)
+      << alone.err;
+  const auto nowhere = fourpop(kTinyRun + " --checkpoint /nonexistent/dir/run.ckpt");
+  EXPECT_EQ(nowhere.code, 2);
+  EXPECT_NE(nowhere.err.find("--checkpoint: directory '/nonexistent/dir' does not exist"),
+            std::string::npos)
+      << nowhere.err;
+}
+
+// The outcome without what differs between two runs of one spec: provenance (its time stamp) and
+// the wall times.
+fourpop::v1::Outcome without_wall_times(const std::string& json) {
+  fourpop::v1::Outcome outcome;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(json, &outcome).ok()) << json;
+  outcome.clear_provenance();
+  fourpop::v1::Diagnostics& d = *outcome.mutable_diagnostics();
+  for (auto clear : {&fourpop::v1::Diagnostics::clear_wall_time_s,
+                     &fourpop::v1::Diagnostics::clear_particle_steps_per_s,
+                     &fourpop::v1::Diagnostics::clear_neighbour_time_s,
+                     &fourpop::v1::Diagnostics::clear_force_time_s,
+                     &fourpop::v1::Diagnostics::clear_material_time_s,
+                     &fourpop::v1::Diagnostics::clear_integration_time_s,
+                     &fourpop::v1::Diagnostics::clear_settling_time_s})
+    (d.*clear)();
+  return outcome;
+}
+
+TEST(ClientCli, SigtermWritesACheckpointThatTheSameCommandResumes) {
+  // 3 cm on 1.5 cm at Δx = 2 mm (~16,000 particles, ~150 steps): seconds, so SIGTERM lands in it.
+  const std::string run =
+      "run --target-radius 0.03 --projectile-radius 0.015 --velocity 1 --spacing 0.002 "
+      "--end-time 0.003 --threads 1 --format json";
+  const auto through = fourpop(run, 300);
+  ASSERT_EQ(through.code, 0) << through.err;
+
+  const TempDir dir;
+  const fs::path checkpoint = dir.path() / "run.ckpt";
+  std::vector<std::string> argv{FOURPOP_BIN_DIR "/fourpop"};
+  std::istringstream words(run + " --checkpoint " + checkpoint.string());
+  for (std::string word; words >> word;) argv.push_back(word);
+  DaemonProcess first;
+  first.launch(argv, std::nullopt, dir.path(), dir.path() / "out1", dir.path() / "err1");
+  // SIGTERM once it is under way (past parsing, where the signal watcher exists).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (slurp(dir.path() / "err1").find("starting from step 0") == std::string::npos &&
+         std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto [status, in_time] = first.terminate(std::chrono::seconds(60));
+  ASSERT_TRUE(in_time);
+  const std::string err1 = slurp(dir.path() / "err1");
+  ASSERT_EQ(fourpop::testing::exit_code_of(status), 7) << err1;
+  EXPECT_NE(err1.find("fourpop: run interrupted at step "), std::string::npos) << err1;
+  EXPECT_NE(err1.find("its checkpoint is " + checkpoint.string() +
+                      ": the same command resumes it (exit 7)"),
+            std::string::npos)
+      << err1;
+  EXPECT_TRUE(slurp(dir.path() / "out1").empty());
+  ASSERT_TRUE(fs::exists(checkpoint));
+
+  const Process second = run_process(argv, std::nullopt, dir.path(), std::chrono::seconds(300));
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(
+      second.err.find("fourpop: resumed from checkpoint " + checkpoint.string() + " at step "),
+      std::string::npos)
+      << second.err;
+  // The outcome is out, so the checkpoint is gone; the outcome is the uninterrupted run's.
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_FALSE(fs::exists(checkpoint.string() + ".tmp"));
+  std::string difference;
+  google::protobuf::util::MessageDifferencer differ;
+  differ.ReportDifferencesToString(&difference);
+  EXPECT_TRUE(differ.Compare(without_wall_times(through.out), without_wall_times(second.out)))
+      << difference;
 }
 
 }  // namespace

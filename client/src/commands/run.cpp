@@ -1,6 +1,10 @@
 // fourpop run: one collision on this machine, no server (batch mode for a laptop or a cluster
-// job). Same core as the daemon's workers: validate, simulate, analyse, print the outcome.
+// job). Same core as the daemon's workers: validate, simulate, analyse, print the outcome. With
+// --checkpoint it resumes from and writes checkpoints (docs/deploy.md, "Checkpoints"), and
+// SIGTERM/SIGINT write one and exit 7 instead of cancelling.
+#include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <stop_token>
@@ -9,6 +13,8 @@
 #include "fourpop/api/convert.hpp"
 #include "fourpop/collision.hpp"
 #include "fourpop/error.hpp"
+#include "fourpop/io/checkpoint.hpp"
+#include "fourpop/number_text.hpp"
 #include "job_format.hpp"
 #include "numbers.hpp"
 #include "outcome_format.hpp"
@@ -18,6 +24,21 @@ namespace fourpop::client {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// --checkpoint FILE must name a file in a directory that exists.
+void check_checkpoint_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw CommandError(ExitCode::usage, "--checkpoint: the file name is empty");
+  std::error_code ignored;
+  if (fs::is_directory(path, ignored))
+    throw CommandError(ExitCode::usage, "--checkpoint: '" + shorten_for_message(path) +
+                                            "' is a directory; name a file in it");
+  const fs::path directory = fs::path(path).parent_path();
+  if (!directory.empty() && !fs::is_directory(directory, ignored))
+    throw CommandError(
+        ExitCode::usage,
+        "--checkpoint: directory '" + shorten_for_message(directory.string()) + "' does not exist");
+}
 
 // A terminal gets a redrawn bar (at most 10 times a second); a log gets a line every 10 s.
 class RunProgress {
@@ -45,6 +66,14 @@ class RunProgress {
     shown_ = false;
   }
 
+  // A line of its own ("fourpop: <text>"), over a live bar, which the next report redraws.
+  void note(const std::string& text) {
+    std::lock_guard lock(mutex_);
+    if (shown_) err_ << "\r\x1b[K";
+    err_ << "fourpop: " << text << '\n' << std::flush;
+    if (live_) last_ = {};  // redraw the bar at once
+  }
+
  private:
   std::ostream& err_;
   bool live_;
@@ -61,12 +90,15 @@ Command add_run_command(CLI::App& parent, Context& context) {
     std::optional<std::string> snapshot_directory;
     std::optional<std::uint32_t> snapshot_count;
     std::optional<std::uint32_t> threads;
+    std::optional<std::string> checkpoint;
+    double checkpoint_interval_s = 600;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
       "run",
       "Run one collision locally, without a server, and print its outcome record "
-      "(progress bar on a terminal; Ctrl-C cancels, exit 6)");
+      "(progress bar on a terminal; Ctrl-C cancels, exit 6; with --checkpoint, SIGTERM/SIGINT "
+      "write the checkpoint and exit 7)");
   add_spec_flags(*command, options->spec);
   command->add_option("--snapshots", options->snapshot_directory,
                       "write HDF5 + XDMF snapshots of the particle state into this directory");
@@ -76,6 +108,21 @@ Command add_run_command(CLI::App& parent, Context& context) {
       ->transform(decimal_integer());
   command->add_option("--threads", options->threads, "worker threads (0 = all cores)")
       ->transform(decimal_integer());
+  CLI::Option* checkpoint = command
+                                ->add_option("--checkpoint", options->checkpoint,
+                                             "resume from FILE when it holds a checkpoint of this "
+                                             "spec and code, write one there every "
+                                             "--checkpoint-interval and on SIGTERM/SIGINT (then "
+                                             "exit 7); removed once the outcome is "
+                                             "printed")
+                                ->type_name("FILE");
+  command
+      ->add_option("--checkpoint-interval", options->checkpoint_interval_s,
+                   "wall time between checkpoints, s, in [1, 604800] (with --checkpoint)")
+      ->default_val(600.0)
+      ->check(decimal_number())
+      ->check(checkpoint_interval_seconds())
+      ->needs(checkpoint);
 
   return {
       command, [options, &context]() -> int {
@@ -90,15 +137,40 @@ Command add_run_command(CLI::App& parent, Context& context) {
         if (options->threads) message.mutable_numerics()->set_threads(*options->threads);
         const CollisionSpec spec = api::from_proto(message);
         validate_spec(spec);  // refuses before anything is allocated (SpecError -> exit 2)
+        if (options->checkpoint) check_checkpoint_path(*options->checkpoint);
 
         std::stop_source stop;
+        std::atomic<bool> save_and_stop{false};
         auto& err = context.streams.err;
-        InterruptScope interrupt(context.interrupts, [stop]() mutable { stop.request_stop(); });
+        // With a checkpoint file an interrupt writes it and stops (exit 7); without, it cancels.
+        InterruptScope interrupt(
+            context.interrupts, [stop, &save_and_stop, with = bool(options->checkpoint)]() mutable {
+              if (with)
+                save_and_stop = true;
+              else
+                stop.request_stop();
+            });
         RunProgress progress(err, context.streams.err_is_tty);
+        CheckpointOptions checkpoints;
+        if (options->checkpoint) {
+          checkpoints.path = *options->checkpoint;
+          checkpoints.interval_s = options->checkpoint_interval_s;
+          checkpoints.stop_requested = &save_and_stop;
+          checkpoints.on_event = [&progress](const CheckpointEvent& e) {
+            progress.note(e.message);
+          };
+        }
         Outcome outcome;
         try {
           outcome = run_collision(
-              spec, [&progress](const SimulationProgress& p) { progress(p); }, stop.get_token());
+              spec, [&progress](const SimulationProgress& p) { progress(p); }, stop.get_token(),
+              checkpoints);
+        } catch (const Checkpointed& c) {
+          progress.finish();
+          throw CommandError(ExitCode::checkpointed,
+                             "run interrupted at step " + std::to_string(c.step()) +
+                                 ", t = " + number_text(c.time_s(), 6) + " s; its checkpoint is " +
+                                 c.path() + ": the same command resumes it (exit 7)");
         } catch (const Cancelled&) {
           progress.finish();
           throw CommandError(ExitCode::cancelled, "run cancelled");
@@ -111,6 +183,8 @@ Command add_run_command(CLI::App& parent, Context& context) {
         }
         progress.finish();
         print_outcome(context.streams.out, api::to_proto(outcome), context.format());
+        context.streams.out.flush();
+        if (options->checkpoint) remove_checkpoint(*options->checkpoint);  // the outcome is out
         return 0;
       }};
 }
