@@ -127,9 +127,38 @@ SimulationResult run(const CollisionSpec& spec, const ProgressCallback& progress
   reporter.report(loop_start, stepper.time(), stepper.steps(), result.particles.size(),
                   settling_watch.text());
   checkpoints.start(loop_start);
+  // Between two steps: the whole state into the checkpoint; throws Checkpointed when the run
+  // stops there (Cancelled when it was asked to and the file could not be written).
+  const auto write_checkpoint = [&](Clock::time_point now) {
+    const bool stopping = checkpoints.stopping(stepper.steps());
+    StateWriter w;
+    w.tag("RUN0");
+    w.u64(initial_sum);
+    w.f64(wall_before + seconds(now - wall_start));
+    w.f64(loop_wall_before + seconds(now - loop_start));
+    w.tag("GONE");
+    write_particles(w, result.removed);
+    stepper.save_state(w);
+    statistics.save_state(w);
+    snapshots.save_state(w);
+    restitution.save_state(w, result.diagnostics);
+    settling_watch.save_state(w);
+    const bool written =
+        checkpoints.write(result.particles.size(), stepper.steps(), stepper.time(), w.bytes(), now);
+    if (stopping && written)
+      throw Checkpointed(checkpoints.path(), stepper.steps(), stepper.time(),
+                         "stopped at step " + std::to_string(stepper.steps()) +
+                             " with a checkpoint in " + checkpoints.path());
+    if (stopping) throw Cancelled();
+  };
 
   while (stepper.time() < end * (1 - 1e-12)) {
-    if (stop.stop_requested()) throw Cancelled();
+    if (stop.stop_requested()) {
+      // A stop that comes with a checkpoint request (a daemon shutting down) saves first.
+      if (checkpoints.enabled() && checkpoints.stopping(stepper.steps()))
+        write_checkpoint(Clock::now());
+      throw Cancelled();
+    }
     double max_dt = snapshots.step_limit(stepper.time(), end - stepper.time());
     if (!(max_dt > 0)) max_dt = end - stepper.time();
     statistics.before_step(result.particles.size(), stepper.neighbour_list().interactions());
@@ -141,29 +170,7 @@ SimulationResult run(const CollisionSpec& spec, const ProgressCallback& progress
     if (settling_watch.observe(result.particles, stepper.time())) break;
     reporter.report_if_due(Clock::now(), stepper.time(), stepper.steps(), result.particles.size(),
                            settling_watch.text());
-    if (checkpoints.due(Clock::now(), stepper.steps())) {
-      const auto now = Clock::now();
-      const bool stopping = checkpoints.stopping(stepper.steps());
-      StateWriter w;
-      w.tag("RUN0");
-      w.u64(initial_sum);
-      w.f64(wall_before + seconds(now - wall_start));
-      w.f64(loop_wall_before + seconds(now - loop_start));
-      w.tag("GONE");
-      write_particles(w, result.removed);
-      stepper.save_state(w);
-      statistics.save_state(w);
-      snapshots.save_state(w);
-      restitution.save_state(w, result.diagnostics);
-      settling_watch.save_state(w);
-      const bool written = checkpoints.write(result.particles.size(), stepper.steps(),
-                                             stepper.time(), w.bytes(), now);
-      if (stopping && written)
-        throw Checkpointed(checkpoints.path(), stepper.steps(), stepper.time(),
-                           "stopped at step " + std::to_string(stepper.steps()) +
-                               " with a checkpoint in " + checkpoints.path());
-      if (stopping) throw Cancelled();  // asked to stop, and no checkpoint could be written
-    }
+    if (checkpoints.due(Clock::now(), stepper.steps())) write_checkpoint(Clock::now());
   }
   settling_watch.finish(result.particles, stepper.time(), settling);
   snapshots.write_due(stepper.time(), result.particles, material, true);

@@ -36,6 +36,7 @@ struct DaemonFlags {
   unsigned workers = 1;
   unsigned threads_per_job = 1;
   std::string data_dir;
+  double checkpoint_interval_s = 600;
   std::string auth_token_file;
   std::string tls_cert;
   std::string tls_key;
@@ -106,6 +107,7 @@ int run(const DaemonFlags& flags) {
   options.max_queued = flags.max_queued;
   options.data_dir =
       flags.data_dir.empty() ? std::string() : std::filesystem::absolute(flags.data_dir).string();
+  options.checkpoint_interval_s = flags.checkpoint_interval_s;
   server::JobService jobs(catalogue, server::core_collision_runner(), options);
 
   server::ApiServerOptions api;
@@ -170,6 +172,12 @@ int main(int argc, char** argv) {
   app.add_option("--data-dir", flags.data_dir,
                  "directory for job snapshots (none: snapshots refused)")
       ->envname("FOURPOPD_DATA_DIR");
+  app.add_option("--checkpoint-interval", flags.checkpoint_interval_s,
+                 "wall time between a running job's checkpoints, s, in [0, 604800] (under "
+                 "--data-dir/checkpoints, also written when the daemon stops; 0 = none)")
+      ->envname("FOURPOPD_CHECKPOINT_INTERVAL")
+      ->check(CLI::Range(0.0, 604800.0))
+      ->capture_default_str();
   app.add_option("--auth-token-file", flags.auth_token_file,
                  "file holding the bearer token clients must send (required off loopback)")
       ->envname("FOURPOPD_AUTH_TOKEN_FILE");

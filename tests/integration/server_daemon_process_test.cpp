@@ -2,10 +2,13 @@
 // finishes once, and the catalogue passes its integrity check; SIGTERM puts a running job back
 // into the queue and exits 0; a usage error exits 2 (a --listen port outside 0..65535 or missing,
 // a token file gRPC metadata cannot carry, never showing the token); a host name is not loopback;
-// a second daemon on a held catalogue is refused naming the holder.
+// a second daemon on a held catalogue is refused naming the holder; with --data-dir and
+// --checkpoint-interval a job killed with -9 after a checkpoint, or stopped by SIGTERM, resumes
+// from its checkpoint (an event says so), which is removed once the outcome is stored.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <optional>
 
@@ -166,6 +169,70 @@ TEST(ServerDaemonProcess, KillNineWhileRunningThenRestartFinishesTheJobExactlyOn
   EXPECT_EQ(check_catalogue(db).code, 0) << check_catalogue(db).describe();
 }
 
+TEST(ServerDaemonProcess, AJobResumesFromItsCheckpointAfterKillNineAndAfterSigterm) {
+  TempDir dir;
+  const std::string db = dir.file("c.db");
+  const std::string data = dir.file("data");
+  const int port = unused_port();
+  const std::vector<std::string> checkpoints{"--data-dir", data, "--checkpoint-interval", "1"};
+  // ~37,000 particles for 6 ms (~500 steps): tens of seconds on one thread (longer than a
+  // restarted daemon takes to answer), a checkpoint a second.
+  CollisionSpec spec = testing::tiny_spec(1.0);
+  spec.lattice_spacing_m = 0.0015;
+  spec.end_time_s = 0.006;
+  std::string id;
+  std::filesystem::path checkpoint;
+  {
+    DaemonProcess daemon;
+    launch_daemon(daemon, dir, db, port, checkpoints);
+    Api api(port);
+    ASSERT_TRUE(api.wait_up());
+    id = api.submit(spec);
+    checkpoint = std::filesystem::path(data) / "checkpoints" / (id + ".ckpt");
+    ASSERT_TRUE(eventually([&] { return std::filesystem::exists(checkpoint); }, 120s))
+        << daemon.log();
+    daemon.kill9();
+  }
+  {
+    // The restart resumes it (its progress starts past step 0); SIGTERM then checkpoints it.
+    DaemonProcess daemon;
+    launch_daemon(daemon, dir, db, port, checkpoints);
+    Api api(port);
+    ASSERT_TRUE(api.wait_up());
+    ASSERT_TRUE(eventually(
+        [&] {
+          const v1::Job job = api.job(id);
+          return job.state() == v1::RUNNING && job.progress().step() > 0;
+        },
+        120s))
+        << daemon.log();
+    EXPECT_EQ(stop_with_sigterm(daemon), 0) << daemon.log();
+    EXPECT_TRUE(std::filesystem::exists(checkpoint));
+  }
+  DaemonProcess daemon;
+  launch_daemon(daemon, dir, db, port, checkpoints);
+  Api api(port);
+  ASSERT_TRUE(api.wait_up());
+  ASSERT_TRUE(eventually([&] { return api.state(id) == v1::SUCCEEDED; }, 300s)) << daemon.log();
+  EXPECT_EQ(stop_with_sigterm(daemon), 0) << daemon.log();
+  // Removed with the outcome stored.
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  catalogue::Catalogue catalogue(db);
+  EXPECT_EQ(catalogue.get_job(id).attempts, 3u);
+  int resumed = 0, checkpointed_requeues = 0;
+  for (const auto& event : catalogue.events(id)) {
+    resumed += event.from == JobState::running && event.to == JobState::running &&
+               event.reason.find("resumed from checkpoint " + checkpoint.string() + " at step ") !=
+                   std::string::npos;
+    checkpointed_requeues += event.to == JobState::queued &&
+                             event.reason.find("checkpoint at step") != std::string::npos;
+  }
+  EXPECT_EQ(resumed, 2);
+  EXPECT_EQ(checkpointed_requeues, 1);
+  const auto report = catalogue.check_integrity();
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems.front());
+}
+
 // The integrity check was only a C++ function; `fourpopd --check-catalogue` runs it with an exit
 // code: 0 for a sound catalogue, 1 naming each problem, 1 for a missing file (never created).
 TEST(ServerDaemonProcess, CheckCatalogueExitsZeroWhenSoundAndOneNamingEachProblem) {
@@ -176,9 +243,8 @@ TEST(ServerDaemonProcess, CheckCatalogueExitsZeroWhenSoundAndOneNamingEachProble
     catalogue::Catalogue catalogue(db);
     JobService jobs(
         catalogue,
-        [](const CollisionSpec&, const ProgressCallback&, std::stop_token) -> Outcome {
-          throw Cancelled();
-        },
+        [](const CollisionSpec&, const ProgressCallback&, std::stop_token,
+           const CheckpointOptions&) -> Outcome { throw Cancelled(); },
         JobServiceOptions{});
     id = jobs.submit({testing::tiny_spec(), false}, 0).job.id;  // QUEUED, never run
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -240,6 +241,32 @@ TEST(SimulationCheckpointAfterRemoval, ARunStoppedRightAfterARemovalResumesBitFo
   const SimulationResult through = simulate(spec, {}, {});
   testing::TempDir dir;
   expect_same_result(through, interrupted_and_resumed(spec, dir.file("run.ckpt"), 1));
+}
+
+// A stop request (the atomic a signal watcher or a stopping daemon sets) checkpoints after the
+// step in progress; with the stop token requested too (a daemon stopping its jobs) the run saves
+// before it stops, here before its first step; both resume to the same result.
+TEST(SimulationCheckpointRequest, AStopRequestSavesAfterTheStepAndATokenStopSavesFirst) {
+  const CollisionSpec spec = small_spec(1);
+  const SimulationResult through = simulate(spec, {}, {});
+  for (const bool token_too : {false, true}) {
+    testing::TempDir dir;
+    const std::atomic<bool> requested{true};
+    CheckpointOptions options;
+    options.path = dir.file("run.ckpt");
+    options.stop_requested = &requested;
+    std::stop_source stop;
+    if (token_too) stop.request_stop();
+    try {
+      simulate(spec, {}, stop.get_token(), options);
+      ADD_FAILURE() << "the run did not stop";
+    } catch (const Checkpointed& c) {
+      EXPECT_EQ(c.step(), token_too ? 0u : 1u);
+    }
+    CheckpointOptions resume;
+    resume.path = options.path;
+    expect_same_result(through, simulate(spec, {}, {}, resume));
+  }
 }
 
 std::string read_bytes(const std::string& path) {

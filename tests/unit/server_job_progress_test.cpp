@@ -20,7 +20,8 @@ using testing::tiny_spec;
 // Reports steps 1..153 (all but the first fall inside the one-hour progress interval), then
 // succeeds with 153 steps, or fails at step 77 when the speed is 13 m/s.
 CollisionRunner stepping_runner() {
-  return [](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token) {
+  return [](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token,
+            const CheckpointOptions&) {
     const std::uint64_t last = spec.velocity_mps == 13.0 ? 77 : 153;
     const double end = spec.end_time_s.value_or(1.0);
     for (std::uint64_t step = 1; step <= last; ++step)

@@ -38,7 +38,8 @@ struct CheckpointOptions {
   // Wall time between checkpoints, s, from the loop's start or the last one; 0 = only when asked.
   double interval_s = 600;
   // Set from any thread (a signal watcher, a shutting-down daemon) to write a checkpoint after
-  // the step in progress and stop with Checkpointed.
+  // the step in progress and stop with Checkpointed. Set before the stop token is requested, it
+  // also turns that stop into a checkpoint (Checkpointed rather than Cancelled).
   const std::atomic<bool>* stop_requested = nullptr;
   // Write a checkpoint and stop with Checkpointed once this many steps are done (0 = never): a
   // step budget for a batch slot, and how tests interrupt a run at a chosen step.

@@ -137,6 +137,10 @@ class Catalogue {
   // RUNNING or QUEUED -> CANCELLED; returns false when the job was in neither state.
   bool record_cancelled(const std::string& job_id, const std::string& reason);
   void requeue(const std::string& job_id, const std::string& reason);  // RUNNING -> QUEUED
+  // An event of a RUNNING job that changes no state (RUNNING -> RUNNING): what happened to its
+  // run, e.g. that it resumed from its checkpoint or why the checkpoint was refused. Nothing is
+  // written when the job is not RUNNING.
+  void record_note(const std::string& job_id, const std::string& reason);
   // Every RUNNING job -> QUEUED (a daemon start after a crash or stop); returns how many.
   int requeue_running(const std::string& reason);
 

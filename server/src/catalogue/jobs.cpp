@@ -247,6 +247,18 @@ void Catalogue::requeue(const std::string& job_id, const std::string& reason) {
   transaction.commit();
 }
 
+void Catalogue::record_note(const std::string& job_id, const std::string& reason) {
+  std::lock_guard lock(writer_mutex_);
+  WriteTransaction transaction(*writer_);
+  {
+    auto running = writer_->prepare("SELECT 1 FROM jobs WHERE id = ? AND state = 'RUNNING'");
+    running.bind(1, job_id);
+    if (!running.step()) return;
+  }
+  insert_event(job_id, JobState::running, JobState::running, reason, server::utc_now());
+  transaction.commit();
+}
+
 int Catalogue::requeue_running(const std::string& reason) {
   std::lock_guard lock(writer_mutex_);
   WriteTransaction transaction(*writer_);

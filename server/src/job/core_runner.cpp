@@ -5,8 +5,9 @@
 namespace fourpop::server {
 
 CollisionRunner core_collision_runner() {
-  return [](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop) {
-    return run_collision(spec, progress, stop);
+  return [](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop,
+            const CheckpointOptions& checkpoints) {
+    return run_collision(spec, progress, stop, checkpoints);
   };
 }
 

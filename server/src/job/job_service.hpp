@@ -2,6 +2,7 @@
 // The job service of fourpopd: submission (validation, caps, dedup, sweeps), the worker pool that
 // runs queued jobs through the core, cancellation, and change notification for watchers. Plain
 // C++ over the catalogue: the gRPC adapter is a thin layer on top.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -17,15 +18,17 @@
 
 #include "catalogue/catalogue.hpp"
 #include "fourpop/analysis/outcome.hpp"
+#include "fourpop/simulation.hpp"
 #include "fourpop/version.hpp"
 #include "job/job.hpp"
 
 namespace fourpop::server {
 
 // What a worker calls to run one collision: run_collision in production, a stand-in in tests of
-// the queue. Must throw fourpop::Cancelled soon after `stop` is requested.
-using CollisionRunner =
-    std::function<Outcome(const CollisionSpec&, const ProgressCallback&, std::stop_token)>;
+// the queue. Must throw fourpop::Cancelled soon after `stop` is requested (or
+// fourpop::Checkpointed, when the checkpoint options asked for one on stopping).
+using CollisionRunner = std::function<Outcome(const CollisionSpec&, const ProgressCallback&,
+                                              std::stop_token, const CheckpointOptions&)>;
 
 struct JobServiceOptions {
   unsigned workers = 1;
@@ -45,7 +48,15 @@ struct JobServiceOptions {
   // Snapshot output goes under <data_dir>/snapshots/<job id>/<spec's snapshots.directory>; with
   // no data_dir a spec asking for snapshots is refused (a client never picks a server path).
   std::string data_dir;
+  // Checkpoints of running jobs (docs/deploy.md, "Checkpoints"): <data_dir>/checkpoints/<job
+  // id>.ckpt, written every checkpoint_interval_s of wall time and when the daemon stops, so a
+  // job requeued by a stop, a crash or a kill resumes from it; removed when the job ends. None
+  // when 0 or without a data_dir.
+  double checkpoint_interval_s = 600;
 };
+
+// Where a job's checkpoint goes under `data_dir` (empty when the options write none).
+std::string job_checkpoint_path(const JobServiceOptions& options, const std::string& job_id);
 
 // A spec as submitted: whether it named its own thread count decides if threads_per_job applies.
 struct SubmittedSpec {
@@ -187,6 +198,8 @@ class JobService {
 
   std::mutex id_mutex_;
   std::mt19937_64 id_generator_;
+  // Set by stop() before it stops the running jobs: each writes its checkpoint as it stops.
+  std::atomic<bool> checkpoint_on_stop_{false};
 };
 
 }  // namespace fourpop::server
