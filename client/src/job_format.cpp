@@ -175,8 +175,9 @@ std::string progress_bar(const v1::Progress& p, std::size_t bar_width) {
          readable(p.end_time_s()) + " s  step " + std::to_string(p.step()) + "  " +
          std::to_string(p.particles()) + " particles";
   if (!p.settling().empty()) bar += "  " + p.settling();
-  // The ETA is to the cap: a run that settles first ends sooner.
-  if (fraction > 0 && fraction < 1) bar += "  ETA " + format_duration(p.eta_s());
+  // The ETA is to the cap: a run that settles first ends sooner. None before a rate is known (the
+  // first report of a run, also of one resumed from a checkpoint part-way).
+  if (fraction > 0 && fraction < 1 && p.eta_s() > 0) bar += "  ETA " + format_duration(p.eta_s());
   return bar;
 }
 
