@@ -12,7 +12,7 @@
 #include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
-#include "fourpop/io/checkpoint.hpp"
+#include "job/job_checkpoint.hpp"
 
 namespace fourpop::server {
 namespace {
@@ -57,11 +57,6 @@ std::vector<CollisionSpec> expand_sweep(const CollisionSpec& base, const SweepAx
   return points;
 }
 
-std::string job_checkpoint_path(const JobServiceOptions& options, const std::string& job_id) {
-  if (options.data_dir.empty() || !(options.checkpoint_interval_s > 0)) return {};
-  return (std::filesystem::path(options.data_dir) / "checkpoints" / (job_id + ".ckpt")).string();
-}
-
 JobService::JobService(catalogue::Catalogue& catalogue, CollisionRunner runner,
                        JobServiceOptions options)
     : catalogue_(catalogue),
@@ -83,11 +78,7 @@ void JobService::start() {
     stopping_ = false;
   }
   checkpoint_on_stop_ = false;
-  if (const std::string probe = job_checkpoint_path(options_, "probe"); !probe.empty()) {
-    std::filesystem::create_directories(std::filesystem::path(probe).parent_path());
-    spdlog::info("checkpoints every {} s under {}", options_.checkpoint_interval_s,
-                 std::filesystem::path(probe).parent_path().string());
-  }
+  prepare_job_checkpoints(options_.data_dir, options_.checkpoint_interval_s);
   const int requeued = catalogue_.requeue_running(
       "requeued at daemon start: it was RUNNING when the previous daemon stopped");
   if (requeued > 0)
@@ -362,44 +353,11 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     }
     record_end_or_keep(id, {JobState::failed, message});
   };
-  // The job's checkpoint (docs/deploy.md, "Checkpoints"): resumed from when a requeued job runs
-  // again, removed once the job has ended (its outcome stored, failed or cancelled).
-  const std::string checkpoint = job_checkpoint_path(options_, id);
-  CheckpointOptions checkpoints;
-  if (!checkpoint.empty()) {
-    checkpoints.path = checkpoint;
-    checkpoints.interval_s = options_.checkpoint_interval_s;
-    checkpoints.stop_requested = &checkpoint_on_stop_;
-    checkpoints.on_event = [&](const CheckpointEvent& event) {
-      using Kind = CheckpointEvent::Kind;
-      if (event.kind == Kind::resumed || event.kind == Kind::refused) {
-        // The job's events say whether it resumed, and why a checkpoint was refused.
-        if (event.kind == Kind::refused)
-          spdlog::warn("job {}: {}", id, event.message);
-        else
-          spdlog::info("job {}: {}", id, event.message);
-        try {
-          catalogue_.record_note(id, event.message);
-          notify_change();
-        } catch (const std::exception& error) {
-          spdlog::warn("job {}: checkpoint event not stored: {}", id, error.what());
-        }
-      } else if (event.kind == Kind::write_failed) {
-        spdlog::warn("job {}: {}", id, event.message);
-      } else if (event.kind == Kind::written) {
-        spdlog::debug("job {}: {}", id, event.message);
-      }
-    };
-  }
-  struct RemoveCheckpoint {  // on every end but a requeue
-    const std::string& path;
-    bool keep = false;
-    ~RemoveCheckpoint() {
-      if (!keep && !path.empty()) remove_checkpoint(path);
-    }
-  } remove_at_end{checkpoint};
+  // Resumed from when a requeued job runs again, removed once the job has ended.
+  JobCheckpoint checkpoint(options_.data_dir, options_.checkpoint_interval_s, id,
+                           &checkpoint_on_stop_, catalogue_, [this] { notify_change(); });
   try {
-    Outcome outcome = runner_(job.spec, progress, stop.get_token(), checkpoints);
+    Outcome outcome = runner_(job.spec, progress, stop.get_token(), checkpoint.options());
     if (cancel_requested()) {
       record_end_or_keep(id, {JobState::cancelled,
                               "cancelled by request while running (its run had just finished)"});
@@ -423,34 +381,13 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     }
   } catch (const Checkpointed& stopped) {
     // The daemon stopped it with a checkpoint: the next start resumes it from there.
-    remove_at_end.keep = !cancel_requested();
-    if (cancel_requested()) {
-      record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
-    } else if (const auto error = store_end(id, "the requeue", [&] {
-                 catalogue_.requeue(id,
-                                    "requeued: the daemon stopped while it ran; checkpoint "
-                                    "at step " +
-                                        std::to_string(stopped.step()) + " to resume from");
-               })) {
-      spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
-                    *error);
-    } else {
-      spdlog::info("job {} interrupted by shutdown at step {}, checkpointed, back in the queue", id,
-                   stopped.step());
-    }
+    checkpoint.keep(!cancel_requested());
+    end_interrupted(id, cancel_requested(),
+                    "; checkpoint at step " + std::to_string(stopped.step()) + " to resume from");
   } catch (const Cancelled&) {
-    // A stop without a checkpoint written keeps an older one, if any, for the requeued run.
-    remove_at_end.keep = !cancel_requested();
-    if (cancel_requested()) {
-      record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
-    } else if (const auto error = store_end(id, "the requeue", [&] {
-                 catalogue_.requeue(id, "requeued: the daemon stopped while it ran");
-               })) {
-      spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
-                    *error);
-    } else {
-      spdlog::info("job {} interrupted by shutdown, back in the queue", id);
-    }
+    // A stop without a checkpoint keeps an older one, if any, for the requeued run.
+    checkpoint.keep(!cancel_requested());
+    end_interrupted(id, cancel_requested(), "");
   } catch (const SpecError& error) {
     fail(std::string("invalid spec: ") + error.what());
   } catch (const SimulationError& error) {
@@ -475,6 +412,21 @@ Job JobService::get(const std::string& job_id) {
                 " [not yet in the catalogue, which refuses writes: fourpopd retries once a "
                 "second; a restart before that requeues the job]";
   return job;
+}
+
+void JobService::end_interrupted(const std::string& id, bool cancel_requested,
+                                 const std::string& checkpoint_note) {
+  if (cancel_requested) {
+    record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
+  } else if (const auto error = store_end(id, "the requeue", [&] {
+               catalogue_.requeue(id,
+                                  "requeued: the daemon stopped while it ran" + checkpoint_note);
+             })) {
+    spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
+                  *error);
+  } else {
+    spdlog::info("job {} interrupted by shutdown{}, back in the queue", id, checkpoint_note);
+  }
 }
 
 std::optional<std::string> JobService::store_end(const std::string& job_id, const char* what,

@@ -48,15 +48,12 @@ struct JobServiceOptions {
   // Snapshot output goes under <data_dir>/snapshots/<job id>/<spec's snapshots.directory>; with
   // no data_dir a spec asking for snapshots is refused (a client never picks a server path).
   std::string data_dir;
-  // Checkpoints of running jobs (docs/deploy.md, "Checkpoints"): <data_dir>/checkpoints/<job
-  // id>.ckpt, written every checkpoint_interval_s of wall time and when the daemon stops, so a
-  // job requeued by a stop, a crash or a kill resumes from it; removed when the job ends. None
-  // when 0 or without a data_dir.
+  // Checkpoints of running jobs (docs/deploy.md, "Checkpoints"; job/job_checkpoint.hpp):
+  // <data_dir>/checkpoints/<job id>.ckpt, written every checkpoint_interval_s of wall time and when
+  // the daemon stops, so a job requeued by a stop, a crash or a kill resumes from it; removed when
+  // the job ends. None when 0 or without a data_dir.
   double checkpoint_interval_s = 600;
 };
-
-// Where a job's checkpoint goes under `data_dir` (empty when the options write none).
-std::string job_checkpoint_path(const JobServiceOptions& options, const std::string& job_id);
 
 // A spec as submitted: whether it named its own thread count decides if threads_per_job applies.
 struct SubmittedSpec {
@@ -174,6 +171,10 @@ class JobService {
   void record_end_or_keep(const std::string& job_id, UnstoredEnd end);
   void retry_unstored();
   void run_job(const Job& job, std::stop_source stop);
+  // A run that stopped (Cancelled, Checkpointed): CANCELLED when a user asked, else back to
+  // QUEUED with the reason and `checkpoint_note` ("; checkpoint at step N ...", or empty).
+  void end_interrupted(const std::string& id, bool cancel_requested,
+                       const std::string& checkpoint_note);
   void notify_change();
   CollisionSpec resolve(const SubmittedSpec& submitted, const std::string& job_id);
   void check_limits(const CollisionSpec& spec, const std::string& where);
