@@ -28,26 +28,26 @@ using testing::tiny_spec;
 class ScriptedRunner {
  public:
   CollisionRunner runner() {
-    return
-        [this](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop) {
-          {
-            std::unique_lock lock(mutex_);
-            ran_.push_back(spec.velocity_mps);
-            threads_.push_back(spec.numerics.threads);
-            ++started_;
-            changed_.notify_all();
-            while (held_) {
-              if (stop.stop_requested()) throw Cancelled();
-              changed_.wait_for(lock, 5ms);
-              progress(SimulationProgress{0.001, spec.end_time_s.value_or(0.0), 10, 560, 1.0,
-                                          "contact"});
-            }
-          }
+    return [this](const CollisionSpec& spec, const ProgressCallback& progress, std::stop_token stop,
+                  const CheckpointOptions&) {
+      {
+        std::unique_lock lock(mutex_);
+        ran_.push_back(spec.velocity_mps);
+        threads_.push_back(spec.numerics.threads);
+        ++started_;
+        changed_.notify_all();
+        while (held_) {
           if (stop.stop_requested()) throw Cancelled();
-          if (spec.velocity_mps == 13.0) throw SimulationError("time step collapsed");
-          if (spec.velocity_mps == 14.0) throw 42;  // not even an exception class
-          return testing::stand_in_outcome(spec);
-        };
+          changed_.wait_for(lock, 5ms);
+          progress(
+              SimulationProgress{0.001, spec.end_time_s.value_or(0.0), 10, 560, 1.0, "contact"});
+        }
+      }
+      if (stop.stop_requested()) throw Cancelled();
+      if (spec.velocity_mps == 13.0) throw SimulationError("time step collapsed");
+      if (spec.velocity_mps == 14.0) throw 42;  // not even an exception class
+      return testing::stand_in_outcome(spec);
+    };
   }
   void hold() {
     std::lock_guard lock(mutex_);

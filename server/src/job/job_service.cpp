@@ -12,6 +12,7 @@
 #include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
+#include "job/job_checkpoint.hpp"
 
 namespace fourpop::server {
 namespace {
@@ -76,6 +77,8 @@ void JobService::start() {
     started_ = true;
     stopping_ = false;
   }
+  checkpoint_on_stop_ = false;
+  prepare_job_checkpoints(options_.data_dir, options_.checkpoint_interval_s);
   const int requeued = catalogue_.requeue_running(
       "requeued at daemon start: it was RUNNING when the previous daemon stopped");
   if (requeued > 0)
@@ -91,6 +94,7 @@ void JobService::stop() {
     std::lock_guard lock(mutex_);
     if (!started_) return;
     stopping_ = true;
+    checkpoint_on_stop_ = true;  // before the stops: each running job saves as it stops
     for (auto& [id, running] : running_) running.stop.request_stop();
   }
   work_available_.notify_all();
@@ -349,8 +353,11 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     }
     record_end_or_keep(id, {JobState::failed, message});
   };
+  // Resumed from when a requeued job runs again, removed once the job has ended.
+  JobCheckpoint checkpoint(options_.data_dir, options_.checkpoint_interval_s, id,
+                           &checkpoint_on_stop_, catalogue_, [this] { notify_change(); });
   try {
-    Outcome outcome = runner_(job.spec, progress, stop.get_token());
+    Outcome outcome = runner_(job.spec, progress, stop.get_token(), checkpoint.options());
     if (cancel_requested()) {
       record_end_or_keep(id, {JobState::cancelled,
                               "cancelled by request while running (its run had just finished)"});
@@ -372,17 +379,15 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     } catch (const FailedPrecondition& error) {
       spdlog::warn("{}", error.what());
     }
+  } catch (const Checkpointed& stopped) {
+    // The daemon stopped it with a checkpoint: the next start resumes it from there.
+    checkpoint.keep(!cancel_requested());
+    end_interrupted(id, cancel_requested(),
+                    "; checkpoint at step " + std::to_string(stopped.step()) + " to resume from");
   } catch (const Cancelled&) {
-    if (cancel_requested()) {
-      record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
-    } else if (const auto error = store_end(id, "the requeue", [&] {
-                 catalogue_.requeue(id, "requeued: the daemon stopped while it ran");
-               })) {
-      spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
-                    *error);
-    } else {
-      spdlog::info("job {} interrupted by shutdown, back in the queue", id);
-    }
+    // A stop without a checkpoint keeps an older one, if any, for the requeued run.
+    checkpoint.keep(!cancel_requested());
+    end_interrupted(id, cancel_requested(), "");
   } catch (const SpecError& error) {
     fail(std::string("invalid spec: ") + error.what());
   } catch (const SimulationError& error) {
@@ -407,6 +412,21 @@ Job JobService::get(const std::string& job_id) {
                 " [not yet in the catalogue, which refuses writes: fourpopd retries once a "
                 "second; a restart before that requeues the job]";
   return job;
+}
+
+void JobService::end_interrupted(const std::string& id, bool cancel_requested,
+                                 const std::string& checkpoint_note) {
+  if (cancel_requested) {
+    record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
+  } else if (const auto error = store_end(id, "the requeue", [&] {
+               catalogue_.requeue(id,
+                                  "requeued: the daemon stopped while it ran" + checkpoint_note);
+             })) {
+    spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
+                  *error);
+  } else {
+    spdlog::info("job {} interrupted by shutdown{}, back in the queue", id, checkpoint_note);
+  }
 }
 
 std::optional<std::string> JobService::store_end(const std::string& job_id, const char* what,
