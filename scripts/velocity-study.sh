@@ -19,6 +19,10 @@
 #                       some fragmenting runs before their fragments have stopped breaking up);
 #                       every run ends earlier once its outcome has settled
 #   --jobs N            collisions at once, one thread each (default 1)
+#   --checkpoint-interval S
+#                       each run checkpoints its whole state into OUT/run_vV.ckpt every S
+#                       seconds of wall time (default 600; 0: none) and on SIGTERM (exit 7), and
+#                       a rerun of the study resumes it from there (docs/deploy.md, "Checkpoints")
 #   --table-only        only rewrite OUT/table.md from OUT/outcomes.jsonl
 # Environment: FOURPOP (default build/bin/fourpop).
 set -euo pipefail
@@ -30,7 +34,7 @@ usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "velocity-study: $*" >&2; exit 2; }
 
 spacing="" out="" velocities=$paper_velocities numerics="{}" slow_cap=1.7 fast_cap=0.8 jobs=1
-table_only=0
+table_only=0 checkpoint_interval=600
 while [ $# -gt 0 ]; do
   case "$1" in
     --spacing) spacing=${2:?}; shift 2 ;;
@@ -40,6 +44,7 @@ while [ $# -gt 0 ]; do
     --slow-cap) slow_cap=${2:?}; shift 2 ;;
     --fast-cap) fast_cap=${2:?}; shift 2 ;;
     --jobs) jobs=${2:?}; shift 2 ;;
+    --checkpoint-interval) checkpoint_interval=${2:?}; shift 2 ;;
     --table-only) table_only=1; shift ;;
     -h | --help) usage ;;
     *) die "unknown option '$1' (see --help)" ;;
@@ -86,10 +91,15 @@ if [ "$table_only" = 1 ]; then write_table; exit 0; fi
 [ -n "$spacing" ] || die "--spacing is required"
 [ -x "$fourpop" ] || die "no fourpop binary at $fourpop (run scripts/build.sh, or set FOURPOP)"
 jq -e 'type == "object"' <<<"$numerics" >/dev/null 2>&1 || die "--numerics must be a JSON object"
+[[ "$checkpoint_interval" =~ ^[0-9]+$ ]] ||
+  die "--checkpoint-interval must be a whole number of seconds (0: no checkpoints)"
 
 # The collision at velocity $1, appended to the JSONL when it ends with an outcome.
 run_one() {
-  local v=$1 spec log end_time
+  local v=$1 spec log end_time status=0
+  local checkpoint=()
+  [ "$checkpoint_interval" = 0 ] ||
+    checkpoint=(--checkpoint "$out/run_v$v.ckpt" --checkpoint-interval "$checkpoint_interval")
   end_time=$(jq -n --argjson v "$v" --argjson slow "$slow_cap" --argjson fast "$fast_cap" \
     'if $v <= 1 then $slow else $fast end')
   spec=$(jq -n --argjson v "$v" --argjson dx "$spacing" --argjson n "$numerics" \
@@ -100,18 +110,22 @@ run_one() {
   log=$out/run_v$v.log
   echo "$spec" >"$out/spec_v$v.json"
   echo "velocity-study: v = $v m/s started ($(date -u +%H:%M:%S))" >&2
-  if "$fourpop" run --spec "$out/spec_v$v.json" --format json >"$out/run_v$v.json" 2>"$log"; then
+  "$fourpop" run --spec "$out/spec_v$v.json" --format json "${checkpoint[@]}" \
+    >"$out/run_v$v.json" 2>>"$log" || status=$?
+  if [ "$status" = 0 ]; then
     # One line each: appends of a few kB from parallel jobs are whole lines (O_APPEND, < PIPE_BUF
     # is not guaranteed for longer lines, so the lock serialises them).
     (flock 9; jq -c 'del(.diagnostics.contact_history)' \
       "$out/run_v$v.json" >>"$jsonl"; write_table) 9>"$out/.lock"
     echo "velocity-study: v = $v m/s done: $(jq -r '.classification.broad' "$out/run_v$v.json")" >&2
+  elif [ "$status" = 7 ]; then
+    echo "velocity-study: v = $v m/s interrupted; rerun the study to resume it from $out/run_v$v.ckpt" >&2
   else
     echo "velocity-study: v = $v m/s FAILED (see $log)" >&2
   fi
 }
 export -f run_one write_table
-export fourpop spacing numerics slow_cap fast_cap out jsonl
+export fourpop spacing numerics slow_cap fast_cap out jsonl checkpoint_interval
 
 todo=()
 for v in $velocities; do
