@@ -36,15 +36,21 @@ TEST(KernelGradientCorrection, InvertsTheMomentAndFallsBackToIdentityWhenNearlyS
   EXPECT_EQ(line.xy, 0.0);
 }
 
+// A 12 mm dust sphere (φ 0.35, h = 1.2 Δx) on a lattice of spacing dx, at rest.
+ParticleSet lattice_dust_sphere(double dx, const MaterialParameters& m) {
+  ParticleSet p;
+  append_body(p, lattice_sphere(0.012, dx, {0, 0, 0}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.35, dx,
+              1.2 * dx, BodyId::target, m);
+  return p;
+}
+
 // v = A x on a lattice sphere with jittered positions: with the correction ∇v_i = A to
 // round-off at every particle (a lattice sphere's corners have det B ≈ 0.025, above the
 // threshold); without it the surface particles miss the absent half of their kernel.
 TEST(KernelGradientCorrection, MakesTheGradientOfALinearFieldExactAtTheSurface) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
-  ParticleSet p;
   const double dx = 0.002;
-  append_body(p, lattice_sphere(0.012, dx, {0, 0, 0}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.35, dx,
-              1.2 * dx, BodyId::target, m);
+  ParticleSet p = lattice_dust_sphere(dx, m);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   const double a[3][3] = {{-30, 50, 4}, {7, -30, 11}, {-3, 9, 20}};  // 1/s
@@ -85,10 +91,8 @@ TEST(KernelGradientCorrection, MakesTheGradientOfALinearFieldExactAtTheSurface) 
 // misses that work by per cents at the surface: the check can fail.
 TEST(KernelGradientCorrection, TheMomentumTermConservesMomentumAndBooksTheCorrectedStressWork) {
   const MaterialParameters m = material_preset(kDefaultMaterialPreset);
-  ParticleSet p;
   const double dx = 0.002;
-  append_body(p, lattice_sphere(0.012, dx, {0, 0, 0}), {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.35, dx,
-              1.2 * dx, BodyId::target, m);
+  ParticleSet p = lattice_dust_sphere(dx, m);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   for (std::size_t i = 0; i < p.size(); ++i) {
