@@ -74,10 +74,127 @@ double stored_energy_per_mass(double phi, double reference, double reference_bul
   return elastic_energy_per_mass(phi, reference, reference_bulk_modulus, material);
 }
 
-// Particle i's update: the EOS with history, then the von Mises limit. Returns its energy
-// channels when `start` is given (a committed update), else zeros.
-// `yield_floor` is a lower bound of Y(φ) for this particle's φ: a particle whose √(3 J2) lies
-// below it does not yield, and its Y(φ) (a log and an exp) is not formed.
+// Step 1 of particle i's update: K(φ0′) of its branch (docs/model.md §3, K(φ) = K0 (φ/φ_RBD)^γ),
+// from the cache where the entry was computed for this φ0′, else computed and remembered.
+double branch_bulk_modulus(std::size_t i, double reference, const MaterialParameters& material,
+                           MaterialCache* cache) {
+  if (cache && cache->reference_filling_factor[i] == reference) return cache->bulk_modulus[i];
+  const double modulus = bulk_modulus(reference, material);
+  if (cache) {
+    cache->reference_filling_factor[i] = reference;
+    cache->bulk_modulus[i] = modulus;
+  }
+  return modulus;
+}
+
+// The law's answer for one particle: the EOS update and the tensile-failure state after it.
+struct LawStep {
+  PorosityUpdate update;  // p, the history to commit, the regime and K(φ0′) of the end branch
+  double tensile_plastic_strain;  // ε_t after the update
+  bool failed;                    // whether ε_t > ε_f after the update
+};
+
+// Step 2: the porosity EOS with history at φ (docs/model.md §3): failed dust expanding below its
+// branch follows it at p = 0 ("Tensile failure"), any other state takes update_porosity; then
+// the tensile plastic strain the regime leaves.
+LawStep porosity_law_step(double phi, const PorosityHistory& history, double modulus,
+                          double strain_before, const MaterialUpdate& model, bool commit_history) {
+  const MaterialParameters& material = model.parameters;
+  const bool failed_before = has_failed_in_tension(strain_before, model);
+  const PorosityUpdate update =
+      failed_before && phi < history.reference_filling_factor
+          ? failed_dust_expansion(phi, history, modulus, material, commit_history)
+          : update_porosity(phi, history, modulus, material, model.compaction, commit_history);
+  const double strain = tensile_plastic_strain_after(strain_before, history, update, model);
+  return {.update = update,
+          .tensile_plastic_strain = strain,
+          .failed = has_failed_in_tension(strain, model)};
+}
+
+// Step 3 (committed updates, `start` given): the volumetric energy booking of docs/physics.md,
+// energy channels. The pressure work ½(p₀ + p₁)(V₀ − V₁) minus the change of the stored energy
+// m [e(φ₁; end branch) − e(φ₀; start branch)] goes to the channel of the update's regime. The
+// start term is usually the previous committed update's end term, which the cache keeps.
+MaterialDissipation volumetric_dissipation(std::size_t i, double rho, double phi,
+                                           const PorosityHistory& history, double modulus,
+                                           const PorosityUpdate& update, const ParticleSet& p,
+                                           const StepStart& start,
+                                           const MaterialParameters& material, bool commit_history,
+                                           MaterialCache* cache) {
+  MaterialDissipation lost;
+  const double mass = p.mass[i], rho0 = start.density[i];
+  const double work = 0.5 * (start.pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
+  // K(φ0′) of the end branch comes with the update.
+  const double stored_end =
+      stored_energy_per_mass(phi, update.history.reference_filling_factor,
+                             update.reference_bulk_modulus, update.pressure, material);
+  const bool start_cached = cache && cache->energy_density[i] == rho0 &&
+                            cache->energy_reference[i] == history.reference_filling_factor;
+  const double stored_start = start_cached
+                                  ? cache->energy_per_mass[i]
+                                  : stored_energy_per_mass(rho0 / material.matrix_density_kgpm3,
+                                                           history.reference_filling_factor,
+                                                           modulus, start.pressure[i], material);
+  if (cache && commit_history) {
+    cache->energy_density[i] = rho;
+    cache->energy_reference[i] = update.history.reference_filling_factor;
+    cache->energy_per_mass[i] = stored_end;
+  }
+  const double stored_change = mass * (stored_end - stored_start);
+  switch (update.regime) {
+    case PorosityRegime::plastic_compaction:
+      lost.compaction_j = work - stored_change;
+      break;
+    case PorosityRegime::plastic_expansion:
+      lost.expansion_j = work - stored_change;
+      break;
+    case PorosityRegime::elastic:
+      lost.elastic_residual_j = work - stored_change;
+      break;
+  }
+  return lost;
+}
+
+// Step 4: p and, on a committing update, the history (φ0′, φc±, ε_t) back into the particle.
+void write_law_step(ParticleSet& p, std::size_t i, const LawStep& step, bool commit_history) {
+  p.pressure[i] = step.update.pressure;
+  if (commit_history) {
+    p.reference_filling_factor[i] = step.update.history.reference_filling_factor;
+    p.critical_compression[i] = step.update.history.critical_compression;
+    p.critical_tension[i] = step.update.history.critical_tension;
+    p.tensile_plastic_strain[i] = step.tensile_plastic_strain;
+  }
+}
+
+// Step 5: docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor.
+// Failed dust has T = 0, so Y = sqrt(Σ |T|) = 0 and f = 0. `yield_floor` is a lower bound of
+// Y(φ): where sqrt(3 J2) lies below it f would be 1, and Y(φ) (a log and an exp) is not formed.
+// Returns the shear energy removed, V (1 − f²) J2 / (2μ(φ)), when `book` is set, else 0.
+double limit_deviator(ParticleSet& p, std::size_t i, double rho, double phi, bool failed,
+                      double yield_floor, const MaterialUpdate& model, bool book) {
+  const MaterialParameters& material = model.parameters;
+  const double j2 = second_invariant(p.deviator(i));
+  const bool below_yield = !failed && 3.0 * j2 <= yield_floor * yield_floor;
+  const double f = failed ? 0.0
+                   : below_yield
+                       ? 1.0
+                       : von_mises_factor(j2, shear_strength(phi, material),
+                                          model.von_mises_rule == VonMisesRule::radial_return);
+  if (!(f < 1.0)) return 0;
+  double removed = 0;
+  if (book) removed = p.mass[i] / rho * (1 - f * f) * j2 / (2 * shear_modulus(phi, material));
+  p.sxx[i] *= f;
+  p.syy[i] *= f;
+  p.sxy[i] *= f;
+  p.sxz[i] *= f;
+  p.syz[i] *= f;
+  return removed;
+}
+
+// Particle i's update, in the steps above: K(φ0′) of its branch, the EOS with history and
+// tensile failure, the energy booking (when `start` is given: a committed update), p and the
+// history written back, the von Mises limit, then the Rankine check on the limited stress.
+// Returns its energy channels when `start` is given, else zeros.
 MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const MaterialUpdate& model,
                                     bool commit_history, MaterialCache* cache,
                                     const StepStart* start, double yield_floor) {
@@ -90,84 +207,17 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   const double phi = rho / material.matrix_density_kgpm3;
   const PorosityHistory history{p.reference_filling_factor[i], p.critical_compression[i],
                                 p.critical_tension[i]};
-  double modulus;  // K(φ0′) of the particle's branch
-  if (cache && cache->reference_filling_factor[i] == history.reference_filling_factor) {
-    modulus = cache->bulk_modulus[i];
-  } else {
-    modulus = bulk_modulus(history.reference_filling_factor, material);
-    if (cache) {
-      cache->reference_filling_factor[i] = history.reference_filling_factor;
-      cache->bulk_modulus[i] = modulus;
-    }
-  }
-  const double strain_before = p.tensile_plastic_strain[i];
-  const bool failed_before = has_failed_in_tension(strain_before, model);
-  const PorosityUpdate update =
-      failed_before && phi < history.reference_filling_factor
-          ? failed_dust_expansion(phi, history, modulus, material, commit_history)
-          : update_porosity(phi, history, modulus, material, model.compaction, commit_history);
-  const double strain = tensile_plastic_strain_after(strain_before, history, update, model);
-  const bool failed = has_failed_in_tension(strain, model);
-  if (start) {
-    const double mass = p.mass[i], rho0 = start->density[i];
-    const double work = 0.5 * (start->pressure[i] + update.pressure) * (mass / rho0 - mass / rho);
-    // K(φ0′) of the end branch comes with the update; the start term is usually the previous
-    // committed update's end term.
-    const double stored_end =
-        stored_energy_per_mass(phi, update.history.reference_filling_factor,
-                               update.reference_bulk_modulus, update.pressure, material);
-    const bool start_cached = cache && cache->energy_density[i] == rho0 &&
-                              cache->energy_reference[i] == history.reference_filling_factor;
-    const double stored_start = start_cached
-                                    ? cache->energy_per_mass[i]
-                                    : stored_energy_per_mass(rho0 / material.matrix_density_kgpm3,
-                                                             history.reference_filling_factor,
-                                                             modulus, start->pressure[i], material);
-    if (cache && commit_history) {
-      cache->energy_density[i] = rho;
-      cache->energy_reference[i] = update.history.reference_filling_factor;
-      cache->energy_per_mass[i] = stored_end;
-    }
-    const double stored_change = mass * (stored_end - stored_start);
-    switch (update.regime) {
-      case PorosityRegime::plastic_compaction:
-        lost.compaction_j = work - stored_change;
-        break;
-      case PorosityRegime::plastic_expansion:
-        lost.expansion_j = work - stored_change;
-        break;
-      case PorosityRegime::elastic:
-        lost.elastic_residual_j = work - stored_change;
-        break;
-    }
-  }
-  p.pressure[i] = update.pressure;
-  if (commit_history) {
-    p.reference_filling_factor[i] = update.history.reference_filling_factor;
-    p.critical_compression[i] = update.history.critical_compression;
-    p.critical_tension[i] = update.history.critical_tension;
-    p.tensile_plastic_strain[i] = strain;
-  }
-  // docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor. Failed
-  // dust has T = 0, so Y = sqrt(Σ |T|) = 0 and f = 0.
-  const double j2 = second_invariant(p.deviator(i));
-  // f would be 1 where sqrt(3 J2) lies below the chunk's lower bound of Y.
-  const bool below_yield = !failed && 3.0 * j2 <= yield_floor * yield_floor;
-  const double f = failed ? 0.0
-                   : below_yield
-                       ? 1.0
-                       : von_mises_factor(j2, shear_strength(phi, material),
-                                          model.von_mises_rule == VonMisesRule::radial_return);
-  if (f < 1.0) {
-    if (start)
-      lost.von_mises_j = p.mass[i] / rho * (1 - f * f) * j2 / (2 * shear_modulus(phi, material));
-    p.sxx[i] *= f;
-    p.syy[i] *= f;
-    p.sxy[i] *= f;
-    p.sxz[i] *= f;
-    p.syz[i] *= f;
-  }
-  if (commit_history && !failed && fails_by_principal_stress(p, i, phi, update, model))
+  const double modulus = branch_bulk_modulus(i, history.reference_filling_factor, material, cache);
+  const LawStep step =
+      porosity_law_step(phi, history, modulus, p.tensile_plastic_strain[i], model, commit_history);
+  if (start)
+    lost = volumetric_dissipation(i, rho, phi, history, modulus, step.update, p, *start, material,
+                                  commit_history, cache);
+  write_law_step(p, i, step, commit_history);
+  const double von_mises_j =
+      limit_deviator(p, i, rho, phi, step.failed, yield_floor, model, start != nullptr);
+  if (start) lost.von_mises_j = von_mises_j;
+  if (commit_history && !step.failed && fails_by_principal_stress(p, i, phi, step.update, model))
     p.tensile_plastic_strain[i] =  // just past ε_f: the next compaction heals it either way
         std::nextafter(model.tensile_failure_strain, INFINITY);
   return lost;
