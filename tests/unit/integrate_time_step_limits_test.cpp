@@ -20,16 +20,20 @@ TEST(CourantSignalSpeed, PlasticWaveSpeedOnlyOnTheCompactionBranch) {
   const double phi = 0.45;
   const double plastic = std::sqrt(compressive_strength_slope(phi, kSio2) / 2000.0);
   // Elastic (φ below its branch's φc+): c_l, however small.
-  EXPECT_EQ(courant_signal_speed(1.0, phi, 0.46, kSio2, kDenseEnd), 1.0);
+  EXPECT_EQ(courant_signal_speed(1.0, phi, on_compaction_curve(phi, 0.46), kSio2, kDenseEnd), 1.0);
   // On Σ (φ at its φc+): the plastic speed where it exceeds the given c_l.
-  EXPECT_DOUBLE_EQ(courant_signal_speed(1.0, phi, phi, kSio2, kDenseEnd), plastic);
+  EXPECT_DOUBLE_EQ(courant_signal_speed(1.0, phi, on_compaction_curve(phi, phi), kSio2, kDenseEnd),
+                   plastic);
   // Beyond φ_t there is no compaction, whatever the history says.
-  EXPECT_EQ(courant_signal_speed(1.0, 0.57, 0.5, kSio2, kDenseEnd), 1.0);
+  EXPECT_EQ(courant_signal_speed(1.0, 0.57, on_compaction_curve(0.57, 0.5), kSio2, kDenseEnd), 1.0);
   // For the SiO2 dust the plastic speed stays below c_l up to φ_t (docs/numerics.md: 27 against
   // 36 m/s there), because Σ' < K(φ0′)/φ0′ below φ_t.
   for (double on_sigma : {0.36, 0.45, 0.55, kDenseEnd.filling_factor}) {
     const double c = longitudinal_speed(on_sigma);
-    EXPECT_EQ(courant_signal_speed(c, on_sigma, on_sigma, kSio2, kDenseEnd), c) << on_sigma;
+    EXPECT_EQ(courant_signal_speed(c, on_sigma, on_compaction_curve(on_sigma, on_sigma), kSio2,
+                                   kDenseEnd),
+              c)
+        << on_sigma;
   }
   EXPECT_NEAR(std::sqrt(compressive_strength_slope(kDenseEnd.filling_factor, kSio2) / 2000.0), 27.1,
               0.05);

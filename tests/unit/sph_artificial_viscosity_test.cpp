@@ -41,15 +41,22 @@ TEST(ArtificialViscosity, SignalSpeedsAreLongitudinalBulkAndPlasticOnTheCompacti
   const double k = bulk_modulus(phi, m), c_l = std::sqrt((k + 4 * shear_modulus(phi, m) / 3) / rho);
   const double elastic_branch = branch_history(phi, m).critical_compression;  // φc+ > φ
   SphOptions options;
-  EXPECT_EQ(viscosity_signal_speed(rho, elastic_branch, k, c_l, options, m), c_l);
+  EXPECT_EQ(
+      viscosity_signal_speed(rho, on_compaction_curve(phi, elastic_branch), k, c_l, options, m),
+      c_l);
   options.viscosity_signal_speed = ViscositySignalSpeed::bulk;
-  EXPECT_NEAR(viscosity_signal_speed(rho, elastic_branch, k, c_l, options, m), 13.80, 0.005);
+  EXPECT_NEAR(
+      viscosity_signal_speed(rho, on_compaction_curve(phi, elastic_branch), k, c_l, options, m),
+      13.80, 0.005);
   options.viscosity_signal_speed = ViscositySignalSpeed::plastic;
   // Elastic: the bulk speed.
-  EXPECT_NEAR(viscosity_signal_speed(rho, elastic_branch, k, c_l, options, m), 13.80, 0.005);
+  EXPECT_NEAR(
+      viscosity_signal_speed(rho, on_compaction_curve(phi, elastic_branch), k, c_l, options, m),
+      13.80, 0.005);
   // On Σ (the state sits at its own φc+).
   const double plastic = std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
-  EXPECT_DOUBLE_EQ(viscosity_signal_speed(rho, phi, k, c_l, options, m), plastic);
+  EXPECT_DOUBLE_EQ(viscosity_signal_speed(rho, on_compaction_curve(phi, phi), k, c_l, options, m),
+                   plastic);
   EXPECT_LT(plastic, 0.2 * 13.80);
 }
 

@@ -4,10 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/neighbour/cell_list.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 
@@ -15,7 +14,7 @@ ContactSample sample_contact(const ParticleSet& p, const MaterialParameters& mat
                              double support_factor, double time_s, int threads) {
   ContactSample sample;
   sample.time_s = time_s;
-  sample.stored_elastic_energy_j = stored_elastic_energy(p, material);
+  sample.stored_elastic_energy_j = RunMaterialModel::stored_elastic_energy(p, material);
   const std::size_t n = p.size();
   if (n == 0) return sample;
   const double largest_h = *std::max_element(p.smoothing_length.begin(), p.smoothing_length.end());
@@ -30,8 +29,8 @@ ContactSample sample_contact(const ParticleSet& p, const MaterialParameters& mat
                      [&](std::uint32_t j) { return p.body[j] != p.body[i]; }))
       continue;
     ++sample.neck_particles;
-    const double strength =
-        -tensile_strength(p.density[i] / material.matrix_density_kgpm3, material);
+    const double strength = -RunMaterialModel::tensile_yield_strength(
+        p.density[i] / material.matrix_density_kgpm3, material);
     lowest = std::min(lowest, p.pressure[i] / strength);
     highest =
         std::max(highest, (largest_deviator_eigenvalue(p.deviator(i)) - p.pressure[i]) / strength);

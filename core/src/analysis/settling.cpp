@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "fourpop/analysis/friends_of_friends.hpp"
-#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 
 namespace fourpop {
 namespace {
@@ -58,7 +58,8 @@ std::string ms(double s) {
 }  // namespace
 
 double longitudinal_sound_speed_mps(double filling_factor, const MaterialParameters& m) {
-  const double k = bulk_modulus(filling_factor, m), mu = shear_modulus(filling_factor, m);
+  const ElasticModuli moduli = RunMaterialModel::moduli(filling_factor, m);
+  const double k = moduli.bulk_pa, mu = moduli.shear_pa;
   return std::sqrt((k + 4.0 * mu / 3.0) / (filling_factor * m.matrix_density_kgpm3));
 }
 

@@ -7,8 +7,8 @@
 
 #include "fourpop/error.hpp"
 #include "fourpop/kernel/smoothing_kernel.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/sph/density_floor.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 #include "phase_timer.hpp"
 
@@ -75,7 +75,8 @@ KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& m
   if (!options_.prescribed.empty() && options_.prescribed.size() != p_.size())
     throw std::invalid_argument("KickDriftKick: prescribed flags must match the particle count");
   if (options_.resort_interval > 0) resort();
-  update_pressure_and_yield(p_, material_, options_.prescribed, true, team(), &material_cache_);
+  RunMaterialModel::update_stress(p_, material_, options_.prescribed, true, team(),
+                                  &material_cache_);
   if (options_.boundary_update) options_.boundary_update(p_);
   evaluate_rates(rates_);
   check_finite("initial state");
@@ -181,7 +182,7 @@ double KickDriftKick::step(double max_dt) {
     }
     predict.stop();
     PhaseTimer predicted_material(times_.material_s);
-    update_pressure_and_yield(p_, material_, fixed, false, team(), &material_cache_);
+    RunMaterialModel::update_stress(p_, material_, fixed, false, team(), &material_cache_);
     predicted_material.stop();
     if (options_.boundary_update) options_.boundary_update(p_);
     evaluate_rates(trial_);
@@ -226,8 +227,8 @@ double KickDriftKick::step(double max_dt) {
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
     const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
-    update_pressure_and_yield(p_, material_, fixed, true, team(), &material_cache_, &step_start,
-                              &channels_.material);
+    RunMaterialModel::update_stress(p_, material_, fixed, true, team(), &material_cache_,
+                                    &step_start, &channels_.material);
     commit.stop();
     PhaseTimer finish(times_.integration_s);
     check_finite("accepted step");

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/sph/density_floor.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 
@@ -29,13 +29,11 @@ const char* limiter_name(TimeStepLimiter limiter) {
   return "unknown";
 }
 
-double courant_signal_speed(double c_l, double phi, double critical_compression,
+double courant_signal_speed(double c_l, double phi, bool on_compaction_curve,
                             const MaterialParameters& m, const CompactionLimit& compaction) {
-  // On Σ the accepted state sits at its own φc+ (the branch was reset through it).
-  const bool compacting =
-      phi >= critical_compression * (1 - 1e-9) && phi <= compaction.filling_factor;
+  const bool compacting = on_compaction_curve && phi <= compaction.filling_factor;
   if (!compacting) return c_l;
-  const double plastic = std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
+  const double plastic = RunMaterialModel::compaction_wave_speed(phi, m);
   return std::max(c_l, plastic);
 }
 
@@ -56,9 +54,9 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
   for (std::size_t i = 0; i < n; ++i) {
     if (!prescribed.empty() && prescribed[i]) continue;
     const double h = p.smoothing_length[i];
-    const double c =
-        courant_signal_speed(rates.sound_speed[i], p.density[i] / material.matrix_density_kgpm3,
-                             p.critical_compression[i], material, compaction);
+    const double phi = p.density[i] / material.matrix_density_kgpm3;
+    const double c = courant_signal_speed(
+        rates.sound_speed[i], phi, RunMaterialModel::compacting(p, i, phi), material, compaction);
     double best = courant * h / (c + 0.6 * (alpha * c + beta * rates.max_viscous_mu[i]));
     courant_dt[i] = best;
     std::uint8_t limiter = 0;
@@ -82,8 +80,7 @@ TimeStepLimit time_step_limit(const ParticleSet& p, const SphRates& rates,
     const double rate = std::sqrt(3.0 * second_invariant(ds));
     if (delta_stress > 0 && rate > 0) {
       const SymmetricTensor3 s = p.deviator(i);
-      const double strength =
-          shear_strength(p.density[i] / material.matrix_density_kgpm3, material);
+      const double strength = RunMaterialModel::shear_yield_strength(phi, material);
       if (std::isfinite(strength)) {
         const double t = delta_stress * (std::sqrt(3.0 * second_invariant(s)) + strength) / rate;
         if (t < best) best = t, limiter = 3;

@@ -1,14 +1,14 @@
 #include "energy_budget_closure.hpp"
 
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/sph/conserved_quantities.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 
 EnergyBudgetClosure::EnergyBudgetClosure(const ParticleSet& initial,
                                          const MaterialParameters& material)
     : material_(material),
-      stored0_(stored_elastic_energy(initial, material)),
+      stored0_(RunMaterialModel::stored_elastic_energy(initial, material)),
       kinetic0_(kinetic_energy(initial)) {}
 
 void EnergyBudgetClosure::close(const EnergyChannels& channels, const ParticleSet& kept,
@@ -19,8 +19,8 @@ void EnergyBudgetClosure::close(const EnergyChannels& channels, const ParticleSe
   d.von_mises_dissipation_j = channels.material.von_mises_j;
   d.elastic_residual_j = channels.material.elastic_residual_j;
   d.artificial_stress_work_j = channels.artificial_stress_work_j;
-  d.stored_elastic_energy_j =
-      stored_elastic_energy(kept, material_) + stored_elastic_energy(removed, material_);
+  d.stored_elastic_energy_j = RunMaterialModel::stored_elastic_energy(kept, material_) +
+                              RunMaterialModel::stored_elastic_energy(removed, material_);
   const double material_channels = d.stored_elastic_energy_j - stored0_ +
                                    d.compaction_dissipation_j + d.expansion_dissipation_j +
                                    d.von_mises_dissipation_j + d.elastic_residual_j;

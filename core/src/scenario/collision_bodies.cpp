@@ -5,7 +5,7 @@
 #include <limits>
 #include <map>
 
-#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 
 namespace fourpop {
 
@@ -32,7 +32,8 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
   const double density =
       filling_factor * material.matrix_density_kgpm3;         // docs/model.md §5, ρ = φ ρ_s
   const double mass = density * spacing * spacing * spacing;  // m = φ ρ_s Δx³
-  const PorosityHistory history = initial_porosity_history(filling_factor, material);
+  const RunMaterialModel::History history =
+      RunMaterialModel::initial_history(filling_factor, material);
   const Vec3& w = angular_velocity;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const std::size_t i = first + k;
@@ -50,9 +51,7 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
     particles.pressure[i] = 0.0;
     particles.sxx[i] = particles.syy[i] = particles.sxy[i] = particles.sxz[i] = particles.syz[i] =
         0.0;
-    particles.reference_filling_factor[i] = history.reference_filling_factor;
-    particles.critical_compression[i] = history.critical_compression;
-    particles.critical_tension[i] = history.critical_tension;
+    RunMaterialModel::start_history(particles, i, history);
     particles.body[i] = std::uint8_t(body);
     particles.id[i] = std::uint32_t(i);
   }

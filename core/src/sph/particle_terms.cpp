@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/sph/artificial_stress.hpp"
 
 namespace fourpop {
 
-double viscosity_signal_speed(double density, double critical_compression, double bulk_modulus,
+double viscosity_signal_speed(double density, bool compacting, double bulk_modulus,
                               double longitudinal_speed, const SphOptions& options,
                               const MaterialParameters& material) {
   switch (options.viscosity_signal_speed) {
@@ -20,12 +20,9 @@ double viscosity_signal_speed(double density, double critical_compression, doubl
       break;
   }
   const double bulk = std::sqrt(bulk_modulus / density);
-  const double phi = density / material.matrix_density_kgpm3;
-  // On Σ the accepted state sits at its own φc+ (the branch was reset through it), as in
-  // courant_signal_speed.
-  if (!(phi >= critical_compression * (1 - 1e-9))) return bulk;
+  if (!compacting) return bulk;
   const double plastic =
-      std::sqrt(compressive_strength_slope(phi, material) / material.matrix_density_kgpm3);
+      RunMaterialModel::compaction_wave_speed(density / material.matrix_density_kgpm3, material);
   return std::min(plastic, bulk);
 }
 
@@ -34,7 +31,8 @@ SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, doub
                                             const MaterialParameters& material) {
   if (!(options.tensile_correction && options.tensile_epsilon > 0)) return {};
   if (options.tensile_scope == TensileCorrectionScope::elastic &&
-      at_tensile_yield(pressure, density / material.matrix_density_kgpm3, material))
+      RunMaterialModel::at_tensile_yield(pressure, density / material.matrix_density_kgpm3,
+                                         material))
     return {};
   return artificial_stress(stress, density, options.tensile_epsilon);
 }

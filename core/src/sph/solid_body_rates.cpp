@@ -16,7 +16,7 @@
 #include <type_traits>
 
 #include "fourpop/kernel/smoothing_kernel.hpp"
-#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/sph/balsara_switch.hpp"
 #include "fourpop/sph/deviatoric_stress.hpp"
 #include "fourpop/sph/kernel_gradient_correction.hpp"
@@ -347,13 +347,13 @@ void solid_body_rates(const ParticleSet& p, const MaterialParameters& material,
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
     const double phi = rho / matrix_density;  // docs/model.md §2, φ = ρ/ρ_s
-    const double bulk = bulk_modulus(phi, material);
-    const double shear = material.shear_to_bulk_ratio * bulk;  // = shear_modulus(φ), one pow
+    const ElasticModuli moduli = RunMaterialModel::moduli(phi, material);
+    const double bulk = moduli.bulk_pa, shear = moduli.shear_pa;
     w.shear_modulus[i] = shear;
     const double c = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // c_l
     rates.sound_speed[i] = c;
-    const double c_visc =
-        viscosity_signal_speed(rho, p.critical_compression[i], bulk, c, options, material);
+    const double c_visc = viscosity_signal_speed(rho, RunMaterialModel::compacting(p, i, phi), bulk,
+                                                 c, options, material);
     rates.viscosity_speed[i] = c_visc;
     PairInput& g = corrected ? w.corrected[i].base : w.gathered[i];
     g.x = p.x[i], g.y = p.y[i], g.z = p.z[i], g.h = p.smoothing_length[i];

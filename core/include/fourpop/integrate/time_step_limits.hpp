@@ -42,11 +42,12 @@ TimeStepLimit time_step_limit(const ParticleSet& particles, const SphRates& rate
                               int threads);
 
 // The signal speed of the Courant limit (docs/model.md §4): c_l, or for a particle on the
-// compaction branch (φ at its φc+, below φ_t) the plastic wave speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s)
-// where that is larger. Σ' is bounded there: below φ_t it is less than the slope K(φ0′)/φ0′ of the
-// branch through the point (CompactionLimit), which is what makes the tangent usable.
+// compaction branch (`on_compaction_curve`: the model's compacting(), φ at its φc+; below φ_t) the
+// plastic wave speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s) where that is larger. Σ' is bounded there: below
+// φ_t it is less than the slope K(φ0′)/φ0′ of the branch through the point (CompactionLimit), which
+// is what makes the tangent usable.
 double courant_signal_speed(double longitudinal_speed, double filling_factor,
-                            double critical_compression, const MaterialParameters& material,
+                            bool on_compaction_curve, const MaterialParameters& material,
                             const CompactionLimit& compaction);
 
 }  // namespace fourpop

@@ -56,6 +56,12 @@ double elastic_energy_per_mass(double filling_factor, double reference_filling_f
 double elastic_energy_per_mass(double filling_factor, double reference_filling_factor,
                                double reference_bulk_modulus, const MaterialParameters& m);
 
+// Whether a state at φ on the branch with φc+ = `critical_compression` loads along Σ: an accepted
+// state on Σ sits at its own φc+ (the branch was reset through it), to a relative 1e-9.
+inline bool on_compaction_curve(double filling_factor, double critical_compression) {
+  return filling_factor >= critical_compression * (1 - 1e-9);
+}
+
 // φc± of the branch through φ0′ (both recomputed together, docs/model.md §3).
 PorosityHistory branch_history(double reference_filling_factor, const MaterialParameters& m);
 

@@ -16,11 +16,12 @@ SymmetricTensor3 particle_artificial_stress(const SymmetricTensor3& stress, doub
                                             double density, const SphOptions& options,
                                             const MaterialParameters& material);
 
-// The signal speed of the artificial viscosity for a particle of density ρ on the branch with
-// φc+ = `critical_compression`, from its K(φ) and c_l (docs/model.md §4; ViscositySignalSpeed).
-// The plastic speed sqrt(dΣ/dρ) is bounded by the bulk speed: on Σ below φ_t, dΣ/dφ is at most
-// the branch's K(φ0′)/φ0′ (docs/model.md §3, the dense end).
-double viscosity_signal_speed(double density, double critical_compression, double bulk_modulus,
+// The signal speed of the artificial viscosity for a particle of density ρ, `compacting` along
+// its compaction curve or not (the material model's compacting()), from its K(φ) and c_l
+// (docs/model.md §4; ViscositySignalSpeed). The plastic speed sqrt(dΣ/dρ) is bounded by the bulk
+// speed: on Σ below φ_t, dΣ/dφ is at most the branch's K(φ0′)/φ0′ (docs/model.md §3, the dense
+// end).
+double viscosity_signal_speed(double density, bool compacting, double bulk_modulus,
                               double longitudinal_speed, const SphOptions& options,
                               const MaterialParameters& material);
 

@@ -1,0 +1,53 @@
+#pragma once
+// The material-model seam (docs/design.md §7, "The material seam"): what the core asks of the
+// material law of a run, in the manner of LAMMPS MACHDYN's pure-function material laws. A model is
+// a struct of static functions (static dispatch: the per-particle update and the pair pass's
+// gather call them per particle per step, so no virtual call sits in a hot loop); the core calls
+// the one registered in fourpop/material/registered_material_model.hpp.
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "fourpop/material/material_parameters.hpp"
+#include "fourpop/sph/particles.hpp"
+
+namespace fourpop {
+
+// The elastic moduli at a state, Pa (docs/model.md §3, K(φ) and μ(φ)).
+struct ElasticModuli {
+  double bulk_pa;
+  double shear_pa;
+};
+
+// A material model M provides, over MaterialParameters and the particle set:
+// - moduli and signal speed: M::moduli(φ) (c_l follows from K and μ), M::compacting(p, i, φ)
+//   (whether particle i loads along its compaction curve) and M::compaction_wave_speed(φ) (the
+//   plastic signal speed there), for the Courant limit and the artificial viscosity;
+// - the initial history of a new particle: M::History, M::initial_history(φ) and
+//   M::start_history(p, i, history);
+// - the stress update with its energy booking: M::Update (the run's law as the update needs it),
+//   M::Cache, M::Dissipation, M::StepStart, M::update_stress(...) and M::stored_elastic_energy;
+// - the yield limits: M::shear_yield_strength(φ) (Y, the stress-change limit),
+//   M::tensile_yield_strength(φ) (T < 0, contact-neck diagnostics) and M::at_tensile_yield(p, φ)
+//   (the scope of the artificial stress).
+template <class M>
+concept MaterialModel = requires(double phi, const MaterialParameters& m, ParticleSet& p,
+                                 const ParticleSet& cp, std::size_t i,
+                                 const typename M::History& history, const typename M::Update& u,
+                                 std::span<const std::uint8_t> prescribed, typename M::Cache* cache,
+                                 const typename M::StepStart* start,
+                                 typename M::Dissipation* dissipation) {
+  { M::moduli(phi, m) } -> std::same_as<ElasticModuli>;
+  { M::compacting(cp, i, phi) } -> std::same_as<bool>;
+  { M::compaction_wave_speed(phi, m) } -> std::same_as<double>;
+  { M::initial_history(phi, m) } -> std::same_as<typename M::History>;
+  M::start_history(p, i, history);
+  M::update_stress(p, u, prescribed, true, 1, cache, start, dissipation);
+  { M::stored_elastic_energy(cp, m) } -> std::same_as<double>;
+  { M::shear_yield_strength(phi, m) } -> std::same_as<double>;
+  { M::tensile_yield_strength(phi, m) } -> std::same_as<double>;
+  { M::at_tensile_yield(phi, phi, m) } -> std::same_as<bool>;
+};
+
+}  // namespace fourpop

@@ -1,0 +1,76 @@
+#pragma once
+// The Sirono porosity model (docs/model.md §3) behind the material seam
+// (fourpop/material/material_model.hpp): the law's pure functions in
+// fourpop/material/sirono_porosity.hpp, its per-particle update (EOS with history, tensile
+// failure, energy booking, von Mises) in fourpop/sph/porosity_stress_update.hpp. Header-only:
+// every function forwards, so the arithmetic is the law's own.
+#include <cmath>
+#include <cstddef>
+
+#include "fourpop/material/material_model.hpp"
+#include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/sph/particles.hpp"
+#include "fourpop/sph/porosity_stress_update.hpp"
+
+namespace fourpop {
+
+struct SironoPorosityModel {
+  using History = PorosityHistory;  // φ0′, φc+, φc− (and ε_t of tensile failure, 0 when new)
+  using Update = MaterialUpdate;
+  using Cache = MaterialCache;
+  using Dissipation = MaterialDissipation;
+  using StepStart = fourpop::StepStart;
+
+  // docs/model.md §3, K(φ) and μ = (μ/K) K(φ): one pow for both.
+  static ElasticModuli moduli(double phi, const MaterialParameters& m) {
+    const double bulk = bulk_modulus(phi, m);
+    return {.bulk_pa = bulk, .shear_pa = m.shear_to_bulk_ratio * bulk};
+  }
+  // On Σ the accepted state sits at its own φc+ (the branch was reset through it).
+  static bool compacting(const ParticleSet& p, std::size_t i, double phi) {
+    return on_compaction_curve(phi, p.critical_compression[i]);
+  }
+  // docs/model.md §4, the plastic wave speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s).
+  static double compaction_wave_speed(double phi, const MaterialParameters& m) {
+    return std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
+  }
+
+  // docs/model.md §3: a new body at φ sits on the branch φ0′ = φ at p = 0, with no tensile
+  // plastic strain.
+  static History initial_history(double phi, const MaterialParameters& m) {
+    return initial_porosity_history(phi, m);
+  }
+  static void start_history(ParticleSet& p, std::size_t i, const History& history) {
+    p.reference_filling_factor[i] = history.reference_filling_factor;
+    p.critical_compression[i] = history.critical_compression;
+    p.critical_tension[i] = history.critical_tension;
+    p.tensile_plastic_strain[i] = 0;
+  }
+
+  // The per-particle update and the stored energy of docs/physics.md, energy channels.
+  static void update_stress(ParticleSet& p, const Update& model,
+                            std::span<const std::uint8_t> prescribed, bool commit_history,
+                            int threads, Cache* cache = nullptr, const StepStart* start = nullptr,
+                            Dissipation* dissipation = nullptr) {
+    update_pressure_and_yield(p, model, prescribed, commit_history, threads, cache, start,
+                              dissipation);
+  }
+  static double stored_elastic_energy(const ParticleSet& p, const MaterialParameters& m) {
+    return fourpop::stored_elastic_energy(p, m);
+  }
+
+  // docs/model.md §3, Y(φ) = sqrt(Σ |T|) and T(φ) = −10^(a + b φ) Pa.
+  static double shear_yield_strength(double phi, const MaterialParameters& m) {
+    return shear_strength(phi, m);
+  }
+  static double tensile_yield_strength(double phi, const MaterialParameters& m) {
+    return tensile_strength(phi, m);
+  }
+  static bool at_tensile_yield(double pressure, double phi, const MaterialParameters& m) {
+    return fourpop::at_tensile_yield(pressure, phi, m);
+  }
+};
+
+static_assert(MaterialModel<SironoPorosityModel>);
+
+}  // namespace fourpop
