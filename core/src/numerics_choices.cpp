@@ -69,8 +69,11 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
        n.von_mises_rule == VonMisesRule::radial_return
            ? "radial return S → f S, f = min(Y/sqrt(3 J2), 1), J2 = ½ S:S, after every stress "
              "update"
-           : "squared factor S → f S, f = min(Y²/(3 J2), 1), J2 = ½ S:S, after every stress "
-             "update"},
+       : n.von_mises_rule == VonMisesRule::squared_factor
+           ? "squared factor S → f S, f = min(Y²/(3 J2), 1), J2 = ½ S:S, after every stress "
+             "update"
+           : "squared factor S → f S, f = min(Y²/(3 J2), 1), J2 = S:S (the paper's printed "
+             "convention: yield at sqrt(3 J2) = Y/√2 in ½ S:S), after every stress update"},
       {"porosity_eos",
        "update_porosity at φ = ρ/ρ_s; history committed on accepted steps only; "
        "one update lands where small increments along the same path would"},

@@ -76,5 +76,40 @@ TEST(PorosityStressUpdate, MaterialCacheChangesNoValue) {
   EXPECT_NE(lost_plain.expansion_j, 0);
 }
 
+// docs/model.md §3, the J2 convention: a deviator inside the yield surface of J2 = ½ S:S
+// (sqrt(3 J2) = 0.9 Y) is left alone by the radial return and the squared factor, and cut by the
+// paper's printed rule, the squared factor with J2 = S:S, by f = Y² / (3 · 2 J2) = 1/(2 · 0.81);
+// the booked shear energy is V (1 − f²) J2 / (2μ) with the invariant J2 = ½ S:S.
+TEST(PorosityStressUpdate, TheFullJ2ConventionYieldsAtYOverRootTwo) {
+  const double phi = 0.35;
+  const double y = shear_strength(phi, kSio2);
+  const double mu = shear_modulus(phi, kSio2);
+  const double j2 = std::pow(0.9 * y, 2) / 3.0;
+  const double sxy = std::sqrt(j2);  // J2 = ½ S:S = sxy² for a pure shear
+  auto one_particle = [&] {
+    ParticleSet p = dust(2);
+    p.density[0] = phi * kSio2.matrix_density_kgpm3;
+    p.sxx[0] = 0, p.sxy[0] = sxy;
+    p.resize(1);
+    return p;
+  };
+  for (VonMisesRule rule : {VonMisesRule::radial_return, VonMisesRule::squared_factor,
+                            VonMisesRule::squared_factor_full_j2}) {
+    const MaterialUpdate model(kSio2, rule);
+    ParticleSet p = one_particle();
+    const std::vector<double> density = p.density, pressure = p.pressure;
+    const StepStart start{density, pressure};
+    MaterialDissipation lost;
+    update_pressure_and_yield(p, model, {}, true, 1, nullptr, &start, &lost);
+    const double f = rule == VonMisesRule::squared_factor_full_j2 ? 1.0 / (2 * 0.81) : 1.0;
+    EXPECT_NEAR(p.sxy[0], f * sxy, 1e-12 * sxy) << von_mises_rule_name(rule);
+    const double volume = p.mass[0] / p.density[0];
+    EXPECT_NEAR(lost.von_mises_j, volume * (1 - f * f) * j2 / (2 * mu), 1e-12 * volume * j2 / mu)
+        << von_mises_rule_name(rule);
+  }
+  EXPECT_EQ(von_mises_rule_from_name("squared_factor_full_j2"),
+            VonMisesRule::squared_factor_full_j2);
+}
+
 }  // namespace
 }  // namespace fourpop

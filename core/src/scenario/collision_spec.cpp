@@ -285,6 +285,8 @@ const char* von_mises_rule_name(VonMisesRule rule) {
       return "radial_return";
     case VonMisesRule::squared_factor:
       return "squared_factor";
+    case VonMisesRule::squared_factor_full_j2:
+      return "squared_factor_full_j2";
   }
   return "unknown";
 }
@@ -292,8 +294,10 @@ const char* von_mises_rule_name(VonMisesRule rule) {
 VonMisesRule von_mises_rule_from_name(const std::string& name) {
   if (name == "radial_return") return VonMisesRule::radial_return;
   if (name == "squared_factor") return VonMisesRule::squared_factor;
+  if (name == "squared_factor_full_j2") return VonMisesRule::squared_factor_full_j2;
   throw SpecError("numerics.von_mises_rule",
-                  "unknown rule '" + name + "' (allowed: radial_return, squared_factor)");
+                  "unknown rule '" + name +
+                      "' (allowed: radial_return, squared_factor, squared_factor_full_j2)");
 }
 
 const char* tensile_correction_scope_name(TensileCorrectionScope scope) {

@@ -166,19 +166,23 @@ void write_law_step(ParticleSet& p, std::size_t i, const LawStep& step, bool com
   }
 }
 
-// Step 5: docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor.
-// Failed dust has T = 0, so Y = sqrt(Σ |T|) = 0 and f = 0. `yield_floor` is a lower bound of
-// Y(φ): where sqrt(3 J2) lies below it f would be 1, and Y(φ) (a log and an exp) is not formed.
-// Returns the shear energy removed, V (1 − f²) J2 / (2μ(φ)), when `book` is set, else 0.
+// Step 5: docs/model.md §3, von Mises: S → f S, J2 = ½ S:S, radial return or squared factor
+// (or the squared factor with the paper's printed J2 = S:S, twice the invariant, when the rule
+// says so). Failed dust has T = 0, so Y = sqrt(Σ |T|) = 0 and f = 0. `yield_floor` is a lower
+// bound of Y(φ): where sqrt(3 J2) lies below it f would be 1, and Y(φ) (a log and an exp) is not
+// formed. Returns the shear energy removed, V (1 − f²) J2 / (2μ(φ)), J2 = ½ S:S, when `book` is
+// set, else 0.
 double limit_deviator(ParticleSet& p, std::size_t i, double rho, double phi, bool failed,
                       double yield_floor, const MaterialUpdate& model, bool book) {
   const MaterialParameters& material = model.parameters;
   const double j2 = second_invariant(p.deviator(i));
-  const bool below_yield = !failed && 3.0 * j2 <= yield_floor * yield_floor;
+  const double j2_yield =
+      model.von_mises_rule == VonMisesRule::squared_factor_full_j2 ? 2.0 * j2 : j2;
+  const bool below_yield = !failed && 3.0 * j2_yield <= yield_floor * yield_floor;
   const double f = failed ? 0.0
                    : below_yield
                        ? 1.0
-                       : von_mises_factor(j2, shear_strength(phi, material),
+                       : von_mises_factor(j2_yield, shear_strength(phi, material),
                                           model.von_mises_rule == VonMisesRule::radial_return);
   if (!(f < 1.0)) return 0;
   double removed = 0;

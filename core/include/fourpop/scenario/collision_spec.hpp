@@ -41,8 +41,10 @@ enum class ViscositySignalSpeed { longitudinal, bulk, plastic };
 
 // The von Mises limit on S (docs/model.md §3): the radial return S·min(1, Y/sqrt(3 J2)) puts S on
 // the yield surface at any step size; the paper's squared factor min(1, Y²/(3 J2)) agrees with it
-// only as dt → 0 and over-corrects at finite steps. Kept for comparison.
-enum class VonMisesRule { radial_return, squared_factor };
+// only as dt → 0 and over-corrects at finite steps. Kept for comparison. Both take J2 = ½ S:S
+// (Benz & Asphaug's invariant, docs/model.md §3); `squared_factor_full_j2` is the paper's rule as
+// printed, the squared factor with J2 = S:S, which puts the yield surface at sqrt(3/2 S:S) = Y/√2.
+enum class VonMisesRule { radial_return, squared_factor, squared_factor_full_j2 };
 
 // Where the artificial stress acts. Monaghan (2000) applies it to every particle in tension; its
 // pair force depends on the stress, not on a potential, and the model has no internal energy to
