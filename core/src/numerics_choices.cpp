@@ -117,7 +117,9 @@ std::map<std::string, std::string> numerics_choices(const Numerics& n) {
            "particles) and each population's mass stays within " +
            number_text(n.settling_mass_tolerance, 17) +
            " of the total mass of the last check (largest/second present alike; power-law and "
-           "sub-resolution counts within max(2, 5%)); no verdict before one window"},
+           "sub-resolution counts within max(2, 5%)); no verdict before " +
+           number_text(n.settling_minimum_crossings, 17) +
+           " crossings or one window, whichever is longer"},
       {"end_time",
        "a cap: the run ends at the first settled check or at end_time_s; unset end_time_s = "
        "4 (r_t + r_p)/v0 + 20 sound crossings of the larger body, clamped to [1e-4, 100] s"},

@@ -73,6 +73,8 @@ Numerics from_proto(const v1::Numerics& n) {
     out.tensile_failure = tensile_failure_criterion_from_name(n.tensile_failure());
   if (n.has_settling_window_crossings())
     out.settling_window_crossings = n.settling_window_crossings();
+  if (n.has_settling_minimum_crossings())
+    out.settling_minimum_crossings = n.settling_minimum_crossings();
   if (n.has_settling_checks_per_window())
     out.settling_checks_per_window = n.settling_checks_per_window();
   if (n.has_settling_mass_tolerance()) out.settling_mass_tolerance = n.settling_mass_tolerance();
@@ -105,6 +107,7 @@ void to_proto(const Numerics& n, v1::Numerics* out) {
   out->set_tensile_failure_opening_m(n.tensile_failure_opening_m);
   out->set_tensile_failure_healing(tensile_failure_healing_name(n.tensile_failure_healing));
   out->set_settling_window_crossings(n.settling_window_crossings);
+  out->set_settling_minimum_crossings(n.settling_minimum_crossings);
   out->set_settling_checks_per_window(n.settling_checks_per_window);
   out->set_settling_mass_tolerance(n.settling_mass_tolerance);
   out->set_settling_speed_tolerance(n.settling_speed_tolerance);

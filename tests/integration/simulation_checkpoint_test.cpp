@@ -44,6 +44,8 @@ CollisionSpec small_spec(std::uint32_t threads) {
   spec.lattice_spacing_m = 0.004;
   spec.end_time_s = large ? 0.0018 : 0.004;
   spec.numerics.threads = threads;
+  // A short settling window, so that checks (part of the saved state) fall before the stop.
+  spec.numerics.settling_window_crossings = 2;
   const MaterialParameters material = material_preset(spec.material.preset);
   const ParticleSet p = make_collision_bodies(spec, material).particles;
   const Vec3 c = centre_of_mass(p);

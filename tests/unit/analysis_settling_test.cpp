@@ -196,10 +196,18 @@ TEST(SettlingCriteria, ScaleWithTheBodiesAndTheSpec) {
   const double crossing = sound_crossing_time_s(spec, m);
   EXPECT_DOUBLE_EQ(crossing, 0.08 / c_l);
   const SettlingCriteria c = settling_criteria(spec, m, 500, 0.01);
-  EXPECT_DOUBLE_EQ(c.window_s, 2 * crossing);
+  EXPECT_DOUBLE_EQ(c.window_s, 10 * crossing);
   EXPECT_DOUBLE_EQ(c.check_interval_s, c.window_s / 10);
   EXPECT_DOUBLE_EQ(c.speed_tolerance_mps, 0.02);
   EXPECT_EQ(c.resolution_particles, 5u);
+  // No verdict before 10 crossings, or before one window where the window is longer.
+  EXPECT_DOUBLE_EQ(c.minimum_time_s, 10 * crossing);
+  CollisionSpec window = spec;
+  window.numerics.settling_window_crossings = 2;
+  EXPECT_DOUBLE_EQ(settling_criteria(window, m, 500, 0.01).window_s, 2 * crossing);
+  EXPECT_DOUBLE_EQ(settling_criteria(window, m, 500, 0.01).minimum_time_s, 10 * crossing);
+  window.numerics.settling_window_crossings = 12;
+  EXPECT_DOUBLE_EQ(settling_criteria(window, m, 500, 0.01).minimum_time_s, 12 * crossing);
   EXPECT_DOUBLE_EQ(default_end_time_cap_s(spec, m), 4 * 0.06 / 2.0 + 20 * crossing);
   EXPECT_DOUBLE_EQ(end_time_cap_s(spec), default_end_time_cap_s(spec, m));
   spec.end_time_s = 0.01;

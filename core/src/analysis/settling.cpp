@@ -92,7 +92,8 @@ SettlingCriteria settling_criteria(const CollisionSpec& spec, const MaterialPara
   SettlingCriteria c;
   c.window_s = n.settling_window_crossings * sound_crossing_time_s(spec, m);
   c.check_interval_s = c.window_s / double(n.settling_checks_per_window);
-  c.minimum_time_s = c.window_s;
+  c.minimum_time_s =
+      std::max(c.window_s, n.settling_minimum_crossings * sound_crossing_time_s(spec, m));
   c.mass_tolerance = n.settling_mass_tolerance;
   c.speed_tolerance_mps = n.settling_speed_tolerance * spec.velocity_mps;
   // A body part or fragment needs 1 % of the smaller body (and at least 4 particles) before its

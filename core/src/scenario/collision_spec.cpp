@@ -15,7 +15,7 @@ namespace {
 
 // Spec fields in spec-path form. Ranges are what the model and the code can honour, not what
 // is cheap: the particle-count limit below bounds the cost.
-constexpr std::array<ParameterDeclaration, 29> kSpecParameters{{
+constexpr std::array<ParameterDeclaration, 30> kSpecParameters{{
     {"target.radius_m", "m", 0.0, 100.0, false, true, "target radius"},
     // (0, 1): a fraction; validate_spec then checks the material's own [φ_min, φ_max).
     {"target.filling_factor", "1", 0.0, 1.0, false, false, "target filling factor"},
@@ -46,6 +46,8 @@ constexpr std::array<ParameterDeclaration, 29> kSpecParameters{{
      "crack opening δ_f at which dust fails (ε_f = δ_f / h)"},
     {"numerics.settling_window_crossings", "1", 0.0, 1000.0, false, true,
      "settling window in sound crossing times"},
+    {"numerics.settling_minimum_crossings", "1", 0.0, 1000.0, true, true,
+     "earliest settled verdict in sound crossing times"},
     {"numerics.settling_checks_per_window", "1", 1.0, 1000.0, true, true,
      "settling checks per window"},
     {"numerics.settling_mass_tolerance", "1", 0.0, 1.0, true, true,
@@ -156,6 +158,7 @@ void validate_spec(const CollisionSpec& spec, std::uint64_t max_particles) {
   if (n.tensile_failure_strain) check("numerics.tensile_failure_strain", *n.tensile_failure_strain);
   check("numerics.tensile_failure_opening_m", n.tensile_failure_opening_m);
   check("numerics.settling_window_crossings", n.settling_window_crossings);
+  check("numerics.settling_minimum_crossings", n.settling_minimum_crossings);
   check("numerics.settling_checks_per_window", n.settling_checks_per_window);
   check("numerics.settling_mass_tolerance", n.settling_mass_tolerance);
   check("numerics.settling_speed_tolerance", n.settling_speed_tolerance);

@@ -106,7 +106,10 @@ struct Numerics {
   // crossings of the larger body's diameter, checked this many times per window; the populations
   // may move by this fraction of the total mass, and body-wise or closing speeds up to this
   // fraction of the impact speed count as at rest.
-  double settling_window_crossings = 2.0;         // 1
+  double settling_window_crossings = 10.0;  // 1
+  // No verdict before this many crossings (or one window, if longer): a partition can hold still
+  // for a window after the impact and break later (docs/numerics.md, "Settling").
+  double settling_minimum_crossings = 10.0;       // 1
   std::uint32_t settling_checks_per_window = 10;  // count
   double settling_mass_tolerance = 0.01;          // 1
   double settling_speed_tolerance = 0.01;         // fraction of velocity_mps, 1
