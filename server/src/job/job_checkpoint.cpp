@@ -25,12 +25,12 @@ void prepare_job_checkpoints(const std::string& data_dir, double interval_s) {
 
 JobCheckpoint::JobCheckpoint(const std::string& data_dir, double interval_s,
                              const std::string& job_id, const std::atomic<bool>* on_stop,
-                             catalogue::Catalogue& catalogue, std::function<void()> changed) {
+                             std::function<void(const std::string&)> note) {
   options_.path = job_checkpoint_path(data_dir, interval_s, job_id);
   if (options_.path.empty()) return;
   options_.interval_s = interval_s;
   options_.stop_requested = on_stop;
-  options_.on_event = [job_id, &catalogue, changed = std::move(changed)](const CheckpointEvent& e) {
+  options_.on_event = [job_id, note = std::move(note)](const CheckpointEvent& e) {
     using Kind = CheckpointEvent::Kind;
     if (e.kind == Kind::refused || e.kind == Kind::write_failed)
       spdlog::warn("job {}: {}", job_id, e.message);
@@ -39,12 +39,7 @@ JobCheckpoint::JobCheckpoint(const std::string& data_dir, double interval_s,
     else
       spdlog::debug("job {}: {}", job_id, e.message);
     if (e.kind != Kind::refused && e.kind != Kind::resumed) return;
-    try {
-      catalogue.record_note(job_id, e.message);
-      changed();
-    } catch (const std::exception& error) {
-      spdlog::warn("job {}: checkpoint event not stored: {}", job_id, error.what());
-    }
+    note(e.message);
   };
 }
 

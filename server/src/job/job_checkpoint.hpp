@@ -2,12 +2,11 @@
 // A running job's checkpoint (docs/deploy.md, "Checkpoints"; the file: fourpop/io/checkpoint.hpp):
 // where it lives under the daemon's data directory, the options its run gets (its resume and
 // a refused checkpoint become the job's RUNNING -> RUNNING events), and the file's removal once
-// the job has ended. The job service (job/job_service.cpp) keeps one per running job.
+// the job has ended. The local executor (job/local_executor.cpp) keeps one per running job.
 #include <atomic>
 #include <functional>
 #include <string>
 
-#include "catalogue/catalogue.hpp"
 #include "fourpop/simulation.hpp"
 
 namespace fourpop::server {
@@ -24,10 +23,9 @@ class JobCheckpoint {
  public:
   // The checkpoint of `job_id`: every `interval_s`, and when `on_stop` is set (the daemon
   // stopping). Its events go to the log, and its resume or refusal into the catalogue
-  // (Catalogue::record_note), then `changed` is called.
+  // through `note` (the job's RUNNING -> RUNNING event, Catalogue::record_note).
   JobCheckpoint(const std::string& data_dir, double interval_s, const std::string& job_id,
-                const std::atomic<bool>* on_stop, catalogue::Catalogue& catalogue,
-                std::function<void()> changed);
+                const std::atomic<bool>* on_stop, std::function<void(const std::string&)> note);
   // Removes the file unless keep() was called (a job requeued to resume from it).
   ~JobCheckpoint();
   JobCheckpoint(const JobCheckpoint&) = delete;

@@ -12,7 +12,7 @@
 #include "fourpop/analysis/settling.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/error.hpp"
-#include "job/job_checkpoint.hpp"
+#include "job/local_executor.hpp"
 
 namespace fourpop::server {
 namespace {
@@ -59,8 +59,15 @@ std::vector<CollisionSpec> expand_sweep(const CollisionSpec& base, const SweepAx
 
 JobService::JobService(catalogue::Catalogue& catalogue, CollisionRunner runner,
                        JobServiceOptions options)
+    : JobService(catalogue,
+                 std::make_unique<LocalExecutor>(std::move(runner), options.data_dir,
+                                                 options.checkpoint_interval_s),
+                 options) {}
+
+JobService::JobService(catalogue::Catalogue& catalogue, std::unique_ptr<JobExecutor> executor,
+                       JobServiceOptions options)
     : catalogue_(catalogue),
-      runner_(std::move(runner)),
+      executor_(std::move(executor)),
       options_(std::move(options)),
       id_generator_(std::random_device{}()) {
   if (options_.workers == 0) options_.workers = 1;
@@ -78,15 +85,21 @@ void JobService::start() {
     stopping_ = false;
   }
   checkpoint_on_stop_ = false;
-  prepare_job_checkpoints(options_.data_dir, options_.checkpoint_interval_s);
+  try {
+    executor_->prepare();
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    started_ = false;
+    throw;
+  }
   const int requeued = catalogue_.requeue_running(
       "requeued at daemon start: it was RUNNING when the previous daemon stopped");
   if (requeued > 0)
     spdlog::warn("requeued {} job(s) left RUNNING by the previous daemon", requeued);
   for (unsigned i = 0; i < options_.workers; ++i)
     workers_.emplace_back([this, i] { worker_loop(i); });
-  spdlog::info("{} worker(s) started, {} thread(s) per job", options_.workers,
-               options_.threads_per_job);
+  spdlog::info("{} worker(s) started, {} thread(s) per job, {} executor", options_.workers,
+               options_.threads_per_job, executor_->name());
 }
 
 void JobService::stop() {
@@ -244,6 +257,7 @@ Job JobService::cancel(const std::string& job_id, std::chrono::milliseconds wait
       // Claims happen under mutex_, so a job not in running_ cannot start while we look.
       if (catalogue_.record_cancelled(job_id, "cancelled by request while queued")) {
         spdlog::info("job {} cancelled while queued", job_id);
+        executor_->release(job_id);
         notify_change();
         return catalogue_.get_job(job_id);
       }
@@ -313,6 +327,11 @@ void JobService::worker_loop(unsigned index) {
       std::lock_guard lock(mutex_);
       running_.erase(job->id);
     }
+    try {
+      if (is_finished(catalogue_.get_job(job->id).state)) executor_->release(job->id);
+    } catch (const std::exception& error) {
+      spdlog::warn("job {}: its state could not be read after its run: {}", job->id, error.what());
+    }
     notify_change();
   }
   spdlog::debug("worker {} stopped", index);
@@ -353,17 +372,23 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
     }
     record_end_or_keep(id, {JobState::failed, message});
   };
-  // Resumed from when a requeued job runs again, removed once the job has ended.
-  JobCheckpoint checkpoint(options_.data_dir, options_.checkpoint_interval_s, id,
-                           &checkpoint_on_stop_, catalogue_, [this] { notify_change(); });
+  JobRun run{progress, stop.get_token(), cancel_requested,
+             [this, &id](const std::string& note) {
+               try {
+                 catalogue_.record_note(id, note);
+                 notify_change();
+               } catch (const std::exception& error) {
+                 spdlog::warn("job {}: event not stored ({}): {}", id, note, error.what());
+               }
+             },
+             &checkpoint_on_stop_};
   try {
-    Outcome outcome = runner_(job.spec, progress, stop.get_token(), checkpoint.options());
+    v1::Outcome message = executor_->run(job, run);
     if (cancel_requested()) {
       record_end_or_keep(id, {JobState::cancelled,
                               "cancelled by request while running (its run had just finished)"});
       return;
     }
-    v1::Outcome message = api::to_proto(outcome);
     message.set_job_id(id);
     try {
       // A full disk or a lock held elsewhere may clear: the outcome is retried before the job is
@@ -373,21 +398,22 @@ void JobService::run_job(const Job& job, std::stop_source stop) {
         fail("the outcome could not be stored (" + std::to_string(options_.storage_attempts) +
              " attempts): " + *error);
       } else {
-        spdlog::info("job {} succeeded ({} steps, {:.1f} s wall)", id, outcome.diagnostics.steps,
-                     outcome.diagnostics.wall_time_s);
+        spdlog::info("job {} succeeded ({} steps, {:.1f} s wall)", id,
+                     message.diagnostics().steps(), message.diagnostics().wall_time_s());
       }
     } catch (const FailedPrecondition& error) {
       spdlog::warn("{}", error.what());
     }
   } catch (const Checkpointed& stopped) {
     // The daemon stopped it with a checkpoint: the next start resumes it from there.
-    checkpoint.keep(!cancel_requested());
     end_interrupted(id, cancel_requested(),
                     "; checkpoint at step " + std::to_string(stopped.step()) + " to resume from");
   } catch (const Cancelled&) {
-    // A stop without a checkpoint keeps an older one, if any, for the requeued run.
-    checkpoint.keep(!cancel_requested());
     end_interrupted(id, cancel_requested(), "");
+  } catch (const RunLost& lost) {
+    end_interrupted(id, cancel_requested(), "", lost.what());
+  } catch (const ExecutorFailure& error) {
+    fail(error.what());
   } catch (const SpecError& error) {
     fail(std::string("invalid spec: ") + error.what());
   } catch (const SimulationError& error) {
@@ -415,15 +441,19 @@ Job JobService::get(const std::string& job_id) {
 }
 
 void JobService::end_interrupted(const std::string& id, bool cancel_requested,
-                                 const std::string& checkpoint_note) {
+                                 const std::string& checkpoint_note, const std::string& lost) {
+  const std::string reason = lost.empty()
+                                 ? "requeued: the daemon stopped while it ran" + checkpoint_note
+                                 : "requeued: " + lost;
   if (cancel_requested) {
     record_end_or_keep(id, {JobState::cancelled, "cancelled by request while running"});
-  } else if (const auto error = store_end(id, "the requeue", [&] {
-               catalogue_.requeue(id,
-                                  "requeued: the daemon stopped while it ran" + checkpoint_note);
-             })) {
+  } else if (const auto error =
+                 store_end(id, "the requeue", [&] { catalogue_.requeue(id, reason); })) {
     spdlog::error("job {} stays RUNNING in the catalogue ({}); the next start requeues it", id,
                   *error);
+  } else if (!lost.empty()) {
+    spdlog::warn("job {} {}", id, reason);
+    work_available_.notify_one();
   } else {
     spdlog::info("job {} interrupted by shutdown{}, back in the queue", id, checkpoint_note);
   }

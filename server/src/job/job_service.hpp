@@ -1,13 +1,15 @@
 #pragma once
 // The job service of fourpopd: submission (validation, caps, dedup, sweeps), the worker pool that
-// runs queued jobs through the core, cancellation, and change notification for watchers. Plain
-// C++ over the catalogue: the gRPC adapter is a thin layer on top.
+// hands queued jobs to the executor (job/job_executor.hpp: local runs through the core, or Slurm
+// batch jobs), cancellation, and change notification for watchers. Plain C++ over the catalogue:
+// the gRPC adapter is a thin layer on top.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -21,6 +23,7 @@
 #include "fourpop/simulation.hpp"
 #include "fourpop/version.hpp"
 #include "job/job.hpp"
+#include "job/job_executor.hpp"
 
 namespace fourpop::server {
 
@@ -31,6 +34,8 @@ using CollisionRunner = std::function<Outcome(const CollisionSpec&, const Progre
                                               std::stop_token, const CheckpointOptions&)>;
 
 struct JobServiceOptions {
+  // Jobs run at once: local runs, or Slurm batch jobs followed at once (each worker thread
+  // follows one; docs/deploy.md, "Running the jobs on a Slurm cluster").
   unsigned workers = 1;
   unsigned threads_per_job =
       1;  // numerics.threads of a job whose spec does not set it (0 = all cores)
@@ -112,7 +117,10 @@ catalogue::NewJob new_job_record(std::string id, const CollisionSpec& spec, int 
 
 class JobService {
  public:
+  // The local executor over `runner` (job/local_executor.hpp), checkpoints as `options` say.
   JobService(catalogue::Catalogue& catalogue, CollisionRunner runner, JobServiceOptions options);
+  JobService(catalogue::Catalogue& catalogue, std::unique_ptr<JobExecutor> executor,
+             JobServiceOptions options);
   ~JobService();
   JobService(const JobService&) = delete;
   JobService& operator=(const JobService&) = delete;
@@ -141,6 +149,7 @@ class JobService {
   Job get(const std::string& job_id);
   catalogue::Catalogue& catalogue() { return catalogue_; }
   const JobServiceOptions& options() const { return options_; }
+  const JobExecutor& executor() const { return *executor_; }
 
   // Change notification for watchers: a counter that grows with every state transition and
   // stored progress. wait_for_change returns the counter once it differs from `seen`, after
@@ -173,15 +182,16 @@ class JobService {
   void run_job(const Job& job, std::stop_source stop);
   // A run that stopped (Cancelled, Checkpointed): CANCELLED when a user asked, else back to
   // QUEUED with the reason and `checkpoint_note` ("; checkpoint at step N ...", or empty).
+  // A run lost from outside (RunLost) goes back to QUEUED with `lost` as the reason.
   void end_interrupted(const std::string& id, bool cancel_requested,
-                       const std::string& checkpoint_note);
+                       const std::string& checkpoint_note, const std::string& lost = {});
   void notify_change();
   CollisionSpec resolve(const SubmittedSpec& submitted, const std::string& job_id);
   void check_limits(const CollisionSpec& spec, const std::string& where);
   std::string new_id(const char* prefix);
 
   catalogue::Catalogue& catalogue_;
-  CollisionRunner runner_;
+  std::unique_ptr<JobExecutor> executor_;
   JobServiceOptions options_;
 
   std::mutex mutex_;  // guards running_, stopping_, started_, and orders claims against cancels
