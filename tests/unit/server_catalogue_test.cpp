@@ -136,10 +136,10 @@ TEST(ServerCatalogue, MigratesVersionTwoOutcomesIntoSettledColumns) {
         "choices_json, canonical_spec, created_at) VALUES ('old', 'v', 'p', '{}', '{}', '{}', "
         "'{}', 't2');");
   }
-  Catalogue catalogue(path);  // migrates 2 -> 3
+  Catalogue catalogue(path);  // migrates 2 -> 3 -> the current version
   {
     Connection raw(path, false, 1000);
-    EXPECT_EQ(schema_version(raw), 3);
+    EXPECT_EQ(schema_version(raw), kSchemaVersion);
     auto row = raw.prepare(
         "SELECT settled, stop_reason, not_settled_reason, broad_class, largest_particles, "
         "(SELECT count(*) FROM fragments WHERE job_id = 'old'), "

@@ -98,6 +98,13 @@ struct IntegrityReport {
   bool ok() const { return problems.empty(); }
 };
 
+// The Slurm batch job of a job (table slurm_batches, schema version 4; job/slurm_executor.hpp).
+struct SlurmBatch {
+  std::string slurm_job_id;       // the latest submission's id, as sbatch printed it
+  std::uint32_t submissions = 0;  // how often the job went to sbatch, all attempts together
+  bool followed = false;  // the batch job is still to be followed (not yet ended and taken in)
+};
+
 struct CatalogueOptions {
   int busy_timeout_ms = 10'000;
 };
@@ -143,6 +150,17 @@ class Catalogue {
   void record_note(const std::string& job_id, const std::string& reason);
   // Every RUNNING job -> QUEUED (a daemon start after a crash or stop); returns how many.
   int requeue_running(const std::string& reason);
+
+  // --- Slurm batch jobs (slurm_batches.cpp) ---
+
+  // A RUNNING job went to sbatch as `slurm_job_id`: stored as followed, submissions + 1, with
+  // the job's RUNNING -> RUNNING event "<how> batch job <id> (submission <n>)", in one
+  // transaction. Throws FailedPrecondition (and writes nothing) when the job is not RUNNING.
+  void record_slurm_submission(const std::string& job_id, const std::string& slurm_job_id,
+                               const std::string& how = "submitted to Slurm as");
+  // The job's batch job has ended and was taken in (or is lost): no longer followed.
+  void release_slurm_batch(const std::string& job_id);
+  std::optional<SlurmBatch> slurm_batch(const std::string& job_id);
 
   // --- reads (own connections, one snapshot per call) ---
 

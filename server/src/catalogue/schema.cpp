@@ -13,7 +13,7 @@ namespace {
 //   - a new catalogue is created at kSchemaVersion in one step (current_schema_sql): the released
 //     tables below, but the outcomes table made from the outcome column table;
 //   - an older one is brought forward one version at a time: by the released migrations
-//     (migration 0, 1, 2), then, for each later version, by adding the outcome columns whose
+//     (migration 0, 1, 2, 3), then, for each later version, by adding the outcome columns whose
 //     `since` it is.
 // Both give the same tables, columns (names, types, order) and indexes; a unit test compares them.
 //
@@ -411,6 +411,21 @@ ALTER TABLE fragments_v3 RENAME TO fragments;
 ALTER TABLE provenance_v3 RENAME TO provenance;
 )sql";
 
+// Version 4: the Slurm batch job of a job run by `fourpopd --executor slurm`
+// (job/slurm_executor.hpp): its id, how often the job was submitted, and whether the batch job is
+// still to be followed (queued or running in Slurm, or ended and not yet taken in). A daemon that
+// starts again takes a followed batch job up again instead of submitting the job twice.
+constexpr std::string_view kSlurmBatchesV4 = R"sql(
+CREATE TABLE slurm_batches (
+  job_id TEXT PRIMARY KEY REFERENCES jobs(id),
+  slurm_job_id TEXT NOT NULL CHECK (length(slurm_job_id) > 0 AND slurm_job_id NOT GLOB '*[^0-9]*'),
+  submissions INTEGER NOT NULL CHECK (submissions > 0),
+  followed INTEGER NOT NULL CHECK (followed IN (0, 1)),
+  submitted_at TEXT NOT NULL
+) STRICT, WITHOUT ROWID;
+CREATE INDEX slurm_batches_followed ON slurm_batches(followed, slurm_job_id);
+)sql";
+
 // The indexes of outcomes and fragments since version 3.
 constexpr std::string_view kIndexesV3 = R"sql(
 CREATE INDEX outcomes_largest_mass_kg ON outcomes(largest_mass_kg);
@@ -439,6 +454,8 @@ std::string migration(int version) {
       return join({kSweeps, kSweepsBackfill});
     case 2:
       return join({kJobsSettling, kRebuildOutcomesV3, kIndexesV3});
+    case 3:
+      return join({kSlurmBatchesV4, add_outcome_columns_sql(4)});
     default:  // after the released migrations: outcome columns only
       return add_outcome_columns_sql(version + 1);
   }
@@ -449,7 +466,7 @@ std::string migration(int version) {
 std::string current_schema_sql() {
   // What the migrations leave: jobs.progress_settling came with version 3, at the end of jobs.
   return join({kSpecs, kJobs, kEvents, create_outcomes_table_sql(), kFragments, kProvenance,
-               kSweeps, kJobsSettling, kIndexesV3});
+               kSweeps, kJobsSettling, kIndexesV3, kSlurmBatchesV4});
 }
 
 int schema_version(Connection& connection) {

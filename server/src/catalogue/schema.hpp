@@ -8,8 +8,9 @@
 
 namespace fourpop::catalogue {
 
-// A new outcome column raises this to its `since` (fourpop/api/outcome_columns.hpp).
-inline constexpr int kSchemaVersion = 3;
+// A new outcome column raises this to its `since` (fourpop/api/outcome_columns.hpp). Version 4
+// added the table slurm_batches (schema.cpp).
+inline constexpr int kSchemaVersion = 4;
 
 int schema_version(Connection& connection);
 
