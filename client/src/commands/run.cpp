@@ -1,12 +1,17 @@
 // fourpop run: one collision on this machine, no server (batch mode for a laptop or a cluster
 // job). Same core as the daemon's workers: validate, simulate, analyse, print the outcome. With
 // --checkpoint it resumes from and writes checkpoints (docs/deploy.md, "Checkpoints"), and
-// SIGTERM/SIGINT write one and exit 7 instead of cancelling.
+// SIGTERM/SIGINT write one and exit 7 instead of cancelling. With --progress-file it keeps the
+// run's progress in a file, for a daemon that follows the run from outside (fourpopd --executor
+// slurm, server/src/job/slurm_executor.cpp).
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stop_token>
 
 #include "commands/commands.hpp"
@@ -24,21 +29,57 @@ namespace fourpop::client {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using RunProgressNote = std::function<void(const std::string&)>;
 
-// --checkpoint FILE must name a file in a directory that exists.
-void check_checkpoint_path(const std::string& path) {
+// --checkpoint FILE and --progress-file FILE must name a file in a directory that exists.
+void check_file_path(const std::string& flag, const std::string& path) {
   namespace fs = std::filesystem;
-  if (path.empty()) throw CommandError(ExitCode::usage, "--checkpoint: the file name is empty");
+  if (path.empty()) throw CommandError(ExitCode::usage, flag + ": the file name is empty");
   std::error_code ignored;
   if (fs::is_directory(path, ignored))
-    throw CommandError(ExitCode::usage, "--checkpoint: '" + shorten_for_message(path) +
+    throw CommandError(ExitCode::usage, flag + ": '" + shorten_for_message(path) +
                                             "' is a directory; name a file in it");
   const fs::path directory = fs::path(path).parent_path();
   if (!directory.empty() && !fs::is_directory(directory, ignored))
     throw CommandError(
         ExitCode::usage,
-        "--checkpoint: directory '" + shorten_for_message(directory.string()) + "' does not exist");
+        flag + ": directory '" + shorten_for_message(directory.string()) + "' does not exist");
 }
+
+// --progress-file FILE: the newest progress as the protobuf JSON of fourpop.v1.Progress (the same
+// mapping the daemon's watch shows, api::to_proto), at most once a second and at the end,
+// through FILE.part and a rename so a reader never sees half of it. A write that fails is said
+// once and the run goes on.
+class ProgressFile {
+ public:
+  ProgressFile(std::string path, RunProgressNote note) : path_(std::move(path)), note_(note) {}
+
+  void operator()(const SimulationProgress& p, bool last = false) {
+    const auto now = Clock::now();
+    std::lock_guard lock(mutex_);
+    if (!last && now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    const std::string part = path_ + ".part";
+    {
+      std::ofstream out(part, std::ios::trunc);
+      out << api::to_json(api::to_proto(p), false) << '\n';
+      out.close();
+      std::error_code error;
+      if (out) std::filesystem::rename(part, path_, error);
+      if ((!out || error) && !failed_) {
+        failed_ = true;
+        note_("--progress-file: cannot write " + path_ + (error ? ": " + error.message() : ""));
+      }
+    }
+  }
+
+ private:
+  std::string path_;
+  RunProgressNote note_;
+  std::mutex mutex_;
+  Clock::time_point last_{};
+  bool failed_ = false;
+};
 
 // A terminal gets a redrawn bar (at most 10 times a second); a log gets a line every 10 s.
 class RunProgress {
@@ -92,6 +133,7 @@ Command add_run_command(CLI::App& parent, Context& context) {
     std::optional<std::uint32_t> threads;
     std::optional<std::string> checkpoint;
     double checkpoint_interval_s = 600;
+    std::optional<std::string> progress_file;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = parent.add_subcommand(
@@ -123,6 +165,11 @@ Command add_run_command(CLI::App& parent, Context& context) {
       ->check(decimal_number())
       ->check(checkpoint_interval_seconds())
       ->needs(checkpoint);
+  command
+      ->add_option("--progress-file", options->progress_file,
+                   "keep the run's progress in FILE (JSON of fourpop.v1.Progress, rewritten "
+                   "atomically at most once a second and at the end)")
+      ->type_name("FILE");
 
   return {
       command, [options, &context]() -> int {
@@ -137,7 +184,8 @@ Command add_run_command(CLI::App& parent, Context& context) {
         if (options->threads) message.mutable_numerics()->set_threads(*options->threads);
         const CollisionSpec spec = api::from_proto(message);
         validate_spec(spec);  // refuses before anything is allocated (SpecError -> exit 2)
-        if (options->checkpoint) check_checkpoint_path(*options->checkpoint);
+        if (options->checkpoint) check_file_path("--checkpoint", *options->checkpoint);
+        if (options->progress_file) check_file_path("--progress-file", *options->progress_file);
 
         std::stop_source stop;
         std::atomic<bool> save_and_stop{false};
@@ -151,6 +199,18 @@ Command add_run_command(CLI::App& parent, Context& context) {
                 stop.request_stop();
             });
         RunProgress progress(err, context.streams.err_is_tty);
+        std::optional<ProgressFile> progress_file;
+        if (options->progress_file)
+          progress_file.emplace(*options->progress_file,
+                                [&progress](const std::string& text) { progress.note(text); });
+        std::optional<SimulationProgress> latest;
+        const auto report = [&](const SimulationProgress& p) {
+          progress(p);
+          if (progress_file) {
+            latest = p;
+            (*progress_file)(p);
+          }
+        };
         CheckpointOptions checkpoints;
         if (options->checkpoint) {
           checkpoints.path = *options->checkpoint;
@@ -162,9 +222,7 @@ Command add_run_command(CLI::App& parent, Context& context) {
         }
         Outcome outcome;
         try {
-          outcome = run_collision(
-              spec, [&progress](const SimulationProgress& p) { progress(p); }, stop.get_token(),
-              checkpoints);
+          outcome = run_collision(spec, report, stop.get_token(), checkpoints);
         } catch (const Checkpointed& c) {
           progress.finish();
           throw CommandError(ExitCode::checkpointed,
@@ -182,6 +240,7 @@ Command add_run_command(CLI::App& parent, Context& context) {
           throw;
         }
         progress.finish();
+        if (progress_file && latest) (*progress_file)(*latest, true);
         print_outcome(context.streams.out, api::to_proto(outcome), context.format());
         context.streams.out.flush();
         if (options->checkpoint) remove_checkpoint(*options->checkpoint);  // the outcome is out
