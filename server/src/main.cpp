@@ -1,5 +1,6 @@
 // fourpopd: the collision job daemon (docs/design.md §6). It owns the SQLite catalogue, runs queued
-// jobs on a worker pool and serves fourpop.v1.CollisionService, grpc.health.v1 and reflection.
+// jobs on a worker pool (in its own process, or as Slurm batch jobs: --executor) and serves
+// fourpop.v1.CollisionService, grpc.health.v1 and reflection.
 //
 // Configuration: flags, each mirrored by a FOURPOPD_* environment variable; a flag given on the
 // command line wins over the environment. Exit codes: 0 after a clean stop, 1 when it cannot
@@ -13,9 +14,12 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "catalogue/catalogue.hpp"
 #include "catalogue/catalogue_lock.hpp"
@@ -26,6 +30,8 @@
 #include "grpc/listen_address.hpp"
 #include "job/core_runner.hpp"
 #include "job/job_service.hpp"
+#include "job/local_executor.hpp"
+#include "job/slurm_executor.hpp"
 #include "log_format.hpp"
 
 namespace {
@@ -46,7 +52,64 @@ struct DaemonFlags {
   std::size_t max_watches = fourpop::server::WatchLimits{}.per_daemon;
   std::size_t max_watches_per_peer = fourpop::server::WatchLimits{}.per_peer;
   bool check_catalogue = false;
+  std::string executor = "local";
+  // --executor slurm (docs/deploy.md, "Running the jobs on a Slurm cluster")
+  std::string slurm_spool;
+  std::string slurm_fourpop;  // empty: the fourpop beside this fourpopd
+  std::string slurm_partition;
+  std::string slurm_account;
+  std::string slurm_time_limit;
+  unsigned slurm_cpus_per_job = 0;
+  std::string slurm_sbatch_options;
+  double slurm_poll_interval_s = 5;
+  unsigned slurm_max_submissions = 3;
 };
+
+// "--qos=long --mem=4G": one sbatch option per word.
+std::vector<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> list;
+  for (std::string word; in >> word;) list.push_back(word);
+  return list;
+}
+
+// The fourpop CLI installed beside this fourpopd (build/bin/, /usr/bin/).
+std::filesystem::path fourpop_beside_daemon() {
+  std::error_code error;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::filesystem::path() : self.parent_path() / "fourpop";
+}
+
+// The options of --executor slurm, from the flags.
+fourpop::server::SlurmOptions slurm_options(const DaemonFlags& flags) {
+  fourpop::server::SlurmOptions slurm;
+  slurm.spool = flags.slurm_spool.empty()
+                    ? std::filesystem::path()
+                    : std::filesystem::absolute(flags.slurm_spool).lexically_normal();
+  slurm.fourpop = flags.slurm_fourpop.empty() ? fourpop_beside_daemon()
+                                              : std::filesystem::path(flags.slurm_fourpop);
+  slurm.partition = flags.slurm_partition;
+  slurm.account = flags.slurm_account;
+  slurm.time_limit = flags.slurm_time_limit;
+  slurm.cpus_per_job = flags.slurm_cpus_per_job;
+  slurm.extra_options = words(flags.slurm_sbatch_options);
+  slurm.checkpoint_interval_s = flags.checkpoint_interval_s;
+  slurm.poll_interval =
+      std::chrono::milliseconds(static_cast<long>(flags.slurm_poll_interval_s * 1000));
+  slurm.max_submissions = flags.slurm_max_submissions;
+  return slurm;
+}
+
+// The executor --executor names, with its options.
+std::unique_ptr<fourpop::server::JobExecutor> make_executor(
+    const DaemonFlags& flags, fourpop::catalogue::Catalogue& catalogue,
+    const fourpop::server::JobServiceOptions& options) {
+  using namespace fourpop::server;
+  if (flags.executor == "local")
+    return std::make_unique<LocalExecutor>(core_collision_runner(), options.data_dir,
+                                           options.checkpoint_interval_s);
+  return std::make_unique<SlurmExecutor>(catalogue, slurm_options(flags));
+}
 
 // --check-catalogue: the catalogue's integrity check (Catalogue::check_integrity) as a command,
 // without starting a daemon: 0 when every check passes, 1 when one fails or the catalogue cannot
@@ -108,7 +171,7 @@ int run(const DaemonFlags& flags) {
   options.data_dir =
       flags.data_dir.empty() ? std::string() : std::filesystem::absolute(flags.data_dir).string();
   options.checkpoint_interval_s = flags.checkpoint_interval_s;
-  server::JobService jobs(catalogue, server::core_collision_runner(), options);
+  server::JobService jobs(catalogue, make_executor(flags, catalogue, options), options);
 
   server::ApiServerOptions api;
   api.listen = flags.listen;
@@ -210,6 +273,48 @@ int main(int argc, char** argv) {
       ->envname("FOURPOPD_MAX_WATCHES_PER_PEER")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10'000}))
       ->capture_default_str();
+  app.add_option("--executor", flags.executor,
+                 "where jobs run: local (worker threads of this daemon) or slurm (one Slurm "
+                 "batch job each, --slurm-*)")
+      ->envname("FOURPOPD_EXECUTOR")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  const auto slurm_option = [&](const char* name, auto& value, const char* env,
+                                const std::string& help) {
+    return app.add_option(name, value, help + " (with --executor slurm)")->envname(env);
+  };
+  slurm_option("--slurm-spool", flags.slurm_spool, "FOURPOPD_SLURM_SPOOL",
+               "directory on the cluster's shared file system, seen by this host and every "
+               "compute node under the same path: each job's spec, batch script, checkpoint, "
+               "progress and outcome (required)");
+  slurm_option("--slurm-fourpop", flags.slurm_fourpop, "FOURPOPD_SLURM_FOURPOP",
+               "absolute path of the fourpop CLI on the compute nodes (default: the fourpop "
+               "beside this fourpopd)");
+  slurm_option("--slurm-partition", flags.slurm_partition, "FOURPOPD_SLURM_PARTITION",
+               "sbatch --partition (default: the cluster's)");
+  slurm_option("--slurm-account", flags.slurm_account, "FOURPOPD_SLURM_ACCOUNT",
+               "sbatch --account (default: the user's)");
+  slurm_option("--slurm-time-limit", flags.slurm_time_limit, "FOURPOPD_SLURM_TIME_LIMIT",
+               "sbatch --time of each batch job: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS "
+               "(a job past it is resubmitted and resumes from its checkpoint)");
+  slurm_option("--slurm-cpus-per-job", flags.slurm_cpus_per_job, "FOURPOPD_SLURM_CPUS_PER_JOB",
+               "sbatch --cpus-per-task in [0, 1024] (0: the job's numerics.threads, 1 if that "
+               "is 0)")
+      ->check(CLI::Range(0u, 1024u))
+      ->capture_default_str();
+  slurm_option("--slurm-sbatch-options", flags.slurm_sbatch_options,
+               "FOURPOPD_SLURM_SBATCH_OPTIONS",
+               "more sbatch options, separated by spaces (\"--qos=long --mem=4G\")");
+  slurm_option("--slurm-poll-interval", flags.slurm_poll_interval_s, "FOURPOPD_SLURM_POLL_INTERVAL",
+               "seconds between two squeue calls, in [0.2, 3600]")
+      ->check(CLI::Range(0.2, 3600.0))
+      ->capture_default_str();
+  slurm_option("--slurm-max-submissions", flags.slurm_max_submissions,
+               "FOURPOPD_SLURM_MAX_SUBMISSIONS",
+               "sbatch submissions of one job in [1, 100]: a job lost by the cluster (node "
+               "failure, preemption, time limit, killed) more often FAILS")
+      ->check(CLI::Range(1u, 100u))
+      ->capture_default_str();
   app.add_flag("--check-catalogue", flags.check_catalogue,
                "check the integrity of the --db catalogue and exit (0 ok, 1 problems found)");
   try {
@@ -217,6 +322,28 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
+  }
+  if (flags.executor == "slurm" && flags.slurm_spool.empty()) {
+    std::cerr << "fourpopd: --slurm-spool (FOURPOPD_SLURM_SPOOL) is required with --executor "
+                 "slurm: a directory on the cluster's shared file system\n";
+    return 2;
+  }
+  if (flags.executor == "slurm") {
+    try {
+      fourpop::server::check_slurm_options(slurm_options(flags));
+    } catch (const std::invalid_argument& error) {
+      std::cerr << "fourpopd: " << error.what() << '\n';
+      return 2;
+    }
+  }
+  if (flags.executor == "local") {
+    for (const auto* option : app.get_options()) {
+      const std::string name = option->get_name();
+      if (name.rfind("--slurm-", 0) == 0 && option->count() > 0) {
+        std::cerr << "fourpopd: " << name << " needs --executor slurm (the executor is local)\n";
+        return 2;
+      }
+    }
   }
   if (flags.check_catalogue) {
     try {
