@@ -15,7 +15,7 @@ set(fourpop_test_links_server
   unit/server_catalogue_test unit/server_catalogue_lock_test unit/server_job_progress_test
   unit/server_listen_address_test unit/server_outcome_columns_test
   unit/server_job_service_test unit/server_job_checkpoint_test unit/server_spec_json_test
-  unit/server_slurm_test)
+  unit/server_slurm_test slurm/slurm_executor_test)
 set(fourpop_test_links_client
   integration/client_cli_test integration/client_daemon_test integration/client_tls_test
   unit/client_format_test unit/client_fuzz_properties_test unit/client_input_hardening_test
@@ -76,7 +76,7 @@ function(fourpop_add_test_dir label)
   endforeach()
 endfunction()
 
-foreach(label unit physics integration regression validation)
+foreach(label unit physics integration regression validation slurm)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${label})
     fourpop_add_test_dir(${label})
   endif()
