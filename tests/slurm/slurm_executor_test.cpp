@@ -7,7 +7,9 @@
 // side (scancel --signal=KILL), each time requeued, resubmitted and resumed from its checkpoint.
 // Then the catalogue: every job once in it and once in Slurm (three times for the lost one),
 // outcomes identical to the local executor's for the same specs, the integrity check passing.
-// Skipped, saying so, only where Slurm is not installed (scripts/setup-deps.sh installs it).
+// A second test: the ways a batch job ends without an outcome (a failing run, a malformed
+// outcome, a run killed every time) each FAIL the job naming why. Both skip, saying so, only
+// where Slurm is not installed (scripts/setup-deps.sh installs it).
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <grpcpp/grpcpp.h>
@@ -413,6 +415,81 @@ TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
   std::cout << "[ slurm    ] daemon log after the restart:\n"
             << daemon_log << "[ slurm    ] events of the killed job " << killed << ":\n"
             << events_of(catalogue, killed);
+}
+
+// The ways a batch job ends without an outcome to store, with a stand-in for fourpop on the
+// nodes (--slurm-fourpop): a run that fails (exit 1) FAILS the job with its stderr and keeps its
+// spool directory to look into; an outcome that is not a fourpop.v1.Outcome FAILS it naming the
+// file; a run killed by a signal every time (exit 128 + 9) is resubmitted until
+// --slurm-max-submissions and then FAILS saying so.
+TEST(SlurmExecutor, ARunWithoutAValidOutcomeFailsTheJobNamingWhy) {
+  TempDir dir;
+  TestCluster cluster(dir.path() / "cluster");
+  if (cluster.code() == 3)
+    GTEST_SKIP() << "Slurm is not installed (scripts/setup-deps.sh installs slurm-wlm and munge): "
+                 << cluster.output();
+  ASSERT_EQ(cluster.code(), 0) << cluster.output();
+  setenv("SLURM_CONF", cluster.conf().c_str(), 1);
+  const std::string fake = dir.file("fake-fourpop");
+  const std::string mode = dir.file("mode");
+  {
+    std::ofstream script(fake);
+    script << "#!/bin/sh\ncase $(cat '" << mode << "') in\n"
+           << "fail) echo 'fourpop: the simulation failed: time step collapsed' >&2; exit 1;;\n"
+           << "garbage) echo '{\"not_an_outcome_field\": 1}'; exit 0;;\n"
+           << "killed) kill -9 $$;;\nesac\n";
+  }
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const std::string db = dir.file("c.db");
+  const std::string spool = dir.file("spool");
+  const int port = unused_port();
+  DaemonProcess daemon;
+  const std::string log = dir.file("fourpopd.log");
+  daemon.launch(
+      {std::string(FOURPOP_BIN_DIR) + "/fourpopd", "--listen", "127.0.0.1:" + std::to_string(port),
+       "--db", db, "--workers", "2", "--executor", "slurm", "--slurm-spool", spool,
+       "--slurm-fourpop", fake, "--slurm-poll-interval", "0.5", "--slurm-max-submissions", "2"},
+      std::nullopt, {}, log, log);
+  Api api(port);
+  ASSERT_TRUE(api.wait_up()) << daemon.log();
+  catalogue::Catalogue catalogue(db);
+  const auto failed_with = [&](const std::string& id) {
+    EXPECT_TRUE(eventually([&] { return catalogue.get_job(id).state == JobState::failed; }, 60s))
+        << job_state_name(catalogue.get_job(id).state) << "\n"
+        << events_of(catalogue, id) << daemon.log();
+    return catalogue.get_job(id).error;
+  };
+  const auto write_mode = [&](const char* text) { std::ofstream(mode) << text << "\n"; };
+
+  write_mode("fail");
+  const std::string failing = api.submit(testing::tiny_spec(1.0));
+  const std::string failure = failed_with(failing);
+  EXPECT_NE(failure.find("fourpop run failed in Slurm batch job"), std::string::npos) << failure;
+  EXPECT_NE(failure.find("(exit 1): fourpop: the simulation failed: time step collapsed"),
+            std::string::npos)
+      << failure;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(spool) / failing / "run.err"));
+
+  write_mode("garbage");
+  const std::string garbage = api.submit(testing::tiny_spec(2.0));
+  const std::string refused = failed_with(garbage);
+  EXPECT_NE(refused.find("left an outcome that is not a fourpop.v1.Outcome"), std::string::npos)
+      << refused;
+  EXPECT_NE(refused.find("not_an_outcome_field"), std::string::npos) << refused;
+
+  write_mode("killed");
+  const std::string killed = api.submit(testing::tiny_spec(3.0));
+  const std::string lost = failed_with(killed);
+  EXPECT_NE(lost.find("(fourpop run exit 137); lost 2 time(s), the most --slurm-max-submissions "
+                      "allows"),
+            std::string::npos)
+      << lost;
+  EXPECT_TRUE(has_event(catalogue, killed, "(submission 1 of at most 2); it resumes"))
+      << events_of(catalogue, killed);
+  EXPECT_EQ(catalogue.slurm_batch(killed)->submissions, 2u);
+  EXPECT_EQ(daemon.terminate(20s).second, true);
+  const auto report = catalogue.check_integrity();
+  EXPECT_TRUE(report.ok()) << (report.problems.empty() ? "" : report.problems.front());
 }
 
 }  // namespace

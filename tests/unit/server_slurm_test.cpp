@@ -1,9 +1,11 @@
 // The Slurm executor's pure parts (server/src/job/slurm_state.cpp, slurm_batch.cpp) on recorded
-// Slurm output (tests/data/slurm/), and its catalogue table (slurm_batches, schema version 4).
+// Slurm output (tests/data/slurm/), its queue (slurm_queue.cpp) against stand-in Slurm commands,
+// and its catalogue table (slurm_batches, schema version 4).
 // The executor against a real Slurm is tests/slurm/slurm_executor_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +13,7 @@
 #include "catalogue/schema.hpp"
 #include "job/job_service.hpp"
 #include "job/slurm_batch.hpp"
+#include "job/slurm_queue.hpp"
 #include "job/slurm_state.hpp"
 #include "support/fixtures.hpp"
 #include "support/process.hpp"
@@ -259,6 +262,82 @@ TEST(ServerSlurmCatalogue, AVersionThreeCatalogueGainsTheTable) {
   ASSERT_TRUE(table.step());
   EXPECT_EQ(table.column_int(0), 1);
   EXPECT_TRUE(catalogue.check_integrity().ok());
+}
+
+// SlurmQueue against stand-in sbatch, squeue and scancel on PATH (scripts in a temporary
+// directory printing what the test sets): what Slurm prints decides, and nothing it prints,
+// however malformed, gets further than SlurmUnavailable or SlurmRefused.
+class FakeSlurm {
+ public:
+  FakeSlurm() : path_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    setenv("PATH", (dir_.path().string() + ":" + path_).c_str(), 1);
+  }
+  ~FakeSlurm() { setenv("PATH", path_.c_str(), 1); }
+  // `name` prints `out` to stdout, `err` to stderr and exits `code`.
+  void command(const std::string& name, const std::string& out, int code = 0,
+               const std::string& err = "") {
+    const std::string file = dir_.file(name);
+    std::ofstream script(file);
+    script << "#!/bin/sh\nprintf '%s' " << shell_quoted(out) << "\nprintf '%s' "
+           << shell_quoted(err) << " >&2\nexit " << code << "\n";
+    script.close();
+    std::filesystem::permissions(file, std::filesystem::perms::owner_all);
+  }
+
+ private:
+  TempDir dir_;
+  std::string path_;
+};
+
+TEST(ServerSlurmQueue, ReadsSqueueAndRefusesWhatItCannotRead) {
+  FakeSlurm slurm;
+  SlurmQueue queue(std::chrono::milliseconds(0), std::chrono::seconds(10));
+  slurm.command("squeue", "41|RUNNING|None\n42|PENDING|Priority\n");
+  EXPECT_EQ(queue.status("42")->reason, "Priority");
+  EXPECT_EQ(queue.status("41")->state, "RUNNING");
+  // Unknown to squeue (exit 1, "Invalid job id") and to sacct (accounting off): nullopt.
+  slurm.command("squeue", "", 1, "slurm_load_jobs error: Invalid job id specified\n");
+  slurm.command("sacct", "", 1, "Slurm accounting storage is disabled\n");
+  EXPECT_FALSE(queue.status("41"));
+  slurm.command("sacct", "41|COMPLETED|None\n41.batch|COMPLETED|\n");
+  EXPECT_EQ(queue.status("41")->state, "COMPLETED");
+  // Garbage, an unknown state, a failing squeue: SlurmUnavailable naming what was wrong.
+  slurm.command("squeue", "<html>proxy error</html>\n");
+  try {
+    queue.status("41");
+    ADD_FAILURE() << "garbage accepted";
+  } catch (const SlurmUnavailable& error) {
+    EXPECT_NE(std::string(error.what()).find("ID|STATE|REASON"), std::string::npos) << error.what();
+  }
+  slurm.command("squeue", "41|EXPLODED|None\n");
+  EXPECT_THROW(queue.status("41"), SlurmUnavailable);
+  slurm.command("squeue", "", 1, "squeue: error: Unable to contact slurm controller\n");
+  EXPECT_THROW(queue.status("41"), SlurmUnavailable);
+}
+
+TEST(ServerSlurmQueue, SbatchRefusalsAreFinalAndAnUnreachableControllerIsNot) {
+  FakeSlurm slurm;
+  SlurmQueue queue(std::chrono::milliseconds(0), std::chrono::seconds(10));
+  slurm.command("sbatch", "57\n");
+  EXPECT_EQ(queue.submit({"sbatch", "--parsable", "x.sh"}), "57");
+  slurm.command("sbatch", "", 1, "sbatch: error: invalid partition specified: nope\n");
+  try {
+    queue.submit({"sbatch", "x.sh"});
+    ADD_FAILURE() << "refusal accepted";
+  } catch (const SlurmRefused& error) {
+    EXPECT_NE(std::string(error.what()).find("invalid partition specified: nope"),
+              std::string::npos);
+  }
+  slurm.command("sbatch", "", 1,
+                "sbatch: error: Batch job submission failed: Unable to contact slurm controller "
+                "(connect failure)\n");
+  EXPECT_THROW(queue.submit({"sbatch", "x.sh"}), SlurmUnavailable);
+  slurm.command("sbatch", "Submitted batch job 57\n");  // not --parsable's answer
+  EXPECT_THROW(queue.submit({"sbatch", "x.sh"}), SlurmUnavailable);
+  // A live batch job of the name, except the one given up.
+  slurm.command("squeue", "60|CANCELLED|None\n61|PENDING|Priority\n62|COMPLETING|None\n");
+  EXPECT_EQ(queue.find_live("fourpop-job-1", ""), "61");
+  EXPECT_FALSE(queue.find_live("fourpop-job-1", "61"));
 }
 
 }  // namespace
