@@ -72,7 +72,14 @@ function(fourpop_add_test_dir label)
       target_compile_definitions(${target} PRIVATE
         FOURPOP_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
     endif()
-    gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    if(label STREQUAL "slurm")
+      # Each starts a Slurm cluster of its own on this machine: one at a time, so two never
+      # share the two CPUs of the test node (scripts/slurm-test-cluster.sh).
+      gtest_discover_tests(${target} PROPERTIES LABELS ${label} RESOURCE_LOCK slurm_cluster
+                           DISCOVERY_TIMEOUT 60)
+    else()
+      gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    endif()
   endforeach()
 endfunction()
 

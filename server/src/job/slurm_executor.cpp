@@ -128,8 +128,15 @@ std::string SlurmExecutor::submit(const Job& job, const JobRun& run) {
       // answer was lost: take it rather than submit again.
       const auto live = queue_.find_live(slurm_job_name(job.id), given_up);
       const std::string id = live ? *live : queue_.submit(argv);
-      catalogue_.record_slurm_submission(
-          job.id, id, live ? "took up the unrecorded Slurm" : "submitted to Slurm as");
+      try {
+        catalogue_.record_slurm_submission(
+            job.id, id, live ? "took up the unrecorded Slurm" : "submitted to Slurm as");
+      } catch (...) {
+        // A batch job the catalogue does not know would run unfollowed: cancel it; the job's
+        // end (FAILED, or requeued by a stop) comes from the error.
+        queue_.cancel(id);
+        throw;
+      }
       spdlog::info("job {}: Slurm batch job {}", job.id, id);
       return id;
     } catch (const SlurmRefused& error) {
