@@ -241,7 +241,7 @@ TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
   const CollisionSpec sweep_base = testing::tiny_spec(1.0);
   CollisionSpec longer = testing::tiny_spec(1.0);
   longer.lattice_spacing_m = 0.002;
-  longer.end_time_s = 0.006;
+  longer.end_time_s = 0.008;  // ~8 s on one loaded core: room for two losses on a faster one
   CollisionSpec to_cancel = longer;
   to_cancel.velocity_mps = 2.0;
 
@@ -338,7 +338,7 @@ TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
       },
       60s))
       << daemon->log() << events_of(catalogue, killed);
-  std::this_thread::sleep_for(1500ms);  // a checkpoint of the second run
+  std::this_thread::sleep_for(500ms);  // well into the second run
   const auto kill =
       testing::run_process({"scancel", "--signal=KILL", second_batch->slurm_job_id}, {}, {}, 30s);
   ASSERT_EQ(kill.code, 0) << kill.describe();
