@@ -14,7 +14,8 @@ set(fourpop_test_links_server
   unit/client_fuzz_properties_test
   unit/server_catalogue_test unit/server_catalogue_lock_test unit/server_job_progress_test
   unit/server_listen_address_test unit/server_outcome_columns_test
-  unit/server_job_service_test unit/server_job_checkpoint_test unit/server_spec_json_test)
+  unit/server_job_service_test unit/server_job_checkpoint_test unit/server_spec_json_test
+  unit/server_slurm_test slurm/slurm_executor_test)
 set(fourpop_test_links_client
   integration/client_cli_test integration/client_daemon_test integration/client_tls_test
   unit/client_format_test unit/client_fuzz_properties_test unit/client_input_hardening_test
@@ -71,11 +72,18 @@ function(fourpop_add_test_dir label)
       target_compile_definitions(${target} PRIVATE
         FOURPOP_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
     endif()
-    gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    if(label STREQUAL "slurm")
+      # Each starts a Slurm cluster of its own on this machine: one at a time, so two never
+      # share the two CPUs of the test node (scripts/slurm-test-cluster.sh).
+      gtest_discover_tests(${target} PROPERTIES LABELS ${label} RESOURCE_LOCK slurm_cluster
+                           DISCOVERY_TIMEOUT 60)
+    else()
+      gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    endif()
   endforeach()
 endfunction()
 
-foreach(label unit physics integration regression validation)
+foreach(label unit physics integration regression validation slurm)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${label})
     fourpop_add_test_dir(${label})
   endif()
