@@ -5,7 +5,8 @@
 // once settled). Long: label
 // `validation`, skipped by scripts/test.sh; run with
 //   ctest --test-dir build -L validation -R VelocityStudy --output-on-failure
-// (about 20 CPU-minutes on this 2-core machine, two collisions at a time).
+// (about 40 CPU-minutes on this 2-core machine with the 10-crossing settling window, two
+// collisions at a time).
 //
 // What it asserts is what the default reproduces (docs/physics.md has the table):
 // - every velocity the paper classes as sticking, 1.25 to 10.5 m/s, is STICKING;
