@@ -81,7 +81,8 @@ bool same_bits(double a, double b) {
 
 void expect_same_particles(const ParticleSet& a, const ParticleSet& b, const char* which) {
   ASSERT_EQ(a.size(), b.size()) << which;
-  for (auto member : kParticleRealArrays) EXPECT_TRUE(same_bits(a.*member, b.*member)) << which;
+  for_each_real_array_pair(
+      a, b, [which](const auto& x, const auto& y) { EXPECT_TRUE(same_bits(x, y)) << which; });
   EXPECT_EQ(a.body, b.body) << which;
   EXPECT_EQ(a.id, b.id) << which;
 }

@@ -19,7 +19,7 @@ struct PeriodicImages {
   void refresh(ParticleSet& p) const {
     for (std::size_t k = 0; k < source.size(); ++k) {
       const std::size_t i = first_image + k, s = source[k];
-      for (auto member : kParticleRealArrays) (p.*member)[i] = (p.*member)[s];
+      for_each_real_array_pair(p, p, [i, s](auto& a, const auto&) { a[i] = a[s]; });
       p.x[i] += shift[k][0];
       p.y[i] += shift[k][1];
       p.z[i] += shift[k][2];

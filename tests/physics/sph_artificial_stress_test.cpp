@@ -70,9 +70,9 @@ TEST(ArtificialStress, PreCompactedBodyUnderTensionStaysTogether) {
   ASSERT_LT(branch.critical_tension, phi);  // elastic: inside the window of its branch
   double stored = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    p.reference_filling_factor[i] = branch.reference_filling_factor;
-    p.critical_compression[i] = branch.critical_compression;
-    p.critical_tension[i] = branch.critical_tension;
+    p.history.reference_filling_factor[i] = branch.reference_filling_factor;
+    p.history.critical_compression[i] = branch.critical_compression;
+    p.history.critical_tension[i] = branch.critical_tension;
     stored += p.mass[i] / p.density[i] * tension * tension / (2 * bulk_modulus(phi, m));
   }
   const ParticleSet start = p;

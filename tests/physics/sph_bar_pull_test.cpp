@@ -119,7 +119,8 @@ Pull pull_bar(double tensile_strength_offset, double end_speed,
     }
   }
   for (std::size_t i = 0; i < real; ++i)
-    out.failed += failure_strain && p.tensile_plastic_strain[i] > *failure_strain ? 1.0 : 0.0;
+    out.failed +=
+        failure_strain && p.history.tensile_plastic_strain[i] > *failure_strain ? 1.0 : 0.0;
   out.failed /= double(real);
   std::printf(
       "end speed %.1f m/s, T offset %.1f: peak tension %.1f Pa, first yield at %.2f ms, "

@@ -138,9 +138,9 @@ GoldenRun run_golden() {
                      p.sxy[i],
                      p.sxz[i],
                      p.syz[i],
-                     p.reference_filling_factor[i],
-                     p.critical_compression[i],
-                     p.critical_tension[i],
+                     p.history.reference_filling_factor[i],
+                     p.history.critical_compression[i],
+                     p.history.critical_tension[i],
                      r.ax[i],
                      r.ay[i],
                      r.az[i],
@@ -155,8 +155,8 @@ GoldenRun run_golden() {
                      r.stress_power[i],
                      r.tensile_power[i],
                      r.viscous_power[i]};
-    out.compacted = out.compacted || p.reference_filling_factor[i] > 0.451 ||
-                    (p.reference_filling_factor[i] > 0.351 && p.body[i] == 0);
+    out.compacted = out.compacted || p.history.reference_filling_factor[i] > 0.451 ||
+                    (p.history.reference_filling_factor[i] > 0.351 && p.body[i] == 0);
   }
   const EnergyChannels& e = stepper.energy_channels();
   out.scalars = {{"time_s", stepper.time()},

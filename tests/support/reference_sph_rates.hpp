@@ -70,8 +70,8 @@ void rates(const ParticleSet& p, const MaterialParameters& material, const Neigh
     w.shear_modulus[i] = shear_modulus(phi, material);
     out.sound_speed[i] = std::sqrt((bulk + 4.0 * w.shear_modulus[i] / 3.0) / rho);
     out.viscosity_speed[i] =
-        viscosity_signal_speed(rho, on_compaction_curve(phi, p.critical_compression[i]), bulk,
-                               out.sound_speed[i], options, material);
+        viscosity_signal_speed(rho, on_compaction_curve(phi, p.history.critical_compression[i]),
+                               bulk, out.sound_speed[i], options, material);
     const SymmetricTensor3 sigma = SymmetricTensor3::stress(p.pressure[i], p.deviator(i));
     w.stress_over_rho2[i] = sigma * (1.0 / (rho * rho));
     w.artificial_stress[i] =

@@ -30,7 +30,7 @@ ParticleSet two_blocks() {
           p.density[n] = kPhi * kSio2.matrix_density_kgpm3;
           p.smoothing_length[n] = 1.2 * kDx;
           p.pressure[n] = 100.0;
-          p.reference_filling_factor[n] = kPhi;
+          p.history.reference_filling_factor[n] = kPhi;
           p.body[n] = std::uint8_t(body);
           p.id[n] = std::uint32_t(n);
         }

@@ -38,9 +38,9 @@ ParticleSet random_particles(std::size_t n, std::uint64_t seed) {
   std::uniform_int_distribution<int> exponent(-300, 300);
   ParticleSet particles;
   particles.resize(n);
-  for (auto member : kParticleRealArrays)
-    for (auto& value : particles.*member)
-      value = std::ldexp(mantissa(random), exponent(random) / 10);
+  for_each_real_array_pair(particles, particles, [&](auto& array, const auto&) {
+    for (auto& value : array) value = std::ldexp(mantissa(random), exponent(random) / 10);
+  });
   particles.x[0] = std::numeric_limits<double>::denorm_min();
   particles.vy[0] = -0.0;
   std::uniform_int_distribution<std::uint32_t> id(0, std::numeric_limits<std::uint32_t>::max());
@@ -77,9 +77,10 @@ TEST_F(SnapshotTest, RoundTripsEveryArrayExactly) {
   EXPECT_EQ(read.time_s, time_s);
   EXPECT_EQ(read.matrix_density_kgpm3, 2123.5);
   ASSERT_EQ(read.particles.size(), written.size());
-  for (std::size_t k = 0; k < kParticleRealArrays.size(); ++k)
-    expect_bitwise_equal(written.*kParticleRealArrays[k], read.particles.*kParticleRealArrays[k],
-                         "real array " + std::to_string(k));
+  std::size_t k = 0;  // the set's arrays, then the material history's
+  for_each_real_array_pair(written, read.particles, [&k](const auto& a, const auto& b) {
+    expect_bitwise_equal(a, b, "real array " + std::to_string(k++));
+  });
   EXPECT_EQ(read.particles.body, written.body);
   EXPECT_EQ(read.particles.id, written.id);
 }

@@ -21,9 +21,9 @@ ParticleSet particle_at(double phi) {
   const PorosityHistory start = initial_porosity_history(phi, kSio2);
   p.density[0] = phi * kSio2.matrix_density_kgpm3;
   p.mass[0] = 1e-3;
-  p.reference_filling_factor[0] = start.reference_filling_factor;
-  p.critical_compression[0] = start.critical_compression;
-  p.critical_tension[0] = start.critical_tension;
+  p.history.reference_filling_factor[0] = start.reference_filling_factor;
+  p.history.critical_compression[0] = start.critical_compression;
+  p.history.critical_tension[0] = start.critical_tension;
   return p;
 }
 
@@ -48,7 +48,7 @@ TEST(TensileFailure, OffTheDustKeepsItsTensileStrengthHoweverFarItExpands) {
   EXPECT_NEAR(p.pressure[0], tensile_strength(p.density[0] / kSio2.matrix_density_kgpm3, kSio2),
               1e-9 * 2000);
   EXPECT_EQ(p.sxy[0], 20.0);
-  EXPECT_EQ(p.tensile_plastic_strain[0], 0.0);  // not tracked without failure
+  EXPECT_EQ(p.history.tensile_plastic_strain[0], 0.0);  // not tracked without failure
 }
 
 TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
@@ -63,17 +63,18 @@ TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
   for (; phi > before; phi -= 0.0002) step_to(p, phi, model);
   EXPECT_NEAR(p.pressure[0], tensile_strength(p.density[0] / kSio2.matrix_density_kgpm3, kSio2),
               1e-9 * 2000);
-  EXPECT_GT(p.tensile_plastic_strain[0], 0.8 * failure_strain);
-  EXPECT_LT(p.tensile_plastic_strain[0], failure_strain);
+  EXPECT_GT(p.history.tensile_plastic_strain[0], 0.8 * failure_strain);
+  EXPECT_LT(p.history.tensile_plastic_strain[0], failure_strain);
   EXPECT_EQ(p.sxy[0], 20.0);
   // Past it: no tension and no shear, and the branch follows the dust (φ0′ = φ).
   const double after = onset * std::exp(-1.2 * failure_strain);
   for (; phi > after; phi -= 0.0002) step_to(p, phi, model);
-  EXPECT_GT(p.tensile_plastic_strain[0], failure_strain);
+  EXPECT_GT(p.history.tensile_plastic_strain[0], failure_strain);
   EXPECT_EQ(p.pressure[0], 0.0);
   EXPECT_EQ(p.sxy[0], 0.0);
-  EXPECT_DOUBLE_EQ(p.reference_filling_factor[0], p.density[0] / kSio2.matrix_density_kgpm3);
-  const double loose = p.reference_filling_factor[0];
+  EXPECT_DOUBLE_EQ(p.history.reference_filling_factor[0],
+                   p.density[0] / kSio2.matrix_density_kgpm3);
+  const double loose = p.history.reference_filling_factor[0];
   // Compressed a little: elastic on the new branch, p = K(φ0′)(φ/φ0′ − 1) > 0, still no shear.
   step_to(p, loose * 1.001, model);
   EXPECT_NEAR(p.pressure[0], elastic_pressure(loose * 1.001, loose, kSio2), 1e-9);
@@ -81,7 +82,7 @@ TEST(TensileFailure, FailedDustCarriesNoTensionNorShearUntilCompactedAgain) {
   EXPECT_EQ(p.sxy[0], 0.0);
   // Compacted on Σ: strength restored, the shear stress kept.
   for (phi = loose * 1.001; phi < loose * 1.03; phi += 0.0002) step_to(p, phi, model);
-  EXPECT_EQ(p.tensile_plastic_strain[0], 0.0);
+  EXPECT_EQ(p.history.tensile_plastic_strain[0], 0.0);
   EXPECT_NEAR(p.pressure[0], compressive_strength(p.density[0] / kSio2.matrix_density_kgpm3, kSio2),
               1e-6);
   EXPECT_EQ(p.sxy[0], 20.0);
@@ -99,20 +100,20 @@ TEST(TensileFailure, WithClosureHealingFailedDustHealsOnlyOnceItsCrackIsClosed) 
   const double onset = branch_history(0.35, kSio2).critical_tension;
   double phi = 0.35;
   for (; phi > onset * std::exp(-1.5 * failure_strain); phi -= 0.0002) step_to(p, phi, model);
-  const double opened = p.tensile_plastic_strain[0];
+  const double opened = p.history.tensile_plastic_strain[0];
   ASSERT_TRUE(has_failed_in_tension(opened, model));
   const double past = opened - failure_strain;
-  const double loose = p.reference_filling_factor[0];
-  const auto compacted = [&] { return std::log(p.reference_filling_factor[0] / loose); };
+  const double loose = p.history.reference_filling_factor[0];
+  const auto compacted = [&] { return std::log(p.history.reference_filling_factor[0] / loose); };
   // Compacted on Σ by half its strain past ε_f: still failed, its strain down by that much.
   for (phi = loose * 1.001; compacted() < 0.5 * past; phi += 0.0001) step_to(p, phi, model);
-  EXPECT_NEAR(p.tensile_plastic_strain[0], opened - compacted(), 1e-9);
-  EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_NEAR(p.history.tensile_plastic_strain[0], opened - compacted(), 1e-9);
+  EXPECT_TRUE(has_failed_in_tension(p.history.tensile_plastic_strain[0], model));
   EXPECT_EQ(p.sxy[0], 0.0);
   // Compacted past it: healed, the shear stress kept, the strain before failure left.
   for (; compacted() < past + 0.1 * failure_strain; phi += 0.0001) step_to(p, phi, model);
-  EXPECT_FALSE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
-  EXPECT_GT(p.tensile_plastic_strain[0], 0.5 * failure_strain);
+  EXPECT_FALSE(has_failed_in_tension(p.history.tensile_plastic_strain[0], model));
+  EXPECT_GT(p.history.tensile_plastic_strain[0], 0.5 * failure_strain);
   EXPECT_EQ(p.sxy[0], 20.0);
 }
 
@@ -137,9 +138,9 @@ TEST(TensileFailure, FailedDustSpreadBelowTheLoosestPackingKeepsItsBranch) {
   double phi = 0.35;
   MaterialDissipation lost;
   for (; phi > 0.05; phi *= 0.995) lost += step_to(p, phi, model);
-  EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_TRUE(has_failed_in_tension(p.history.tensile_plastic_strain[0], model));
   EXPECT_EQ(p.pressure[0], 0.0);
-  EXPECT_DOUBLE_EQ(p.reference_filling_factor[0], kSio2.filling_factor_min);
+  EXPECT_DOUBLE_EQ(p.history.reference_filling_factor[0], kSio2.filling_factor_min);
   // No tension did work on the cloud, so it stores nothing, and the expansion channel (the
   // work the tension did less what it stored) dissipated what the dust had stored before it
   // failed: positive.
@@ -159,13 +160,13 @@ TEST(TensileFailure, ZeroFailureStrainIsBrittleAndANewBodyIsWhole) {
                              0.0);
   ParticleSet p = particle_at(0.35);
   step_to(p, 0.35, model);
-  EXPECT_FALSE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_FALSE(has_failed_in_tension(p.history.tensile_plastic_strain[0], model));
   EXPECT_EQ(p.sxy[0], 20.0);
   const double onset = branch_history(0.35, kSio2).critical_tension;
   double phi = 0.35;
   for (; phi > onset; phi -= 0.0002) step_to(p, phi, model);
   step_to(p, phi - 0.0002, model);
-  EXPECT_TRUE(has_failed_in_tension(p.tensile_plastic_strain[0], model));
+  EXPECT_TRUE(has_failed_in_tension(p.history.tensile_plastic_strain[0], model));
   EXPECT_EQ(p.sxy[0], 0.0);
 }
 
@@ -189,7 +190,7 @@ TEST(TensileFailure, ThePrincipalStressCriterionFailsDustTheMeanStressWouldKeep)
     update_pressure_and_yield(p, model, {}, true, 1, nullptr, &start, &lost);
     ASSERT_GT(-p.pressure[0], 0.9 * strength);  // −p + λ₁ > |T| > −p
     ASSERT_LT(-p.pressure[0], strength);
-    EXPECT_EQ(has_failed_in_tension(p.tensile_plastic_strain[0], model),
+    EXPECT_EQ(has_failed_in_tension(p.history.tensile_plastic_strain[0], model),
               criterion == TensileFailureCriterion::principal_stress);
   }
 }

@@ -83,7 +83,7 @@ TEST(CollisionBodies, PlacementVelocitiesAndState) {
     EXPECT_DOUBLE_EQ(p.smoothing_length[i], 1.3 * dx);
     EXPECT_EQ(p.pressure[i], 0.0);
     EXPECT_EQ(p.sxx[i], 0.0);
-    EXPECT_DOUBLE_EQ(p.reference_filling_factor[i], phi);
+    EXPECT_DOUBLE_EQ(p.history.reference_filling_factor[i], phi);
     if (target) {
       EXPECT_EQ(p.vx[i], 0.0);
       EXPECT_EQ(p.vy[i], 0.0);

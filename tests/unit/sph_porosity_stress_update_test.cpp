@@ -23,9 +23,9 @@ ParticleSet dust(std::size_t n) {
     const double phi = 0.30 + 0.2 * double(i) / double(n - 1);  // 0.30 … 0.50
     p.density[i] = phi * kSio2.matrix_density_kgpm3;
     p.mass[i] = 1e-3;
-    p.reference_filling_factor[i] = start.reference_filling_factor;
-    p.critical_compression[i] = start.critical_compression;
-    p.critical_tension[i] = start.critical_tension;
+    p.history.reference_filling_factor[i] = start.reference_filling_factor;
+    p.history.critical_compression[i] = start.critical_compression;
+    p.history.critical_tension[i] = start.critical_tension;
     p.sxx[i] = 50.0 * double(i % 7), p.sxy[i] = 30.0 * double(i % 5);
     p.id[i] = std::uint32_t(i);
   }
@@ -36,9 +36,9 @@ void expect_same_state(const ParticleSet& a, const ParticleSet& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.pressure[i], b.pressure[i]) << i;
-    EXPECT_EQ(a.reference_filling_factor[i], b.reference_filling_factor[i]) << i;
-    EXPECT_EQ(a.critical_compression[i], b.critical_compression[i]) << i;
-    EXPECT_EQ(a.critical_tension[i], b.critical_tension[i]) << i;
+    EXPECT_EQ(a.history.reference_filling_factor[i], b.history.reference_filling_factor[i]) << i;
+    EXPECT_EQ(a.history.critical_compression[i], b.history.critical_compression[i]) << i;
+    EXPECT_EQ(a.history.critical_tension[i], b.history.critical_tension[i]) << i;
     EXPECT_EQ(a.sxx[i], b.sxx[i]) << i;
     EXPECT_EQ(a.sxy[i], b.sxy[i]) << i;
   }

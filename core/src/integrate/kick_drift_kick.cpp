@@ -63,9 +63,8 @@ int resolve_threads(std::uint32_t requested) {
 KickDriftKick::KickDriftKick(ParticleSet& particles, const MaterialParameters& material,
                              const Numerics& numerics, StepperOptions options)
     : p_(particles),
-      material_(material, numerics.von_mises_rule, numerics.tensile_failure,
-                resolved_tensile_failure_strain(numerics, largest_smoothing_length(particles)),
-                numerics.tensile_failure_healing),
+      material_(
+          RunMaterialModel::make_update(material, numerics, largest_smoothing_length(particles))),
       numerics_(numerics),
       sph_(SphOptions::from(numerics)),
       options_(std::move(options)),
@@ -226,7 +225,7 @@ double KickDriftKick::step(double max_dt) {
     PhaseTimer commit(times_.material_s);
     // The accepted state: pressure at the final ρ from the step's starting history, and only
     // now is the history committed.
-    const StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
+    const RunMaterialModel::StepStart step_start{saved_[kSavedDensity], saved_[kSavedPressure]};
     RunMaterialModel::update_stress(p_, material_, fixed, true, team(), &material_cache_,
                                     &step_start, &channels_.material);
     commit.stop();

@@ -21,8 +21,9 @@ namespace {
 constexpr std::string_view kFormatName = "fourpop-snapshot";
 constexpr const char* kGroup = "/particles";
 
-// Where one real array of ParticleSet lives in the file: column `column` of the N×`columns`
-// dataset `dataset`.
+// Where one real array of ParticleSet (not of its material history, whose arrays name their own
+// N×1 datasets: fourpop/material/material_history.hpp) lives in the file: column `column` of the
+// N×`columns` dataset `dataset`.
 struct StoredColumn {
   std::vector<double> ParticleSet::*member;
   const char* dataset;
@@ -32,7 +33,7 @@ struct StoredColumn {
 
 // Deviatoric stress uses XDMF's Tensor6 order (xx xy xz yy yz zz) so ParaView reads it as a
 // symmetric tensor; column 5 (zz) is derived on writing and ignored on reading.
-constexpr std::array<StoredColumn, 19> kStoredColumns{{
+constexpr std::array<StoredColumn, 15> kStoredColumns{{
     {&ParticleSet::x, "position", 0, 3},
     {&ParticleSet::y, "position", 1, 3},
     {&ParticleSet::z, "position", 2, 3},
@@ -48,10 +49,6 @@ constexpr std::array<StoredColumn, 19> kStoredColumns{{
     {&ParticleSet::sxz, "deviatoric_stress", 2, 6},
     {&ParticleSet::syy, "deviatoric_stress", 3, 6},
     {&ParticleSet::syz, "deviatoric_stress", 4, 6},
-    {&ParticleSet::reference_filling_factor, "reference_filling_factor", 0, 1},
-    {&ParticleSet::critical_compression, "critical_compression", 0, 1},
-    {&ParticleSet::critical_tension, "critical_tension", 0, 1},
-    {&ParticleSet::tensile_plastic_strain, "tensile_plastic_strain", 0, 1},
 }};
 
 // A new array in ParticleSet must get a place in the file, or snapshots would silently drop it.
@@ -65,7 +62,8 @@ constexpr bool every_real_array_is_stored() {
 }
 static_assert(every_real_array_is_stored(), "kStoredColumns must list every ParticleSet array");
 
-// The datasets holding real arrays, in file order, with their column counts.
+// The datasets holding the set's real arrays, in file order, with their column counts (the
+// material history's follow them).
 std::vector<std::pair<std::string, int>> real_datasets() {
   std::vector<std::pair<std::string, int>> datasets;
   for (const auto& stored : kStoredColumns) {
@@ -205,6 +203,9 @@ void write_h5(const std::string& path, std::uint32_t index, double time_s,
     write_dataset(group.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, columns,
                   buffer.data(), path);
   }
+  for (const auto& array : RunMaterialHistory::arrays())
+    write_dataset(group.get(), array.dataset, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, 1,
+                  (particles.history.*array.member).data(), path);
   // φ = ρ/ρ_s (docs/model.md §5), stored for viewers; read_snapshot takes φ from density.
   buffer.resize(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -254,10 +255,9 @@ std::string xdmf_text(const std::string& h5_name, double time_s, std::size_t n) 
   xml << "      </Geometry>\n";
   attribute("velocity", "Vector", 3);
   attribute("deviatoric_stress", "Tensor6", 6);
-  for (const char* scalar : {"mass", "density", "filling_factor", "smoothing_length", "pressure",
-                             "reference_filling_factor", "critical_compression", "critical_tension",
-                             "tensile_plastic_strain"})
+  for (const char* scalar : {"mass", "density", "filling_factor", "smoothing_length", "pressure"})
     attribute(scalar, "Scalar", 1);
+  for (const auto& array : RunMaterialHistory::arrays()) attribute(array.dataset, "Scalar", 1);
   attribute("body", "Scalar", 1, "UChar", 1);
   attribute("id", "Scalar", 1, "UInt", 4);
   xml << "    </Grid>\n"
@@ -268,11 +268,10 @@ std::string xdmf_text(const std::string& h5_name, double time_s, std::size_t n) 
 
 void check_sizes(const ParticleSet& particles) {
   const std::size_t n = particles.size();
-  for (auto member : kParticleRealArrays)
-    if ((particles.*member).size() != n)
-      throw std::invalid_argument("write_snapshot: particle arrays differ in length");
-  if (particles.body.size() != n || particles.id.size() != n)
-    throw std::invalid_argument("write_snapshot: particle arrays differ in length");
+  bool same = true;
+  for_each_array_pair(particles, particles,
+                      [&same, n](const auto& a, const auto&) { same = same && a.size() == n; });
+  if (!same) throw std::invalid_argument("write_snapshot: particle arrays differ in length");
 }
 
 // Moves `from` over `to` (atomic on one file system), removing `from` if that fails.
@@ -440,16 +439,19 @@ Snapshot read_snapshot(const std::string& h5_path) {
   particles.resize(n);
   std::vector<double> buffer;
   for (const auto& [name, columns] : real_datasets()) {
-    // Written since the tensile-failure history was added; files from before read it as 0
-    // (no plastic expansion), which is what a run without tensile failure holds.
-    if (name == "tensile_plastic_strain" && H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0)
-      continue;
     read_dataset(group, name, H5T_NATIVE_DOUBLE, n, columns, buffer, h5_path);
     for (const auto& stored : kStoredColumns) {
       if (stored.dataset != name) continue;
       auto& values = particles.*stored.member;
       for (std::size_t i = 0; i < n; ++i) values[i] = buffer[i * columns + stored.column];
     }
+  }
+  for (const auto& array : RunMaterialHistory::arrays()) {
+    // An array added after the model's first snapshots reads as 0 (resize's value) from older
+    // files, where the model says so.
+    if (array.absent_reads_as_zero && H5Lexists(group, array.dataset, H5P_DEFAULT) <= 0) continue;
+    read_dataset(group, array.dataset, H5T_NATIVE_DOUBLE, n, 1, particles.history.*array.member,
+                 h5_path);
   }
   read_dataset(group, "body", H5T_NATIVE_UINT8, n, 1, particles.body, h5_path);
   read_dataset(group, "id", H5T_NATIVE_UINT32, n, 1, particles.id, h5_path);

@@ -20,12 +20,9 @@ constexpr std::array<std::vector<double> SphRates::*, 15> kRateArrays{
 static_assert(sizeof(SphRates) == kRateArrays.size() * sizeof(std::vector<double>),
               "SphRates gained a member: add it to kRateArrays (checkpoints)");
 
-constexpr std::array<std::vector<double> MaterialCache::*, 5> kCacheArrays{
-    &MaterialCache::reference_filling_factor, &MaterialCache::bulk_modulus,
-    &MaterialCache::energy_density, &MaterialCache::energy_reference,
-    &MaterialCache::energy_per_mass};
-static_assert(sizeof(MaterialCache) == kCacheArrays.size() * sizeof(std::vector<double>),
-              "MaterialCache gained a member: add it to kCacheArrays (checkpoints)");
+using Cache = RunMaterialModel::Cache;
+static_assert(sizeof(Cache) == Cache::arrays().size() * sizeof(std::vector<double>),
+              "the material cache gained a member: add it to its arrays() (checkpoints)");
 
 }  // namespace
 
@@ -81,19 +78,22 @@ void StateReader::count_mismatch(const char* what, std::uint64_t got,
   throw CheckpointError(m.str());
 }
 
+// The set's real arrays, then the material history's (for_each_real_array_pair's order): with the
+// Sirono history that is the byte layout of the set that held the history itself.
 void write_particles(StateWriter& w, const ParticleSet& p) {
   w.u64(p.size());
-  w.u32(std::uint32_t(kParticleRealArrays.size()));
-  for (auto member : kParticleRealArrays) w.values(p.*member);
+  w.u32(std::uint32_t(kParticleRealArrayCount));
+  for_each_real_array_pair(p, p, [&w](const auto& a, const auto&) { w.values(a); });
   w.values(p.body);
   w.values(p.id);
 }
 
 void read_particles(StateReader& r, ParticleSet& p) {
   const std::uint64_t n = r.u64();
-  if (r.u32() != kParticleRealArrays.size())
+  if (r.u32() != kParticleRealArrayCount)
     throw CheckpointError("the particle set has another number of arrays than this code's");
-  for (auto member : kParticleRealArrays) r.values(p.*member, "a particle array", n);
+  for_each_real_array_pair(p, p,
+                           [&r, n](auto& a, const auto&) { r.values(a, "a particle array", n); });
   r.values(p.body, "the particles' body ids", n);
   r.values(p.id, "the particles' ids", n);
 }
@@ -106,12 +106,12 @@ void read_rates(StateReader& r, SphRates& rates, std::size_t particles) {
   for (auto member : kRateArrays) r.values(rates.*member, "a rate array", particles);
 }
 
-void write_material_cache(StateWriter& w, const MaterialCache& cache) {
-  for (auto member : kCacheArrays) w.values(cache.*member);
+void write_material_cache(StateWriter& w, const RunMaterialModel::Cache& cache) {
+  for (auto member : Cache::arrays()) w.values(cache.*member);
 }
 
-void read_material_cache(StateReader& r, MaterialCache& cache) {
-  for (auto member : kCacheArrays) r.values(cache.*member, "a material cache array");
+void read_material_cache(StateReader& r, RunMaterialModel::Cache& cache) {
+  for (auto member : Cache::arrays()) r.values(cache.*member, "a material cache array");
 }
 
 }  // namespace fourpop

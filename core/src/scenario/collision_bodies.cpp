@@ -32,7 +32,7 @@ void append_body(ParticleSet& particles, const std::vector<Vec3>& points, const 
   const double density =
       filling_factor * material.matrix_density_kgpm3;         // docs/model.md §5, ρ = φ ρ_s
   const double mass = density * spacing * spacing * spacing;  // m = φ ρ_s Δx³
-  const RunMaterialModel::History history =
+  const RunMaterialModel::ParticleHistory history =
       RunMaterialModel::initial_history(filling_factor, material);
   const Vec3& w = angular_velocity;
   for (std::size_t k = 0; k < points.size(); ++k) {

@@ -159,10 +159,10 @@ MaterialDissipation volumetric_dissipation(std::size_t i, double rho, double phi
 void write_law_step(ParticleSet& p, std::size_t i, const LawStep& step, bool commit_history) {
   p.pressure[i] = step.update.pressure;
   if (commit_history) {
-    p.reference_filling_factor[i] = step.update.history.reference_filling_factor;
-    p.critical_compression[i] = step.update.history.critical_compression;
-    p.critical_tension[i] = step.update.history.critical_tension;
-    p.tensile_plastic_strain[i] = step.tensile_plastic_strain;
+    p.history.reference_filling_factor[i] = step.update.history.reference_filling_factor;
+    p.history.critical_compression[i] = step.update.history.critical_compression;
+    p.history.critical_tension[i] = step.update.history.critical_tension;
+    p.history.tensile_plastic_strain[i] = step.tensile_plastic_strain;
   }
 }
 
@@ -209,11 +209,11 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
   // particle named; the EOS is not asked to make sense of it.
   if (!(rho > 0) || !std::isfinite(rho)) return lost;
   const double phi = rho / material.matrix_density_kgpm3;
-  const PorosityHistory history{p.reference_filling_factor[i], p.critical_compression[i],
-                                p.critical_tension[i]};
+  const PorosityHistory history{p.history.reference_filling_factor[i],
+                                p.history.critical_compression[i], p.history.critical_tension[i]};
   const double modulus = branch_bulk_modulus(i, history.reference_filling_factor, material, cache);
-  const LawStep step =
-      porosity_law_step(phi, history, modulus, p.tensile_plastic_strain[i], model, commit_history);
+  const LawStep step = porosity_law_step(phi, history, modulus, p.history.tensile_plastic_strain[i],
+                                         model, commit_history);
   if (start)
     lost = volumetric_dissipation(i, rho, phi, history, modulus, step.update, p, *start, material,
                                   commit_history, cache);
@@ -222,7 +222,7 @@ MaterialDissipation update_particle(ParticleSet& p, std::size_t i, const Materia
       limit_deviator(p, i, rho, phi, step.failed, yield_floor, model, start != nullptr);
   if (start) lost.von_mises_j = von_mises_j;
   if (commit_history && !step.failed && fails_by_principal_stress(p, i, phi, step.update, model))
-    p.tensile_plastic_strain[i] =  // just past ε_f: the next compaction heals it either way
+    p.history.tensile_plastic_strain[i] =  // just past ε_f: the next compaction heals it either way
         std::nextafter(model.tensile_failure_strain, INFINITY);
   return lost;
 }
@@ -275,7 +275,7 @@ double stored_elastic_energy(const ParticleSet& p, const MaterialParameters& mat
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double phi = p.density[i] / material.matrix_density_kgpm3;
     const SymmetricTensor3 s = p.deviator(i);
-    const double reference = p.reference_filling_factor[i];
+    const double reference = p.history.reference_filling_factor[i];
     stored += p.mass[i] * stored_energy_per_mass(phi, reference, bulk_modulus(reference, material),
                                                  p.pressure[i], material) +
               p.mass[i] / p.density[i] * second_invariant(s) / (2 * shear_modulus(phi, material));

@@ -20,10 +20,10 @@
 #include "fourpop/integrate/time_step_limits.hpp"
 #include "fourpop/io/state_stream.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/neighbour/verlet_lists.hpp"
 #include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/sph/solid_body_rates.hpp"
 
 namespace fourpop {
@@ -44,10 +44,10 @@ struct PhaseTimes {
 // The works are ∫ Σ_i m_i v_i·a_i dt of each part of the momentum equation (trapezoid over each
 // step): what it gave to (> 0) or took from (< 0) the kinetic energy.
 struct EnergyChannels {
-  double stress_work_j = 0;             // σ/ρ² terms
-  double artificial_stress_work_j = 0;  // Monaghan (2000) artificial stress
-  double viscous_work_j = 0;            // artificial viscosity (≤ 0)
-  MaterialDissipation material;         // what the committed EOS and von Mises updates removed
+  double stress_work_j = 0;                // σ/ρ² terms
+  double artificial_stress_work_j = 0;     // Monaghan (2000) artificial stress
+  double viscous_work_j = 0;               // artificial viscosity (≤ 0)
+  RunMaterialModel::Dissipation material;  // what the committed EOS and von Mises updates removed
 };
 
 struct StepperOptions {
@@ -162,8 +162,8 @@ class KickDriftKick {
   [[noreturn]] void collapse(const TimeStepLimit& limit, double dt) const;
 
   ParticleSet& p_;
-  MaterialUpdate material_;
-  MaterialCache material_cache_;
+  RunMaterialModel::Update material_;
+  RunMaterialModel::Cache material_cache_;
   Numerics numerics_;
   SphOptions sph_;
   StepperOptions options_;

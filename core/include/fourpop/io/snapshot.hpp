@@ -8,9 +8,9 @@
 //   pressure                                        f64, Pa
 //   deviatoric_stress N×6                           f64, Pa, XDMF Tensor6 order xx xy xz yy yz zz
 //                                                   (zz = −xx − yy: the stress is traceless)
-//   reference_filling_factor, critical_compression, critical_tension   f64, 1 (docs/model.md §3)
-//   tensile_plastic_strain                          f64, 1 (docs/model.md §3, tensile failure;
-//                                                   absent in older files: read as 0)
+//   the material history                            f64, N×1 per array, named by the run's model
+//                                                   (RunMaterialHistory::arrays(), e.g.
+//                                                   material/sirono_porosity_history.hpp)
 //   body u8 (BodyId), id u32 (index at creation)
 // Root attributes: time_s, matrix_density_kgpm3, snapshot_index, particle_count,
 // format ("fourpop-snapshot"), format_version.

@@ -15,8 +15,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "fourpop/material/registered_material_model.hpp"
 #include "fourpop/sph/particles.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/sph/sph_rates.hpp"
 
 namespace fourpop {
@@ -109,7 +109,8 @@ class StateReader {
   std::size_t at_ = 0;
 };
 
-// Every array of a particle set (kParticleRealArrays, body, id), each with the set's size.
+// Every array of a particle set (kParticleRealArrays, the material history's arrays, body, id),
+// each with the set's size.
 void write_particles(StateWriter& w, const ParticleSet& p);
 void read_particles(StateReader& r, ParticleSet& p);
 
@@ -118,8 +119,9 @@ void read_particles(StateReader& r, ParticleSet& p);
 void write_rates(StateWriter& w, const SphRates& rates);
 void read_rates(StateReader& r, SphRates& rates, std::size_t particles);
 
-// The material update's cache (its values enter the next committed update's energy sums).
-void write_material_cache(StateWriter& w, const MaterialCache& cache);
-void read_material_cache(StateReader& r, MaterialCache& cache);
+// The material update's cache (its values enter the next committed update's energy sums), array by
+// array as RunMaterialModel::Cache::arrays() lists them.
+void write_material_cache(StateWriter& w, const RunMaterialModel::Cache& cache);
+void read_material_cache(StateReader& r, RunMaterialModel::Cache& cache);
 
 }  // namespace fourpop

@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <span>
 
+#include "fourpop/material/material_history.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/scenario/collision_spec.hpp"
 #include "fourpop/sph/particles.hpp"
 
 namespace fourpop {
@@ -24,24 +26,33 @@ struct ElasticModuli {
 // - moduli and signal speed: M::moduli(φ) (c_l follows from K and μ), M::compacting(p, i, φ)
 //   (whether particle i loads along its compaction curve) and M::compaction_wave_speed(φ) (the
 //   plastic signal speed there), for the Courant limit and the artificial viscosity;
-// - the initial history of a new particle: M::History, M::initial_history(φ) and
+// - its per-particle history: M::History, a structure-of-arrays that lists its arrays
+//   (fourpop/material/material_history.hpp) and that ParticleSet holds as `history` once
+//   registered (fourpop/material/registered_material_history.hpp);
+// - the initial history of a new particle: M::ParticleHistory, M::initial_history(φ) and
 //   M::start_history(p, i, history);
 // - the stress update with its energy booking: M::Update (the run's law as the update needs it),
-//   M::Cache, M::Dissipation, M::StepStart, M::update_stress(...) and M::stored_elastic_energy;
+//   M::make_update(m, numerics, h) (the Update of a run), M::Cache (whose static arrays() lists its
+//   arrays for checkpoints), M::Dissipation, M::StepStart, M::update_stress(...) and
+//   M::stored_elastic_energy;
 // - the yield limits: M::shear_yield_strength(φ) (Y, the stress-change limit),
 //   M::tensile_yield_strength(φ) (T < 0, contact-neck diagnostics) and M::at_tensile_yield(p, φ)
 //   (the scope of the artificial stress).
 template <class M>
-concept MaterialModel = requires(double phi, const MaterialParameters& m, ParticleSet& p,
-                                 const ParticleSet& cp, std::size_t i,
-                                 const typename M::History& history, const typename M::Update& u,
+concept MaterialModel = requires(double phi, const MaterialParameters& m, const Numerics& numerics,
+                                 ParticleSet& p, const ParticleSet& cp, std::size_t i,
+                                 const typename M::ParticleHistory& history,
+                                 const typename M::Update& u,
                                  std::span<const std::uint8_t> prescribed, typename M::Cache* cache,
                                  const typename M::StepStart* start,
                                  typename M::Dissipation* dissipation) {
   { M::moduli(phi, m) } -> std::same_as<ElasticModuli>;
   { M::compacting(cp, i, phi) } -> std::same_as<bool>;
   { M::compaction_wave_speed(phi, m) } -> std::same_as<double>;
-  { M::initial_history(phi, m) } -> std::same_as<typename M::History>;
+  requires MaterialHistory<typename M::History>;
+  { M::Cache::arrays().size() } -> std::convertible_to<std::size_t>;  // checkpointed
+  { M::make_update(m, numerics, phi) } -> std::same_as<typename M::Update>;
+  { M::initial_history(phi, m) } -> std::same_as<typename M::ParticleHistory>;
   M::start_history(p, i, history);
   M::update_stress(p, u, prescribed, true, 1, cache, start, dissipation);
   { M::stored_elastic_energy(cp, m) } -> std::same_as<double>;

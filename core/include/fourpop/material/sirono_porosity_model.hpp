@@ -9,13 +9,16 @@
 
 #include "fourpop/material/material_model.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/material/sirono_porosity_history.hpp"
 #include "fourpop/sph/particles.hpp"
 #include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 
 struct SironoPorosityModel {
-  using History = PorosityHistory;  // φ0′, φc+, φc− (and ε_t of tensile failure, 0 when new)
+  // φ0′, φc+, φc− and ε_t of tensile failure per particle, held in ParticleSet::history.
+  using History = SironoPorosityHistory;
+  using ParticleHistory = PorosityHistory;  // one particle's φ0′, φc+, φc− (ε_t is 0 when new)
   using Update = MaterialUpdate;
   using Cache = MaterialCache;
   using Dissipation = MaterialDissipation;
@@ -28,23 +31,32 @@ struct SironoPorosityModel {
   }
   // On Σ the accepted state sits at its own φc+ (the branch was reset through it).
   static bool compacting(const ParticleSet& p, std::size_t i, double phi) {
-    return on_compaction_curve(phi, p.critical_compression[i]);
+    return on_compaction_curve(phi, p.history.critical_compression[i]);
   }
   // docs/model.md §4, the plastic wave speed sqrt(dΣ/dρ) = sqrt(Σ'(φ)/ρ_s).
   static double compaction_wave_speed(double phi, const MaterialParameters& m) {
     return std::sqrt(compressive_strength_slope(phi, m) / m.matrix_density_kgpm3);
   }
 
+  // The run's law as the update needs it, from the spec's numerics; ε_f of the crack band resolved
+  // for particles of smoothing length `smoothing_length`, m (docs/model.md §3, "Tensile failure").
+  static Update make_update(const MaterialParameters& m, const Numerics& numerics,
+                            double smoothing_length) {
+    return Update(m, numerics.von_mises_rule, numerics.tensile_failure,
+                  resolved_tensile_failure_strain(numerics, smoothing_length),
+                  numerics.tensile_failure_healing);
+  }
+
   // docs/model.md §3: a new body at φ sits on the branch φ0′ = φ at p = 0, with no tensile
   // plastic strain.
-  static History initial_history(double phi, const MaterialParameters& m) {
+  static ParticleHistory initial_history(double phi, const MaterialParameters& m) {
     return initial_porosity_history(phi, m);
   }
-  static void start_history(ParticleSet& p, std::size_t i, const History& history) {
-    p.reference_filling_factor[i] = history.reference_filling_factor;
-    p.critical_compression[i] = history.critical_compression;
-    p.critical_tension[i] = history.critical_tension;
-    p.tensile_plastic_strain[i] = 0;
+  static void start_history(ParticleSet& p, std::size_t i, const ParticleHistory& history) {
+    p.history.reference_filling_factor[i] = history.reference_filling_factor;
+    p.history.critical_compression[i] = history.critical_compression;
+    p.history.critical_tension[i] = history.critical_tension;
+    p.history.tensile_plastic_strain[i] = 0;
   }
 
   // The per-particle update and the stored energy of docs/physics.md, energy channels.

@@ -1,6 +1,7 @@
 #pragma once
 // The per-particle material update after each change of ρ and S (docs/model.md §3): pressure from
 // the porosity EOS with plastic history at φ = ρ/ρ_s, then the von Mises limit on S.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -83,6 +84,13 @@ struct MaterialCache {
   // The stored elastic energy per mass of the last committed update, with its ρ and φ0′: the
   // next committed update's start term (a log1p) wherever both still match.
   std::vector<double> energy_density, energy_reference, energy_per_mass;
+
+  // Every array, in checkpoint order (core/src/io/state_stream.cpp).
+  static constexpr std::array<std::vector<double> MaterialCache::*, 5> arrays() {
+    return {&MaterialCache::reference_filling_factor, &MaterialCache::bulk_modulus,
+            &MaterialCache::energy_density, &MaterialCache::energy_reference,
+            &MaterialCache::energy_per_mass};
+  }
 };
 
 // Sets p (and limits S) of every particle not flagged in `prescribed`. The history (φ0′, φc±,

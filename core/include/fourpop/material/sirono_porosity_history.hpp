@@ -1,0 +1,34 @@
+#pragma once
+// The per-particle history of the Sirono porosity model (docs/model.md §3) as structure-of-arrays,
+// declared to the core through fourpop/material/material_history.hpp. The arrays are those the
+// particle set held before the history moved to the model, with the same snapshot datasets and
+// the same order in checkpoints.
+#include <array>
+#include <vector>
+
+#include "fourpop/material/material_history.hpp"
+
+namespace fourpop {
+
+struct SironoPorosityHistory {
+  // Plastic history of the porosity model (docs/model.md §3): φ0′, φc+, φc−.
+  std::vector<double> reference_filling_factor, critical_compression, critical_tension;
+  // Plastic volumetric expansion on T(φ) since the last compaction, ln(φ0′ at its onset / φ0′),
+  // 1: the tensile-failure history (docs/model.md §3, "Tensile failure"); 0 in a new body.
+  std::vector<double> tensile_plastic_strain;
+
+  // Every array, in checkpoint order. ε_t was added after the first snapshots: older files read
+  // it as 0 (no plastic expansion), which is what a run without tensile failure holds.
+  static constexpr std::array<HistoryArray<SironoPorosityHistory>, 4> arrays() {
+    return {{
+        {&SironoPorosityHistory::reference_filling_factor, "reference_filling_factor"},
+        {&SironoPorosityHistory::critical_compression, "critical_compression"},
+        {&SironoPorosityHistory::critical_tension, "critical_tension"},
+        {&SironoPorosityHistory::tensile_plastic_strain, "tensile_plastic_strain", true},
+    }};
+  }
+};
+
+static_assert(MaterialHistory<SironoPorosityHistory>);
+
+}  // namespace fourpop
