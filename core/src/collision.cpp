@@ -11,8 +11,8 @@
 
 #include "fourpop/analysis/collision_analysis.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/material/porosity_stress_update.hpp"
 #include "fourpop/numerics_choices.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 #include "fourpop/version.hpp"
 
 namespace fourpop {

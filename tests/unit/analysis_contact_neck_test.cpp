@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "fourpop/analysis/contact_neck.hpp"
+#include "fourpop/material/porosity_stress_update.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
+#include "fourpop/material/porosity_stress_update.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 namespace {

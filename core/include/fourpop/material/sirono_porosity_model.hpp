@@ -2,16 +2,16 @@
 // The Sirono porosity model (docs/model.md §3) behind the material seam
 // (fourpop/material/material_model.hpp): the law's pure functions in
 // fourpop/material/sirono_porosity.hpp, its per-particle update (EOS with history, tensile
-// failure, energy booking, von Mises) in fourpop/sph/porosity_stress_update.hpp. Header-only:
+// failure, energy booking, von Mises) in fourpop/material/porosity_stress_update.hpp. Header-only:
 // every function forwards, so the arithmetic is the law's own.
 #include <cmath>
 #include <cstddef>
 
 #include "fourpop/material/material_model.hpp"
+#include "fourpop/material/porosity_stress_update.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
 #include "fourpop/material/sirono_porosity_history.hpp"
 #include "fourpop/sph/particles.hpp"
-#include "fourpop/sph/porosity_stress_update.hpp"
 
 namespace fourpop {
 

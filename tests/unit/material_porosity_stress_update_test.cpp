@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "fourpop/sph/porosity_stress_update.hpp"
+#include "fourpop/material/porosity_stress_update.hpp"
 
 namespace fourpop {
 namespace {

@@ -1,4 +1,4 @@
-#include "fourpop/sph/porosity_stress_update.hpp"
+#include "fourpop/material/porosity_stress_update.hpp"
 
 #include <algorithm>
 #include <cmath>
