@@ -17,6 +17,7 @@
 #include "fourpop/api/convert.hpp"
 #include "fourpop/v1/service.grpc.pb.h"
 #include "job/job_service.hpp"
+#include "support/daemon_client.hpp"
 #include "support/fixtures.hpp"
 #include "support/process.hpp"
 
@@ -73,50 +74,7 @@ int stop_with_sigterm(DaemonProcess& daemon) {
   return in_time ? exit_code_of(status) : -1;
 }
 
-class Api {
- public:
-  explicit Api(int port)
-      : stub_(v1::CollisionService::NewStub(grpc::CreateChannel(
-            "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()))) {}
-  // Waits until the daemon answers a call.
-  bool wait_up(std::chrono::seconds timeout = 30s) {
-    return eventually(
-        [&] {
-          grpc::ClientContext context;
-          context.set_deadline(std::chrono::system_clock::now() + 500ms);
-          v1::ListJobsResponse listed;
-          return stub_->ListJobs(&context, {}, &listed).ok();
-        },
-        timeout);
-  }
-  // The spec without its numerics (the daemon's defaults apply), or with just `numerics`.
-  std::string submit(const CollisionSpec& spec, const v1::Numerics* numerics = nullptr) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 10s);
-    v1::SubmitCollisionRequest request;
-    *request.mutable_spec() = api::to_proto(spec);
-    request.mutable_spec()->clear_numerics();
-    if (numerics) *request.mutable_spec()->mutable_numerics() = *numerics;
-    v1::SubmitCollisionResponse response;
-    const auto status = stub_->SubmitCollision(&context, request, &response);
-    EXPECT_TRUE(status.ok()) << status.error_message();
-    return response.job().id();
-  }
-  v1::JobState state(const std::string& id) { return job(id).state(); }
-  // The job as the daemon reports it (state JOB_STATE_UNSPECIFIED when the call fails).
-  v1::Job job(const std::string& id) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 5s);
-    v1::GetJobRequest request;
-    request.set_job_id(id);
-    v1::Job job;
-    if (!stub_->GetJob(&context, request, &job).ok()) return {};
-    return job;
-  }
-
- private:
-  std::unique_ptr<v1::CollisionService::Stub> stub_;
-};
+using Api = testing::DaemonClient;
 
 // Runs a few seconds of wall time with one thread: long enough to be killed in the middle.
 CollisionSpec seconds_long_spec() {

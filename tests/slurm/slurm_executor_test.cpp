@@ -29,6 +29,7 @@
 #include "catalogue/catalogue.hpp"
 #include "fourpop/api/convert.hpp"
 #include "fourpop/v1/service.grpc.pb.h"
+#include "support/daemon_client.hpp"
 #include "support/fixtures.hpp"
 #include "support/process.hpp"
 
@@ -81,68 +82,7 @@ class TestCluster {
   std::string output_;
 };
 
-class Api {
- public:
-  explicit Api(int port)
-      : stub_(v1::CollisionService::NewStub(grpc::CreateChannel(
-            "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()))) {}
-  bool wait_up() {
-    return eventually(
-        [&] {
-          grpc::ClientContext context;
-          context.set_deadline(std::chrono::system_clock::now() + 500ms);
-          v1::ListJobsResponse listed;
-          return stub_->ListJobs(&context, {}, &listed).ok();
-        },
-        30s);
-  }
-  std::vector<std::string> sweep(const CollisionSpec& base, const std::vector<double>& velocities) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 10s);
-    v1::SubmitSweepRequest request;
-    *request.mutable_base() = api::to_proto(base);
-    request.mutable_base()->clear_numerics();
-    for (double v : velocities) request.mutable_grid()->add_velocity_mps(v);
-    v1::SubmitSweepResponse response;
-    const auto status = stub_->SubmitSweep(&context, request, &response);
-    EXPECT_TRUE(status.ok()) << status.error_message();
-    std::vector<std::string> ids;
-    for (const auto& job : response.jobs()) ids.push_back(job.id());
-    return ids;
-  }
-  std::string submit(const CollisionSpec& spec) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 10s);
-    v1::SubmitCollisionRequest request;
-    *request.mutable_spec() = api::to_proto(spec);
-    request.mutable_spec()->clear_numerics();
-    v1::SubmitCollisionResponse response;
-    const auto status = stub_->SubmitCollision(&context, request, &response);
-    EXPECT_TRUE(status.ok()) << status.error_message();
-    return response.job().id();
-  }
-  v1::Job job(const std::string& id) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 5s);
-    v1::GetJobRequest request;
-    request.set_job_id(id);
-    v1::Job job;
-    if (!stub_->GetJob(&context, request, &job).ok()) return {};
-    return job;
-  }
-  std::optional<v1::Outcome> outcome(const std::string& id) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 5s);
-    v1::GetOutcomeRequest request;
-    request.set_job_id(id);
-    v1::Outcome outcome;
-    if (!stub_->GetOutcome(&context, request, &outcome).ok()) return std::nullopt;
-    return outcome;
-  }
-
- private:
-  std::unique_ptr<v1::CollisionService::Stub> stub_;
-};
+using Api = testing::DaemonClient;
 
 // The outcome without what differs between two runs of one spec: the job, the time it was made,
 // the wall times and the rate measured with them.
