@@ -133,15 +133,28 @@ std::map<std::string, int> batch_jobs_by_name() {
   return names;
 }
 
-TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
-  TempDir dir;
-  TestCluster cluster(dir.path() / "cluster");
-  if (cluster.code() == 3)
-    GTEST_SKIP() << "Slurm is not installed (scripts/setup-deps.sh installs slurm-wlm and munge): "
-                 << cluster.output();
-  ASSERT_EQ(cluster.code(), 0) << cluster.output();
-  setenv("SLURM_CONF", cluster.conf().c_str(), 1);  // for fourpopd's sbatch and ours
+// Each test gets a cluster of its own in a temporary directory, stopped when the test ends
+// (before the directory goes); a test skips, saying so, only where Slurm is not installed.
+class SlurmExecutor : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    cluster_.emplace(dir.path() / "cluster");
+    if (cluster_->code() == 3)
+      GTEST_SKIP() << "Slurm is not installed (scripts/setup-deps.sh installs slurm-wlm and "
+                      "munge): "
+                   << cluster_->output();
+    ASSERT_EQ(cluster_->code(), 0) << cluster_->output();
+    setenv("SLURM_CONF", cluster_->conf().c_str(), 1);  // for fourpopd's sbatch and ours
+  }
+  const TestCluster& cluster() const { return *cluster_; }
 
+  TempDir dir;
+
+ private:
+  std::optional<TestCluster> cluster_;
+};
+
+TEST_F(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
   const std::string db = dir.file("slurm.db");
   const std::string spool = dir.file("spool");
   const int port = unused_port();
@@ -227,7 +240,7 @@ TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
 
   // The cancel: `fourpop cancel` once its batch job runs; Slurm then has it CANCELLED.
   ASSERT_TRUE(eventually([&] { return running_in_slurm(cancelled); }, 60s))
-      << daemon->log() << events_of(catalogue, cancelled) << cluster.logs();
+      << daemon->log() << events_of(catalogue, cancelled) << cluster().logs();
   const auto cancel =
       testing::run_process({std::string(FOURPOP_BIN_DIR) + "/fourpop", "--server",
                             "127.0.0.1:" + std::to_string(port), "cancel", cancelled});
@@ -296,7 +309,7 @@ TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
     ASSERT_TRUE(
         eventually([&] { return catalogue.get_job(id).state == JobState::succeeded; }, 150s))
         << id << " " << job_state_name(catalogue.get_job(id).state) << "\n"
-        << events_of(catalogue, id) << daemon->log() << cluster.logs();
+        << events_of(catalogue, id) << daemon->log() << cluster().logs();
   EXPECT_EQ(daemon->terminate(20s).second, true);
   const std::string daemon_log = daemon->log();
 
@@ -362,14 +375,7 @@ TEST(SlurmExecutor, ASweepThroughSlurmWithACancelAKillAndADaemonRestart) {
 // spool directory to look into; an outcome that is not a fourpop.v1.Outcome FAILS it naming the
 // file; a run killed by a signal every time (exit 128 + 9) is resubmitted until
 // --slurm-max-submissions and then FAILS saying so.
-TEST(SlurmExecutor, ARunWithoutAValidOutcomeFailsTheJobNamingWhy) {
-  TempDir dir;
-  TestCluster cluster(dir.path() / "cluster");
-  if (cluster.code() == 3)
-    GTEST_SKIP() << "Slurm is not installed (scripts/setup-deps.sh installs slurm-wlm and munge): "
-                 << cluster.output();
-  ASSERT_EQ(cluster.code(), 0) << cluster.output();
-  setenv("SLURM_CONF", cluster.conf().c_str(), 1);
+TEST_F(SlurmExecutor, ARunWithoutAValidOutcomeFailsTheJobNamingWhy) {
   const std::string fake = dir.file("fake-fourpop");
   const std::string mode = dir.file("mode");
   {
