@@ -89,9 +89,10 @@ write_table() {
   mv "$out/table.md.partial" "$out/table.md"
 }
 
-# write_table under the lock the runs append with: two studies sharing OUT each rewrite the table
-# when they end, and one's table.md.partial must not be moved away under the other.
-write_table_locked() { (flock 9; write_table) 9>"$out/.lock"; }
+# write_table under the lock the runs append with, an flock on the JSONL itself (no lock file is
+# left in OUT): two studies sharing OUT each rewrite the table when they end, and one's
+# table.md.partial must not be moved away under the other.
+write_table_locked() { (flock 9; write_table) 9<"$jsonl"; }
 
 if [ "$table_only" = 1 ]; then write_table_locked; exit 0; fi
 [ -n "$spacing" ] || die "--spacing is required"
@@ -139,7 +140,7 @@ run_one() {
     # One line each: appends of a few kB from parallel jobs are whole lines (O_APPEND, < PIPE_BUF
     # is not guaranteed for longer lines, so the lock serialises them).
     (flock 9; jq -c 'del(.diagnostics.contact_history)' \
-      "$out/run_v$v.json" >>"$jsonl"; write_table) 9>"$out/.lock"
+      "$out/run_v$v.json" >>"$jsonl"; write_table) 9<"$jsonl"
     echo "velocity-study: v = $v m/s done: $(jq -r '.classification.broad' "$out/run_v$v.json")" >&2
   elif [ "$status" = 7 ]; then
     echo "velocity-study: v = $v m/s interrupted; rerun the study to resume it from $out/run_v$v.ckpt" >&2
