@@ -138,7 +138,9 @@ run_one() {
     >"$out/run_v$v.json" 2>>"$log" || status=$?
   if [ "$status" = 0 ]; then
     # One line each: appends of a few kB from parallel jobs are whole lines (O_APPEND, < PIPE_BUF
-    # is not guaranteed for longer lines, so the lock serialises them).
+    # is not guaranteed for longer lines, so the lock serialises them). Fd 9 is only flocked,
+    # never read, so the append to the same file is safe.
+    # shellcheck disable=SC2094
     (flock 9; jq -c 'del(.diagnostics.contact_history)' \
       "$out/run_v$v.json" >>"$jsonl"; write_table) 9<"$jsonl"
     echo "velocity-study: v = $v m/s done: $(jq -r '.classification.broad' "$out/run_v$v.json")" >&2
