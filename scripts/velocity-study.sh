@@ -76,7 +76,8 @@ write_table() {
         (if .settled then "yes" else "no" end),
         (.largest.mass_kg | f3), (.second.mass_kg | f3), (.power_law.mass_kg | f3),
         (.sub_resolution.mass_kg | f3), (.largest.filling_factor_mean | f3),
-        (([$d.restitution_history[]?.restitution] | max | f3) + ", " + ($d.restitution | f3)),
+        ((if $d.peak_restitution != null then $d.peak_restitution
+          else [$d.restitution_history[]?.restitution] | max end | f3) + ", " + ($d.restitution | f3)),
         ($d.viscous_dissipation_j | e),
         (($d.von_mises_dissipation_j | g) + ($d.stress_work_residual_j | g) | e),
         ($d.compaction_dissipation_j | e), ($d.expansion_dissipation_j | e),

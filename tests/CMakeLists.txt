@@ -22,7 +22,7 @@ set(fourpop_test_links_client
   unit/client_options_test unit/client_report_test unit/server_outcome_columns_test)
 set(fourpop_test_links_eigen unit/sph_jaumann_rotation_test)
 # Tests of the run loop's owners include their private headers, "run/...", from core/src.
-set(fourpop_test_includes_core_src unit/run_progress_reporter_test)
+set(fourpop_test_includes_core_src unit/run_progress_reporter_test unit/run_restitution_sampler_test)
 # The report's test reads its PNG figures back with Cairo.
 set(fourpop_test_links_cairo unit/client_report_test)
 

@@ -149,7 +149,8 @@ void print_outcome_table(std::ostream& out, const v1::Outcome& o) {
       << readable(d.artificial_stress_work_j()) << ", stored "
       << readable(d.stored_elastic_energy_j()) << ", budget error "
       << readable(d.energy_budget_error_j()) << "\n"
-      << "  restitution at the end " << readable(d.restitution()) << "; peak stored elastic "
+      << "  restitution at the end " << readable(d.restitution()) << ", peak "
+      << readable(d.peak_restitution()) << "; peak stored elastic "
       << readable(d.peak_stored_elastic_energy_j()) << " J; neck over the run: min p/|T| "
       << readable(d.neck_min_pressure_over_tensile_strength()) << ", max tension/|T| "
       << readable(d.neck_max_tension_over_tensile_strength()) << "\n";

@@ -90,9 +90,9 @@ SimulationResult run(const CollisionSpec& spec, const ProgressCallback& progress
   KickDriftKick stepper(result.particles, material, spec.numerics);
   const MomentumClosure momentum(result.initial, centre);
   const EnergyBudgetClosure energy(result.initial, material);
-  RestitutionSampler restitution(result.initial, material, spec.velocity_mps, end,
-                                 SmoothingKernel(spec.numerics.kernel).support_factor(),
-                                 stepper.threads());
+  RestitutionSampler restitution(
+      result.initial, material, spec.velocity_mps, end, sound_crossing_time_s(spec, material),
+      SmoothingKernel(spec.numerics.kernel).support_factor(), stepper.threads());
   SettlingWatch settling_watch(settling.criteria);
   SnapshotSchedule snapshots(spec.snapshots, end);
   StepStatistics statistics;

@@ -345,6 +345,7 @@ v1::Outcome to_proto(const Outcome& o) {
   d->set_stress_work_residual_j(o.diagnostics.stress_work_residual_j);
   d->set_energy_budget_error_j(o.diagnostics.energy_budget_error_j);
   d->set_restitution(o.diagnostics.restitution);
+  d->set_peak_restitution(o.diagnostics.peak_restitution);
   for (const auto& [time, restitution] : o.diagnostics.restitution_history) {
     auto* sample = d->add_restitution_history();
     sample->set_time_s(time);

@@ -115,6 +115,7 @@ void expect_same_result(const SimulationResult& a, const SimulationResult& b) {
                        d.stress_work_residual_j,
                        d.energy_budget_error_j,
                        d.restitution,
+                       d.peak_restitution,
                        d.neck_min_pressure_over_tensile_strength,
                        d.neck_max_tension_over_tensile_strength,
                        d.peak_stored_elastic_energy_j};
@@ -135,6 +136,7 @@ void expect_same_result(const SimulationResult& a, const SimulationResult& b) {
                        e.stress_work_residual_j,
                        e.energy_budget_error_j,
                        e.restitution,
+                       e.peak_restitution,
                        e.neck_min_pressure_over_tensile_strength,
                        e.neck_max_tension_over_tensile_strength,
                        e.peak_stored_elastic_energy_j};

@@ -81,11 +81,13 @@ struct SimulationDiagnostics {
   double energy_budget_error_j = 0;
   // Head-on restitution from the body ids: e = −(V_p − V_t)·u₀ / v0, u₀ the initial direction of
   // V_p − V_t; −1 at the start, > 0 once the bodies' centres of mass recede.
-  double restitution = 0;                                      // at the end
+  double restitution = 0;       // at the end
+  double peak_restitution = 0;  // the largest e of the extremes samples and the end
   std::vector<std::pair<double, double>> restitution_history;  // (t in s, e), in time order
   // The contact neck and the stored elastic energy (analysis/contact_neck.hpp), sampled with the
-  // restitution, and their extremes over the samples and the end state: the lowest p/|T(φ)|
-  // and the highest σ₁/|T(φ)| at the neck, and the most elastic energy stored at once.
+  // restitution, and their extremes over the finer extremes samples (run/restitution_sampler.hpp:
+  // at most an eighth of a sound crossing apart) and the end state: the lowest p/|T(φ)| and the
+  // highest σ₁/|T(φ)| at the neck, and the most elastic energy stored at once.
   std::vector<ContactSample> contact_history;
   double neck_min_pressure_over_tensile_strength = 0;
   double neck_max_tension_over_tensile_strength = 0;
