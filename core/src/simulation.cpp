@@ -166,7 +166,8 @@ SimulationResult run(const CollisionSpec& spec, const ProgressCallback& progress
     ParticleSet gone = stepper.remove_beyond(centre, spec.numerics.removal_radius_m);
     if (gone.size()) append(result.removed, gone);
     snapshots.write_due(stepper.time(), result.particles, material, false);
-    restitution.observe(stepper.time(), result.particles, result.removed, result.diagnostics);
+    restitution.observe(stepper.time(), result.particles, result.removed, result.diagnostics,
+                        stepper.current_neighbour_list());
     if (settling_watch.observe(result.particles, stepper.time())) break;
     reporter.report_if_due(Clock::now(), stepper.time(), stepper.steps(), result.particles.size(),
                            settling_watch.text());

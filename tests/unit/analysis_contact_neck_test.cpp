@@ -1,7 +1,7 @@
 // The contact-neck sample (analysis/contact_neck.hpp) on two lattice blocks of different bodies
 // whose facing layers are within the kernel support: the neck is exactly the particles with a
 // particle of the other body within 2h̄ (counted here by brute force), and only their stresses
-// enter its extremes.
+// enter its extremes; a list with a skin, as the integrator's Verlet list, gives the same sample.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include "fourpop/analysis/contact_neck.hpp"
 #include "fourpop/material/porosity_stress_update.hpp"
 #include "fourpop/material/sirono_porosity.hpp"
+#include "fourpop/neighbour/cell_list.hpp"
 
 namespace fourpop {
 namespace {
@@ -72,6 +73,17 @@ TEST(ContactNeck, TheNeckIsThePairsAcrossTheBodiesAndOnlyItsStressesCount) {
   EXPECT_DOUBLE_EQ(s.min_pressure_over_tensile_strength, -0.5);
   EXPECT_NEAR(s.max_tension_over_tensile_strength, (600.0 + 0.5 * strength) / strength, 1e-12);
   EXPECT_DOUBLE_EQ(s.stored_elastic_energy_j, stored_elastic_energy(p, kSio2));
+  // A list with a skin of 2 Δx (pairs up to 4.4 Δx, the blocks' gap is 1.5 Δx) also holds pairs
+  // across the bodies beyond the support: the sample tests distances, so it is the same.
+  CellList cells;
+  cells.build(p.x, p.y, p.z, 2.4 * kDx + 2 * kDx);
+  NeighbourList skinned;
+  cells.neighbours(p.x, p.y, p.z, p.smoothing_length, 2.0, 1, skinned, 2 * kDx);
+  ASSERT_GT(skinned.interactions(), 0u);
+  const ContactSample from_list = sample_contact(p, kSio2, 2.0, 0.25, 2, &skinned);
+  EXPECT_EQ(from_list.neck_particles, s.neck_particles);
+  EXPECT_EQ(from_list.min_pressure_over_tensile_strength, s.min_pressure_over_tensile_strength);
+  EXPECT_EQ(from_list.max_tension_over_tensile_strength, s.max_tension_over_tensile_strength);
   // Apart beyond the support: no neck, both extremes 0.
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.body[i] == 1) p.x[i] += 0.1;

@@ -46,10 +46,10 @@ double RestitutionSampler::extremes_interval(double end_time_s, double crossing_
 }
 
 void RestitutionSampler::observe(double time, const ParticleSet& kept, const ParticleSet& removed,
-                                 SimulationDiagnostics& d) {
+                                 SimulationDiagnostics& d, const NeighbourList* list) {
   if (time < next_extremes_ && time < next_) return;
   const double e = restitution(kept, removed, approach_, v0_);
-  const ContactSample c = sample_contact(kept, material_, support_factor_, time, threads_);
+  const ContactSample c = sample_contact(kept, material_, support_factor_, time, threads_, list);
   peak_restitution_ = std::max(peak_restitution_, e);
   peak_stored_j_ = std::max(peak_stored_j_, c.stored_elastic_energy_j);
   if (c.neck_particles) {

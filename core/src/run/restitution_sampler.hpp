@@ -10,6 +10,7 @@
 #include "fourpop/geometry/vec3.hpp"
 #include "fourpop/io/state_stream.hpp"
 #include "fourpop/material/material_parameters.hpp"
+#include "fourpop/neighbour/neighbour_list.hpp"
 #include "fourpop/run_result.hpp"
 #include "fourpop/sph/particles.hpp"
 
@@ -33,9 +34,10 @@ class RestitutionSampler {
   static double extremes_interval(double end_time_s, double crossing_s);
 
   // After every step: an extremes sample when one is due, kept in d.restitution_history and
-  // d.contact_history too when a history sample is due.
+  // d.contact_history too when a history sample is due. `list`: the integrator's current
+  // neighbour list of `kept`, or nullptr (sample_contact, analysis/contact_neck.hpp).
   void observe(double time, const ParticleSet& kept, const ParticleSet& removed,
-               SimulationDiagnostics& d);
+               SimulationDiagnostics& d, const NeighbourList* list = nullptr);
 
   // At the end: d.restitution and the extremes of the samples, the end state included
   // (d.stored_elastic_energy_j must already hold its stored energy).

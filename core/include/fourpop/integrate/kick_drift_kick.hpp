@@ -124,9 +124,14 @@ class KickDriftKick {
   // Threads used for the current particle count.
   int team() const noexcept { return p_.size() < kSerialBelow ? 1 : threads_; }
   // The full Verlet list of the last evaluation: row i holds every j that was within 2h̄ + skin
-  // at its last build (test r < 2h̄ for the interacting pairs).
-  // The Verlet list (pairs within 2h̄ + skin) of the last evaluation, and how often it was built.
+  // at its last build (test r < 2h̄ for the interacting pairs), and how often it was built.
   const NeighbourList& neighbour_list() const noexcept { return lists_.verlet_list(); }
+  // After a step, the rates were evaluated at the current positions, so the Verlet list holds
+  // every pair now within 2h̄: that list, or nullptr where a removal or re-sort since has left it
+  // holding stale indices.
+  const NeighbourList* current_neighbour_list() const noexcept {
+    return lists_.valid() ? &lists_.verlet_list() : nullptr;
+  }
   std::uint64_t neighbour_list_builds() const noexcept { return lists_.builds(); }
   // Rate evaluations the current Verlet list has served since its build (1 right after one).
   std::uint64_t neighbour_list_uses() const noexcept { return lists_.uses_since_build(); }

@@ -46,6 +46,9 @@ class VerletLists {
   void invalidate() noexcept { list_valid_ = pruned_valid_ = false; }
 
   const NeighbourList& verlet_list() const noexcept { return list_; }
+  // Whether verlet_list() holds the current particles' indices (no re-sort or removal since the
+  // last update).
+  bool valid() const noexcept { return list_valid_; }
   std::uint64_t builds() const noexcept { return builds_; }
   // Evaluations served by the Verlet list since its build (1 right after a build).
   std::uint64_t uses_since_build() const noexcept { return list_uses_; }
